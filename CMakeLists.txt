@@ -1,0 +1,54 @@
+# dronerl: a distributed A2C system for training and comparing drone navigation agents.
+# Each folder is one library target; programs land in build/bin/.
+cmake_minimum_required(VERSION 3.25)
+project(dronerl VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Every dependency is a Debian 12 package (deploy/install-deps.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Bullet REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(cppzmq REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+# Bullet's CMake config gives bare names and relative include dirs.
+add_library(dronerl_bullet INTERFACE)
+target_include_directories(dronerl_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_link_libraries(dronerl_bullet INTERFACE BulletDynamics BulletCollision LinearMath)
+
+# A folder's library: every .cc of the folder except a program's main (*_main.cc), linked
+# against `deps`. A folder with no sources yet is an interface library of the same name.
+function(dronerl_folder_library name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  list(FILTER srcs EXCLUDE REGEX "_main\\.cc$")
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  else()
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+enable_testing()
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(learner)
+add_subdirectory(worker)
+add_subdirectory(bench)
+add_subdirectory(tools)
+add_subdirectory(tests)

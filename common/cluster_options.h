@@ -1,0 +1,33 @@
+// Options of the distributed system: where the learner binds, the barrier, heartbeats, limits.
+#pragma once
+
+#include <string>
+
+#include "common/config_fields.h"
+
+namespace dronerl {
+
+struct ClusterOptions {
+  std::string bind_host = "127.0.0.1";
+  int control_port = 0;  // 0 = pick a free port
+  int weights_port = 0;
+  int status_port = 0;
+  int barrier_timeout_ms = 5000;
+  int heartbeat_interval_ms = 500;
+  int heartbeat_liveness = 6;  // missed heartbeats before a peer is dropped
+  int max_message_mb = 64;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("bind_host", bind_host);
+    v.Field("control_port", control_port, InRange(0, 65535));
+    v.Field("weights_port", weights_port, InRange(0, 65535));
+    v.Field("status_port", status_port, InRange(0, 65535));
+    v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
+    v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
+    v.Field("heartbeat_liveness", heartbeat_liveness, Positive());
+    v.Field("max_message_mb", max_message_mb, Positive());
+  }
+};
+
+}  // namespace dronerl

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
+# Idempotent: installs only what is missing. Run as root (or with sudo).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
+  libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev
+  python3 python3-matplotlib python3-zmq
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

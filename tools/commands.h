@@ -1,0 +1,11 @@
+// The dronerl tool's subcommands. Each Add*Command registers one subcommand on the app; its
+// callback runs the command and sets *exit_code. One file per command.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace dronerl {
+
+void AddConfigCommand(CLI::App& app, int* exit_code);
+
+}  // namespace dronerl

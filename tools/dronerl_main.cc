@@ -1,0 +1,26 @@
+// dronerl: the command-line tool. Parses flags and calls into the tools library.
+#include <spdlog/spdlog.h>
+
+#include <exception>
+
+#include "common/config_fields.h"
+#include "tools/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dronerl: train and compare drone navigation agents"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  dronerl::AddConfigCommand(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const dronerl::ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return exit_code;
+}
