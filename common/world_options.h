@@ -50,7 +50,7 @@ struct RouteOptions {
   uint64_t seed = 7;
   int train_routes = 10000;
   int eval_routes = 1000;
-  double clearance_m = 2.0;  // no route point closer than this to an obstacle
+  double clearance_m = 2.0;     // no route point closer than this to an obstacle
   double min_altitude_m = 2.0;  // route points' altitude range
   double max_altitude_m = 10.0;
 
@@ -66,12 +66,12 @@ struct RouteOptions {
 };
 
 struct DroneOptions {
-  double radius_m = 0.3;  // collision sphere, quadrotor-sized
+  double radius_m = 0.3;              // collision sphere, quadrotor-sized
   double action_increment_mps = 1.0;  // each discrete action adds this to the set-point
   double max_speed_mps = 5.0;
   double max_accel_mps2 = 5.0;
   double max_tilt_deg = 30.0;
-  double control_hz = 10.0;  // decisions per simulated second
+  double control_hz = 10.0;           // decisions per simulated second
   int physics_steps_per_control = 5;  // physics at control_hz * this
 
   template <class V>

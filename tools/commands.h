@@ -3,9 +3,15 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace dronerl {
 
 void AddConfigCommand(CLI::App& app, int* exit_code);
+void AddReportCommand(CLI::App& app, int* exit_code);
+
+// The Table 1 Markdown of `dronerl report` for these evaluation report files.
+std::string RenderReportTable(const std::vector<std::string>& paths);
 
 }  // namespace dronerl
