@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""Draws dronerl's pictures from the files its programs write into a run directory.
+
+  python3 tools/plots.py RUN_DIR
+
+Reads (each optional; a picture whose inputs are missing is skipped with a message):
+  town.json                       `dronerl town --json`: obstacles, zones, limits
+  metrics.csv                     training metrics (env_steps, wall_s, success_rate, mean_return)
+  eval_<agent>.json               `dronerl eval --json` reports (agent, *_pct ...)
+  eval_<agent>_traces.csv         flown paths of a few routes: route,t_s,x,y,z
+Writes map.png, learning_curve.png and outcomes.png into RUN_DIR.
+"""
+import csv
+import glob
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.patches as patches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+
+COLOURS = {"policy": "tab:blue", "astar": "tab:orange"}
+OUTCOMES = [
+    ("reached_pct", "reached", "tab:green"),
+    ("crash_obstacle_pct", "crash: obstacle", "tab:red"),
+    ("crash_floor_pct", "crash: floor", "tab:brown"),
+    ("timeout_pct", "timeout", "tab:gray"),
+    ("out_of_bounds_pct", "out of bounds", "tab:purple"),
+]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def reports(run_dir):
+    found = {}
+    for path in sorted(glob.glob(os.path.join(run_dir, "eval_*.json"))):
+        with open(path) as f:
+            report = json.load(f)
+        found[report.get("agent", os.path.basename(path))] = report
+    return found
+
+
+def draw_map(run_dir):
+    town_path = os.path.join(run_dir, "town.json")
+    if not os.path.exists(town_path):
+        return "map.png skipped: no town.json"
+    with open(town_path) as f:
+        town = json.load(f)
+    fig, ax = plt.subplots(figsize=(12, 8))
+    lim = town["limits"]
+    ax.set_xlim(lim["min"][0], lim["max"][0])
+    ax.set_ylim(lim["min"][1], lim["max"][1])
+    ceiling = lim["max"][2]
+    for name, colour in (("start_zone", "tab:green"), ("finish_zone", "tab:blue")):
+        z = town[name]
+        ax.add_patch(patches.Rectangle((z["min"][0], z["min"][1]), z["max"][0] - z["min"][0],
+                                       z["max"][1] - z["min"][1], color=colour, alpha=0.12,
+                                       label=name.replace("_", " ")))
+    for o in town["obstacle_list"]:
+        (cx, cy, cz), (hx, hy, hz) = o["centre"], o["half_extents"]
+        tall = cz + hz >= ceiling
+        face = "black" if tall else "dimgray"
+        if o["kind"] == "box":
+            shape = patches.Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, color=face, alpha=0.7)
+        else:
+            shape = patches.Circle((cx, cy), hx, color=face if o["kind"] == "cylinder"
+                                   else "slategray", alpha=0.7)
+        ax.add_patch(shape)
+    for agent in sorted(COLOURS):
+        path = os.path.join(run_dir, f"eval_{agent}_traces.csv")
+        if not os.path.exists(path):
+            continue
+        rows = read_csv(path)
+        by_route = {}
+        for r in rows:
+            by_route.setdefault(r["route"], []).append((float(r["x"]), float(r["y"])))
+        for i, (route, points) in enumerate(sorted(by_route.items())):
+            xs, ys = zip(*points)
+            ax.plot(xs, ys, color=COLOURS[agent], lw=1.4, alpha=0.9,
+                    label=f"{agent} paths" if i == 0 else None)
+            ax.plot(xs[0], ys[0], "o", color=COLOURS[agent], ms=3)
+            ax.plot(xs[-1], ys[-1], "x", color=COLOURS[agent], ms=5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m), towards the finish zone")
+    ax.set_ylabel("y (m)")
+    ax.set_title("The town from above (black: taller than the ceiling) and flown paths")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "map.png"), dpi=110)
+    plt.close(fig)
+    return "map.png"
+
+
+def draw_learning_curve(run_dir):
+    path = os.path.join(run_dir, "metrics.csv")
+    if not os.path.exists(path):
+        return "learning_curve.png skipped: no metrics.csv"
+    rows = [r for r in read_csv(path) if r.get("env_steps")]
+    if not rows:
+        return "learning_curve.png skipped: metrics.csv is empty"
+    steps = [float(r["env_steps"]) for r in rows]
+    wall = [float(r["wall_s"]) for r in rows]
+    success = [100 * float(r["success_rate"]) for r in rows]
+    ret = [float(r["mean_return"]) for r in rows]
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharey="row")
+    for col, (xs, label) in enumerate(((steps, "env steps"), (wall, "wall time (s)"))):
+        axes[0][col].plot(xs, success, color="tab:green", label="training episodes")
+        if "eval_success_rate" in rows[0]:
+            pts = [(x, 100 * float(r["eval_success_rate"])) for x, r in zip(xs, rows)
+                   if r["eval_success_rate"] not in ("", "nan")]
+            if pts:
+                axes[0][col].plot(*zip(*pts), "o-", color="tab:blue", label="evaluation")
+        axes[0][col].set_ylabel("success rate (%)")
+        axes[0][col].axhline(62.5, ls="--", color="gray", lw=0.8, label="paper's A2C (62.5 %)")
+        axes[0][col].legend(fontsize=8)
+        axes[1][col].plot(xs, ret, color="tab:blue")
+        axes[1][col].set_ylabel("mean episode return")
+        axes[1][col].set_xlabel(label)
+    fig.suptitle("A2C learning curve")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "learning_curve.png"), dpi=110)
+    plt.close(fig)
+    return "learning_curve.png"
+
+
+def draw_outcomes(run_dir):
+    found = reports(run_dir)
+    if not found:
+        return "outcomes.png skipped: no eval_*.json"
+    fig, ax = plt.subplots(figsize=(8, 2 + 0.8 * len(found)))
+    agents = sorted(found)
+    for row, agent in enumerate(agents):
+        left = 0.0
+        for key, label, colour in OUTCOMES:
+            value = float(found[agent].get(key, 0.0))
+            ax.barh(row, value, left=left, color=colour, label=label if row == 0 else None)
+            if value >= 4:
+                ax.text(left + value / 2, row, f"{value:.1f}", ha="center", va="center",
+                        color="white", fontsize=8)
+            left += value
+    ax.set_yticks(range(len(agents)))
+    ax.set_yticklabels([f"{a} ({found[a].get('routes', '?')} routes)" for a in agents])
+    ax.set_xlim(0, 100)
+    ax.set_xlabel("% of evaluation routes")
+    ax.legend(ncol=3, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.35))
+    ax.set_title("Outcome of every evaluation route")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "outcomes.png"), dpi=110)
+    plt.close(fig)
+    return "outcomes.png"
+
+
+def main():
+    if len(sys.argv) != 2 or not os.path.isdir(sys.argv[1]):
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    for draw in (draw_map, draw_learning_curve, draw_outcomes):
+        print(f"plots: {draw(sys.argv[1])}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
