@@ -1,0 +1,43 @@
+// Range sensor: a ray cast of range_max_m along the sensor's direction, then noise and clamps.
+#include "common/range_sensor.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dronerl {
+
+RangeSensor::RangeSensor(const SensorOptions& options, const Eigen::Vector3d& direction_body)
+    : options_(options),
+      direction_body_(direction_body.normalized()),
+      gaussian_(0.0, options.noise_sigma_m) {}
+
+void RangeSensor::SeedNoise(uint64_t seed) {
+  rng_.seed(seed);
+  gaussian_.reset();
+}
+
+Eigen::Vector3d RangeSensor::DirectionWorld(const DroneState& state) const {
+  if (!options_.body_fixed) return direction_body_;
+  // R = Ry(pitch) * Rx(roll) (yaw is fixed at 0).
+  const double sp = std::sin(state.pitch_rad), cp = std::cos(state.pitch_rad);
+  const double sr = std::sin(state.roll_rad), cr = std::cos(state.roll_rad);
+  const Eigen::Vector3d& d = direction_body_;
+  const Eigen::Vector3d after_roll(d.x(), cr * d.y() - sr * d.z(), sr * d.y() + cr * d.z());
+  return Eigen::Vector3d(cp * after_roll.x() + sp * after_roll.z(), after_roll.y(),
+                         -sp * after_roll.x() + cp * after_roll.z());
+}
+
+double RangeSensor::ExactDistance(const CollisionWorld& world, const Eigen::Vector3d& origin,
+                                  const Eigen::Vector3d& direction_world) const {
+  const auto hit = world.RayCast(origin, origin + options_.range_max_m * direction_world);
+  return hit ? hit->distance_m : options_.range_max_m;
+}
+
+double RangeSensor::Measure(const CollisionWorld& world, const DroneState& state) {
+  double d = ExactDistance(world, state.position, DirectionWorld(state));
+  if (options_.noise && options_.noise_sigma_m > 0 && d < options_.range_max_m)
+    d += gaussian_(rng_);
+  return std::clamp(d, options_.range_min_m, options_.range_max_m);
+}
+
+}  // namespace dronerl
