@@ -118,36 +118,39 @@ Town GenerateTown(const TownOptions& t, const RouteOptions& routes) {
         Uniform(rng, -t.town_half_width_m + margin, t.town_half_width_m - margin));
   };
 
-  // Buildings first (the largest), then cylinders, then balls in what room is left.
-  for (int i = 0; i < t.buildings; ++i) {
-    place([&] {
-      const double sx = Uniform(rng, t.building_min_side_m, t.building_max_side_m);
-      const double sy = Uniform(rng, t.building_min_side_m, t.building_max_side_m);
-      const bool tall = Uniform(rng, 0.0, 1.0) < t.tall_building_fraction;
-      const double height = tall ? Uniform(rng, t.ceiling_m * 1.05, t.ceiling_m * 1.5)
-                                 : Uniform(rng, t.building_min_height_m, t.ceiling_m * 0.9);
-      const Eigen::Vector2d xy = random_xy(0.5 * std::max(sx, sy));
-      return Obstacle::Box(Eigen::Vector3d(xy.x(), xy.y(), 0.5 * height),
-                           Eigen::Vector3d(0.5 * sx, 0.5 * sy, 0.5 * height));
-    });
-  }
-  for (int i = 0; i < t.cylinders; ++i) {
-    place([&] {
-      const double r = Uniform(rng, t.cylinder_min_radius_m, t.cylinder_max_radius_m);
-      const double height = Uniform(rng, t.cylinder_min_height_m, t.ceiling_m * 1.2);
-      const Eigen::Vector2d xy = random_xy(r);
-      return Obstacle::Cylinder(Eigen::Vector3d(xy.x(), xy.y(), 0.5 * height), r, 0.5 * height);
-    });
-  }
-  for (int i = 0; i < t.balls; ++i) {
-    place([&] {
-      const double r = Uniform(rng, t.ball_min_radius_m, t.ball_max_radius_m);
-      const bool floating = Uniform(rng, 0.0, 1.0) < t.floating_ball_fraction;
-      // A floating ball hangs at route altitudes, where it is in the way.
-      const double z = floating ? r + Uniform(rng, 1.0, std::max(1.0, routes.max_altitude_m)) : r;
-      const Eigen::Vector2d xy = random_xy(r);
-      return Obstacle::Sphere(Eigen::Vector3d(xy.x(), xy.y(), z), r);
-    });
+  // Kinds take turns so a crowded town still gets some of each.
+  const int rounds = std::max({t.buildings, t.balls, t.cylinders});
+  for (int i = 0; i < rounds; ++i) {
+    if (i < t.buildings) {
+      place([&] {
+        const double sx = Uniform(rng, t.building_min_side_m, t.building_max_side_m);
+        const double sy = Uniform(rng, t.building_min_side_m, t.building_max_side_m);
+        const bool tall = Uniform(rng, 0.0, 1.0) < t.tall_building_fraction;
+        const double height = tall ? Uniform(rng, t.ceiling_m * 1.05, t.ceiling_m * 1.5)
+                                   : Uniform(rng, t.building_min_height_m, t.ceiling_m * 0.9);
+        const Eigen::Vector2d xy = random_xy(0.5 * std::max(sx, sy));
+        return Obstacle::Box(Eigen::Vector3d(xy.x(), xy.y(), 0.5 * height),
+                             Eigen::Vector3d(0.5 * sx, 0.5 * sy, 0.5 * height));
+      });
+    }
+    if (i < t.cylinders) {
+      place([&] {
+        const double r = Uniform(rng, t.cylinder_min_radius_m, t.cylinder_max_radius_m);
+        const double height = Uniform(rng, t.cylinder_min_height_m, t.ceiling_m * 1.2);
+        const Eigen::Vector2d xy = random_xy(r);
+        return Obstacle::Cylinder(Eigen::Vector3d(xy.x(), xy.y(), 0.5 * height), r, 0.5 * height);
+      });
+    }
+    if (i < t.balls) {
+      place([&] {
+        const double r = Uniform(rng, t.ball_min_radius_m, t.ball_max_radius_m);
+        const bool floating = Uniform(rng, 0.0, 1.0) < t.floating_ball_fraction;
+        // A floating ball hangs at route altitudes, where it is in the way.
+        const double z = floating ? r + Uniform(rng, 1.0, std::max(1.0, routes.max_altitude_m)) : r;
+        const Eigen::Vector2d xy = random_xy(r);
+        return Obstacle::Sphere(Eigen::Vector3d(xy.x(), xy.y(), z), r);
+      });
+    }
   }
   return town;
 }

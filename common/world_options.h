@@ -28,8 +28,8 @@ struct TownOptions {
   double zone_half_width_m = 40.0;  // |y| range of the zones' route points
   double min_gap_m = 4.0;           // plan-view gap between any two obstacles (passage width)
   int buildings = 40;               // requested counts; a crowded town may place fewer
-  int balls = 15;
-  int cylinders = 15;
+  int balls = 12;
+  int cylinders = 10;
   double building_min_side_m = 4.0;  // footprint side lengths
   double building_max_side_m = 12.0;
   double building_min_height_m = 4.0;

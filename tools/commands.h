@@ -7,5 +7,7 @@
 namespace dronerl {
 
 void AddConfigCommand(CLI::App& app, int* exit_code);
+void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
+void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
 
 }  // namespace dronerl
