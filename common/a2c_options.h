@@ -63,8 +63,8 @@ struct A2COptions {
 };
 
 struct TrainOptions {
-  uint64_t seed = 1;                    // network initialisation, action sampling, route choice
-  int num_envs = 16;                    // envs in serial mode; in distributed mode, envs per worker
+  uint64_t seed = 1;  // network initialisation, action sampling, route choice
+  int num_envs = 16;  // envs in serial mode; in distributed mode, envs per worker
   int64_t total_env_steps = 5'000'000;  // stop criteria: whichever comes first
   double max_wall_s = 1200.0;
   double target_success_rate = 1.01;  // over the recent episodes; > 1 never stops early

@@ -9,8 +9,8 @@
 #include "common/a2c_options.h"
 #include "common/cluster_options.h"
 #include "common/config_fields.h"
-#include "common/env_options.h"
 #include "common/eval_options.h"
+#include "common/env_options.h"
 
 namespace dronerl {
 

@@ -6,7 +6,7 @@
 namespace dronerl {
 
 struct AStarOptions {
-  double cell_m = 0.5;            // occupancy grid resolution
+  double cell_m = 0.5;           // occupancy grid resolution
   double inflate_margin_m = 0.5;  // added to the drone's radius when inflating obstacles
   double replan_min_interval_s = 0.5;
   int max_expansions = 2'000'000;  // a search past this reports "no path"
@@ -21,8 +21,8 @@ struct AStarOptions {
 };
 
 struct EvalOptions {
-  int threads = 0;      // 0 = one per core
-  int every_iters = 0;  // periodic evaluation during training; 0 = off
+  int threads = 0;            // 0 = one per core
+  int every_iters = 0;        // periodic evaluation during training; 0 = off
   int routes_during_training = 100;
   AStarOptions astar;
 
