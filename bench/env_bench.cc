@@ -2,6 +2,7 @@
 // from training routes, so they do the same physics steps, ray casts and contact queries.
 #include "bench/env_bench.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <vector>
@@ -29,6 +30,11 @@ struct Rng {
   }
 };
 
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -41,6 +47,8 @@ class RawLoop {
         options_(world.options()),
         collision_(world.town()),
         drone_(options_.drone),
+        front_(RangeSensor::Front(options_.sensors)),
+        bottom_(RangeSensor::Bottom(options_.sensors)),
         max_steps_(
             static_cast<long long>(options_.episode.max_flight_s * options_.drone.control_hz)) {
     Restart();
@@ -55,10 +63,13 @@ class RawLoop {
       ended = collision_.SphereContact(p, options_.drone.radius_m).kind != ContactKind::kNone ||
               !world_.town().limits.Contains(p);
     }
-    const Eigen::Vector3d& p = drone_.state().position;
+    // The sensors' two rays, along the same attitude-dependent directions as the env's.
+    const DroneState& s = drone_.state();
     const double range = options_.sensors.range_max_m;
-    sink_ += collision_.RayCast(p, p + range * Eigen::Vector3d::UnitX()).has_value();
-    sink_ += collision_.RayCast(p, p - range * Eigen::Vector3d::UnitZ()).has_value();
+    sink_ +=
+        collision_.RayCast(s.position, s.position + range * front_.DirectionWorld(s)).has_value();
+    sink_ +=
+        collision_.RayCast(s.position, s.position + range * bottom_.DirectionWorld(s)).has_value();
     if (ended || ++steps_in_episode_ >= max_steps_) Restart();
   }
 
@@ -75,6 +86,8 @@ class RawLoop {
   const EnvOptions& options_;
   CollisionWorld collision_;
   DroneDynamics drone_;
+  RangeSensor front_;  // only for their ray directions
+  RangeSensor bottom_;
   Rng rng_;
   long long max_steps_;
   long long steps_in_episode_ = 0;
@@ -93,8 +106,10 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   env.Reset(episode++, obs);
 
   EnvBenchResult result;
-  double env_s = 0, raw_s = 0;
-  constexpr int kSlice = 2000;  // steps per slice; slices alternate env, raw
+  // Short slices alternate env, raw; the medians of the slice times resist the other
+  // processes of a shared machine (a preempted slice is an outlier, not a bias).
+  constexpr int kSlice = 500;
+  std::vector<double> env_times, raw_times;
   const auto start = Clock::now();
   while (Seconds(start, Clock::now()) < seconds) {
     auto t0 = Clock::now();
@@ -107,29 +122,40 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
     auto t1 = Clock::now();
     for (int i = 0; i < kSlice; ++i) raw.Step();
     auto t2 = Clock::now();
-    env_s += Seconds(t0, t1);
-    raw_s += Seconds(t1, t2);
+    env_times.push_back(Seconds(t0, t1));
+    raw_times.push_back(Seconds(t1, t2));
     result.env_steps += kSlice;
     result.raw_steps += kSlice;
   }
-  result.seconds = env_s + raw_s;
-  result.steps_per_sec = result.env_steps / env_s;
-  result.raw_bullet_steps_per_sec = result.raw_steps / raw_s;
+  result.seconds = Seconds(start, Clock::now());
+  result.steps_per_sec = kSlice / Median(env_times);
+  result.raw_bullet_steps_per_sec = kSlice / Median(raw_times);
   result.env_cost_ratio = result.raw_bullet_steps_per_sec / result.steps_per_sec;
+  double env_total = 0, raw_total = 0;
+  for (double t : env_times) env_total += t;
+  for (double t : raw_times) raw_total += t;
+  result.steps_per_sec_wall = result.env_steps / env_total;
+  result.raw_steps_per_sec_wall = result.raw_steps / raw_total;
   result.physics_steps_per_control_step = options.drone.physics_steps_per_control;
   result.rays_per_step = 2;
 
-  // LiDAR: the mean of many scans from route starts spread over the town's middle.
+  // LiDAR: scans from the middles of training routes (inside the town), timed in batches;
+  // the median batch, as above.
   Lidar lidar(options.sensors);
   LidarScan scan;
   CollisionWorld& collision = env.collision_world();
-  const int scans = 200;
-  const auto l0 = Clock::now();
-  for (int i = 0; i < scans; ++i) {
-    const Route& r = world->train_routes()[i % world->train_routes().size()];
-    lidar.Scan(collision, 0.5 * (r.start + r.target), &scan);
+  constexpr int kBatches = 31, kScansPerBatch = 8;
+  std::vector<double> batch_times;
+  for (int b = 0; b < kBatches; ++b) {
+    const auto l0 = Clock::now();
+    for (int i = 0; i < kScansPerBatch; ++i) {
+      const auto& train = world->train_routes();
+      const Route& r = train[(b * kScansPerBatch + i) % train.size()];
+      lidar.Scan(collision, 0.5 * (r.start + r.target), &scan);
+    }
+    batch_times.push_back(Seconds(l0, Clock::now()));
   }
-  result.lidar_scan_us = 1e6 * Seconds(l0, Clock::now()) / scans;
+  result.lidar_scan_us = 1e6 * Median(batch_times) / kScansPerBatch;
   result.lidar_rays = lidar.rays();
   if (raw.sink() < 0) std::printf("unreachable\n");
   return result;
@@ -139,13 +165,14 @@ std::string ToJson(const EnvBenchResult& r) {
   char buf[768];
   std::snprintf(buf, sizeof buf,
                 "{\"bench\": \"env\", \"steps_per_sec\": %.0f, \"raw_bullet_steps_per_sec\": %.0f, "
-                "\"env_cost_ratio\": %.4f, \"physics_steps_per_control_step\": %d, "
+                "\"env_cost_ratio\": %.4f, \"steps_per_sec_wall\": %.0f, "
+                "\"raw_steps_per_sec_wall\": %.0f, \"physics_steps_per_control_step\": %d, "
                 "\"rays_per_step\": %d, \"lidar_scan_us\": %.2f, \"lidar_rays\": %d, "
                 "\"env_steps\": %lld, \"raw_steps\": %lld, \"episodes\": %lld, "
                 "\"seconds\": %.3f}",
-                r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio,
-                r.physics_steps_per_control_step, r.rays_per_step, r.lidar_scan_us, r.lidar_rays,
-                r.env_steps, r.raw_steps, r.episodes, r.seconds);
+                r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio, r.steps_per_sec_wall,
+                r.raw_steps_per_sec_wall, r.physics_steps_per_control_step, r.rays_per_step,
+                r.lidar_scan_us, r.lidar_rays, r.env_steps, r.raw_steps, r.episodes, r.seconds);
   return buf;
 }
 

@@ -4,6 +4,8 @@
 
 #include <btBulletCollisionCommon.h>
 
+#include <algorithm>
+
 namespace dronerl {
 namespace {
 
@@ -88,6 +90,10 @@ std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
                                               const Eigen::Vector3d& to) const {
   const btVector3 a = ToBt(from), b = ToBt(to);
   btCollisionWorld::ClosestRayResultCallback callback(a, b);
+  // A segment that stays above z = 0 cannot touch the ground: skip the plane, whose infinite
+  // bounding box would otherwise make Bullet triangulate it under every ray (a third of a
+  // level ray's cost).
+  if (std::min(from.z(), to.z()) > 0.0) callback.m_collisionFilterMask = kObstacleGroup;
   world_->rayTest(a, b, callback);
   if (!callback.hasHit()) return std::nullopt;
   RayHit hit;

@@ -4,7 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <random>
+#include <cstdint>
 
 #include "common/collision_world.h"
 #include "common/drone_dynamics.h"
@@ -39,10 +39,13 @@ class RangeSensor {
   Eigen::Vector3d DirectionWorld(const DroneState& state) const;
 
  private:
+  double Gaussian();  // standard normal, from our own generator (same on every platform)
+
   SensorOptions options_;
   Eigen::Vector3d direction_body_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> gaussian_;
+  uint64_t rng_state_ = 0;     // SplitMix64: 8 bytes, cheap to seed at every Reset
+  double spare_gaussian_ = 0;  // Box-Muller makes two normals per draw
+  bool has_spare_ = false;
 };
 
 }  // namespace dronerl
