@@ -13,5 +13,7 @@ void AddReportCommand(CLI::App& app, int* exit_code);
 
 // The Table 1 Markdown of `dronerl report` for these evaluation report files.
 std::string RenderReportTable(const std::vector<std::string>& paths);
+void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
+void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
 
 }  // namespace dronerl

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   dronerl::AddConfigCommand(app, &exit_code);
   dronerl::AddReportCommand(app, &exit_code);
+  dronerl::AddTownCommand(app, &exit_code);
+  dronerl::AddBenchCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
