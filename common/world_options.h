@@ -82,11 +82,7 @@ struct RouteOptions {
   uint64_t seed = 7;
   int train_routes = 10000;
   int eval_routes = 1000;
-<<<<<<< HEAD
-  double clearance_m = 2.0;     // no route point closer than this to an obstacle
-=======
   double clearance_m = 2.0;     // no route point closer than this to an obstacle's surface
->>>>>>> world
   double min_altitude_m = 2.0;  // route points' altitude range
   double max_altitude_m = 10.0;
   double point_spacing_m = 1.0;  // lattice of candidate route points
@@ -105,15 +101,6 @@ struct RouteOptions {
 
 // The drone (drone_dynamics.h): a sphere for collisions, a velocity set-point controller.
 struct DroneOptions {
-<<<<<<< HEAD
-  double radius_m = 0.3;              // collision sphere, quadrotor-sized
-  double action_increment_mps = 1.0;  // each discrete action adds this to the set-point
-  double max_speed_mps = 5.0;
-  double max_accel_mps2 = 5.0;
-  double max_tilt_deg = 30.0;
-  double control_hz = 10.0;           // decisions per simulated second
-  int physics_steps_per_control = 5;  // physics at control_hz * this
-=======
   double radius_m = 0.3;                  // collision sphere, quadrotor-sized
   double action_increment_mps = 1.0;      // each discrete action adds this to the set-point
   double max_speed_mps = 5.0;             // the set-point's norm is clamped to this
@@ -124,7 +111,6 @@ struct DroneOptions {
   double drag_per_s = 0.05;               // linear drag: accel -= drag * velocity
   double control_hz = 10.0;               // decisions per simulated second
   int physics_steps_per_control = 5;      // physics at control_hz * this
->>>>>>> world
 
   template <class V>
   void Visit(V& v) {
