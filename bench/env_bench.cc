@@ -157,6 +157,14 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   }
   result.lidar_scan_us = 1e6 * Median(batch_times) / kScansPerBatch;
   result.lidar_rays = lidar.rays();
+
+  std::vector<double> build_times;
+  for (int i = 0; i < 21; ++i) {
+    const auto b0 = Clock::now();
+    CollisionWorld built(world->town());
+    build_times.push_back(Seconds(b0, Clock::now()));
+  }
+  result.collision_world_build_us = 1e6 * Median(build_times);
   if (raw.sink() < 0) std::printf("unreachable\n");
   return result;
 }
@@ -168,11 +176,13 @@ std::string ToJson(const EnvBenchResult& r) {
                 "\"env_cost_ratio\": %.4f, \"steps_per_sec_wall\": %.0f, "
                 "\"raw_steps_per_sec_wall\": %.0f, \"physics_steps_per_control_step\": %d, "
                 "\"rays_per_step\": %d, \"lidar_scan_us\": %.2f, \"lidar_rays\": %d, "
+                "\"collision_world_build_us\": %.1f, "
                 "\"env_steps\": %lld, \"raw_steps\": %lld, \"episodes\": %lld, "
                 "\"seconds\": %.3f}",
                 r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio, r.steps_per_sec_wall,
                 r.raw_steps_per_sec_wall, r.physics_steps_per_control_step, r.rays_per_step,
-                r.lidar_scan_us, r.lidar_rays, r.env_steps, r.raw_steps, r.episodes, r.seconds);
+                r.lidar_scan_us, r.lidar_rays, r.collision_world_build_us, r.env_steps, r.raw_steps,
+                r.episodes, r.seconds);
   return buf;
 }
 

@@ -20,6 +20,7 @@ struct EnvBenchResult {
   int rays_per_step = 0;     // range-sensor ray casts per control step
   double lidar_scan_us = 0;  // one LiDAR scan at sensors.lidar_rays rays
   int lidar_rays = 0;
+  double collision_world_build_us = 0;  // one CollisionWorld of the default town
   long long env_steps = 0;
   long long raw_steps = 0;
   long long episodes = 0;

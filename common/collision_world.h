@@ -41,6 +41,9 @@ class CollisionWorld {
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
+  // Movable (so envs can live in a vector): Bullet's objects stay where they are on the heap.
+  CollisionWorld(CollisionWorld&&) noexcept = default;
+  CollisionWorld& operator=(CollisionWorld&&) = delete;
 
   // The first surface (obstacle or ground) on the segment from -> to, or nothing.
   std::optional<RayHit> RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "tests/test_scenes.h"
@@ -15,6 +16,10 @@ namespace dronerl {
 namespace {
 
 using testing::ExactOptions;
+
+// Workers keep their envs in a vector.
+static_assert(std::is_move_constructible_v<DroneEnv>);
+static_assert(!std::is_copy_constructible_v<DroneEnv>);
 using testing::SceneWorld;
 
 const Route kAlongX{Eigen::Vector3d(0, 0, 5), Eigen::Vector3d(40, 0, 5)};
