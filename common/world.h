@@ -47,8 +47,9 @@ class World {
   const std::vector<Route>& train_routes() const { return train_; }
   const std::vector<Route>& eval_routes() const { return eval_; }
 
-  // True when a sphere of `radius_m` moving straight from a to b touches an obstacle
-  // (sampled every radius_m / 4 along the segment, at least every 5 cm). Thread-safe.
+  // True when a sphere of `radius_m` moving straight from a to b touches an obstacle (the
+  // segment is sampled every max(radius_m / 4, 5 cm); the ground is not an obstacle here).
+  // Pure and thread-safe: the town figures and tests use it, no Bullet involved.
   bool SegmentBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m) const;
 
  private:

@@ -7,6 +7,7 @@
 #include "common/collision_world.h"
 #include "common/lidar.h"
 #include "common/range_sensor.h"
+#include "common/town.h"
 #include "tests/test_scenes.h"
 
 namespace dronerl {
@@ -131,6 +132,29 @@ TEST(SensorsTest, SphereContactNamesTheObstacleOrTheFloor) {
   EXPECT_EQ(world.SphereContact(Eigen::Vector3d(0, 0, 0.35), 0.3).kind, ContactKind::kNone);
   // Against the building's base: the obstacle is reported first.
   EXPECT_EQ(world.SphereContact(Eigen::Vector3d(9.8, 0, 0.2), 0.3).kind, ContactKind::kObstacle);
+}
+
+// Bullet's contact query and the town's exact distances (used for route clearance and the
+// blocked-line figures) agree on the default town, away from a 1 cm band at the surface.
+TEST(SensorsTest, BulletContactsAgreeWithExactDistances) {
+  EnvOptions o;
+  const Town town = GenerateTown(o.town, o.routes);
+  CollisionWorld world(town);
+  uint64_t state = 99;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  int touching = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d p(uniform(15, 85), uniform(-55, 55), uniform(0.5, 32));
+    const double d = town.DistanceToNearest(p), r = 0.3;
+    if (std::abs(d - r) < 0.01) continue;
+    const bool contact = world.SphereContact(p, r).kind == ContactKind::kObstacle;
+    EXPECT_EQ(contact, d < r) << p.transpose() << " distance " << d;
+    touching += contact;
+  }
+  EXPECT_GT(touching, 1000);  // the test saw both answers many times
 }
 
 }  // namespace
