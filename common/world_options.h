@@ -26,12 +26,12 @@ struct TownOptions {
   double finish_zone_min_x_m = 90.0;
   double finish_zone_max_x_m = 100.0;
   double zone_half_width_m = 40.0;  // |y| range of the zones' route points
-  double min_gap_m = 4.0;           // plan-view gap between any two obstacles (passage width)
-  int buildings = 40;               // requested counts; a crowded town may place fewer
-  int balls = 12;
-  int cylinders = 10;
+  double min_gap_m = 5.0;           // plan-view gap between any two obstacles (passage width)
+  int buildings = 28;               // requested counts; a crowded town may place fewer
+  int balls = 8;
+  int cylinders = 8;
   double building_min_side_m = 4.0;  // footprint side lengths
-  double building_max_side_m = 12.0;
+  double building_max_side_m = 10.0;
   double building_min_height_m = 4.0;
   double tall_building_fraction = 0.35;  // buildings taller than the ceiling
   double ball_min_radius_m = 1.5;
