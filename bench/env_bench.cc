@@ -139,6 +139,27 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   result.physics_steps_per_control_step = options.drone.physics_steps_per_control;
   result.rays_per_step = 2;
 
+  // Flights through the town: the velocity set-point points at the target.
+  {
+    DroneEnv flyer(world);
+    const auto& eval = world->eval_routes();
+    size_t next_route = 0;
+    flyer.Reset(eval[next_route++ % eval.size()], 1, obs);
+    std::vector<double> times;
+    for (int slice = 0; slice < 41; ++slice) {
+      const auto t0 = Clock::now();
+      for (int i = 0; i < kSlice; ++i) {
+        const Eigen::Vector3d towards(obs[kObsDx], obs[kObsDy], obs[kObsDz]);
+        if (flyer.StepVelocity(towards, obs).done()) {
+          flyer.Reset(eval[next_route % eval.size()], next_route, obs);
+          ++next_route;
+        }
+      }
+      times.push_back(Seconds(t0, Clock::now()));
+    }
+    result.town_flight_steps_per_sec = kSlice / Median(times);
+  }
+
   // LiDAR: scans from the middles of training routes (inside the town), timed in batches;
   // the median batch, as above.
   Lidar lidar(options.sensors);
@@ -174,15 +195,16 @@ std::string ToJson(const EnvBenchResult& r) {
   std::snprintf(buf, sizeof buf,
                 "{\"bench\": \"env\", \"steps_per_sec\": %.0f, \"raw_bullet_steps_per_sec\": %.0f, "
                 "\"env_cost_ratio\": %.4f, \"steps_per_sec_wall\": %.0f, "
-                "\"raw_steps_per_sec_wall\": %.0f, \"physics_steps_per_control_step\": %d, "
+                "\"raw_steps_per_sec_wall\": %.0f, \"town_flight_steps_per_sec\": %.0f, "
+                "\"physics_steps_per_control_step\": %d, "
                 "\"rays_per_step\": %d, \"lidar_scan_us\": %.2f, \"lidar_rays\": %d, "
                 "\"collision_world_build_us\": %.1f, "
                 "\"env_steps\": %lld, \"raw_steps\": %lld, \"episodes\": %lld, "
                 "\"seconds\": %.3f}",
                 r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio, r.steps_per_sec_wall,
-                r.raw_steps_per_sec_wall, r.physics_steps_per_control_step, r.rays_per_step,
-                r.lidar_scan_us, r.lidar_rays, r.collision_world_build_us, r.env_steps, r.raw_steps,
-                r.episodes, r.seconds);
+                r.raw_steps_per_sec_wall, r.town_flight_steps_per_sec,
+                r.physics_steps_per_control_step, r.rays_per_step, r.lidar_scan_us, r.lidar_rays,
+                r.collision_world_build_us, r.env_steps, r.raw_steps, r.episodes, r.seconds);
   return buf;
 }
 

@@ -15,6 +15,9 @@ struct EnvBenchResult {
   double raw_bullet_steps_per_sec = 0;  // the same work without the env around it
   double steps_per_sec_wall = 0;        // total env steps / total env time, preemptions included
   double raw_steps_per_sec_wall = 0;
+  // Random actions mostly hover near the start zone; this is the env flying eval routes
+  // straight at the target (StepVelocity) through the town, where rays meet obstacles.
+  double town_flight_steps_per_sec = 0;
   double env_cost_ratio = 0;  // raw / env: 1.0 means the env adds nothing
   int physics_steps_per_control_step = 0;
   int rays_per_step = 0;     // range-sensor ray casts per control step
