@@ -2,6 +2,13 @@
 // through the town. One DroneEnv per thread; it owns its CollisionWorld, drone and sensors.
 //   action / velocity set-point -> physics steps (collisions checked at each) -> reward, outcome
 //   -> sensors -> observation
+//
+//   auto world = World::Build(config.env);         // once per process, shared by all envs
+//   DroneEnv env(world);                           // one per thread
+//   std::array<float, kDroneObservationSize> obs;
+//   env.Reset(episode_seed, obs);                  // training; or Reset(world->route("eval", i),
+//   StepResult r = env.Step(kPlusX, obs);          //   noise_seed, obs); or StepVelocity(v, obs)
+//   if (r.done()) report(env.summary());           // then Reset before the next Step
 #pragma once
 
 #include <Eigen/Core>

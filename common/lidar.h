@@ -1,6 +1,8 @@
 // The A* agent's LiDAR: a horizontal sweep of sensors.lidar_rays ray casts at the drone's
 // altitude, level whatever the attitude (a gimballed scanner), no noise.
 //   drone position -> lidar_rays rays in CollisionWorld -> LidarScan (ranges, hit points)
+//   e.g. Lidar lidar(options.sensors); lidar.Scan(env.collision_world(), env.position(), &scan);
+// Threading: as the CollisionWorld it scans (one thread at a time); a Lidar itself is const.
 #pragma once
 
 #include <Eigen/Core>
