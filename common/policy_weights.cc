@@ -1,0 +1,84 @@
+// PolicyWeights <-> ActorCritic/RunningNorm: every field checked before anything is replaced.
+#include "common/policy_weights.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dronerl {
+
+proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape) {
+  proto::PolicyArchitecture a;
+  a.set_obs_size(shape.obs_size);
+  a.set_action_count(shape.action_count);
+  for (int h : shape.hidden) a.add_hidden(h);
+  a.set_activation(ActivationName(shape.activation));
+  return a;
+}
+
+proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version) {
+  proto::PolicyWeights m;
+  *m.mutable_architecture() = ArchitectureToProto(net.shape());
+  m.mutable_params()->Add(net.params().begin(), net.params().end());
+  auto* n = m.mutable_normalizer();
+  n->set_enabled(norm.enabled());
+  n->mutable_mean()->Add(norm.mean().begin(), norm.mean().end());
+  n->mutable_var()->Add(norm.var().begin(), norm.var().end());
+  n->set_count(norm.count());
+  n->set_clip(norm.clip());
+  m.set_version(version);
+  return m;
+}
+
+NetworkShape ShapeFromProto(const proto::PolicyArchitecture& a) {
+  constexpr int kMaxWidth = 1 << 14;  // bounds a hostile message's allocation
+  if (a.obs_size() <= 0 || a.obs_size() > kMaxWidth || a.action_count() <= 0 ||
+      a.action_count() > kMaxWidth)
+    throw std::invalid_argument("architecture: obs_size/action_count out of range");
+  if (a.hidden().empty() || a.hidden_size() > 16)
+    throw std::invalid_argument("architecture: 1 to 16 hidden layers expected");
+  NetworkShape shape;
+  shape.obs_size = a.obs_size();
+  shape.action_count = a.action_count();
+  shape.hidden.clear();
+  for (int h : a.hidden()) {
+    if (h <= 0 || h > kMaxWidth) throw std::invalid_argument("architecture: bad hidden size");
+    shape.hidden.push_back(h);
+  }
+  shape.activation = ParseActivation(a.activation());
+  return shape;
+}
+
+std::string FromProto(const proto::PolicyWeights& m, PolicySnapshot* out,
+                      const NetworkShape* expected) {
+  NetworkShape shape;
+  try {
+    shape = ShapeFromProto(m.architecture());
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  if (expected && !(shape == *expected))
+    return "architecture " + shape.ToString() + " differs from the configured " +
+           expected->ToString();
+  ActorCritic net(shape);
+  if (static_cast<size_t>(m.params_size()) != net.param_count())
+    return "weights: " + std::to_string(m.params_size()) + " parameters, the architecture needs " +
+           std::to_string(net.param_count());
+  for (int i = 0; i < m.params_size(); ++i) {
+    if (!std::isfinite(m.params(i))) return "weights: non-finite parameter";
+    net.params()[i] = m.params(i);
+  }
+  const auto& n = m.normalizer();
+  if (!std::isfinite(n.clip()) || n.clip() <= 0) return "normaliser: clip must be > 0";
+  RunningNorm norm(shape.obs_size, n.enabled(), n.clip());
+  try {
+    norm.SetState({n.mean().begin(), n.mean().end()}, {n.var().begin(), n.var().end()}, n.count());
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  out->net = std::move(net);
+  out->norm = std::move(norm);
+  out->version = m.version();
+  return "";
+}
+
+}  // namespace dronerl

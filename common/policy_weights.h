@@ -1,0 +1,34 @@
+// Conversion between the in-memory policy (ActorCritic + RunningNorm + version) and the
+// proto::PolicyWeights message that weight broadcasts and checkpoints carry.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common/actor_critic.h"
+#include "common/running_norm.h"
+#include "policy.pb.h"
+
+namespace dronerl {
+
+// A policy as it runs anywhere: the networks, the normaliser they expect, and the version.
+struct PolicySnapshot {
+  ActorCritic net;
+  RunningNorm norm;
+  uint64_t version = 0;
+};
+
+proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version);
+proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape);
+
+// The shape a message declares; throws std::invalid_argument when it is not a valid shape.
+NetworkShape ShapeFromProto(const proto::PolicyArchitecture& architecture);
+
+// Decodes and checks a message: a valid architecture, exactly as many parameters as it needs,
+// all finite, a normaliser of obs_size finite entries. Returns "" and fills `out`, or a
+// one-line reason and leaves `out` untouched. When `expected` is given, a different
+// architecture is refused too.
+std::string FromProto(const proto::PolicyWeights& message, PolicySnapshot* out,
+                      const NetworkShape* expected = nullptr);
+
+}  // namespace dronerl

@@ -1,0 +1,77 @@
+// The A2C update, as Stable-Baselines3's A2C: a batch of rollouts (ordered by worker id, env
+// index) -> normaliser update -> values, GAE advantages and returns -> loss gradient ->
+// global-norm clipping -> optimizer step -> weights version + 1. Serial mode and the
+// distributed learner both call exactly this.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/a2c_options.h"
+#include "common/actor_critic.h"
+#include "common/optimizer.h"
+#include "common/rollout.h"
+#include "common/running_norm.h"
+#include "learner/a2c_loss.h"
+
+namespace dronerl {
+
+struct A2CStats {
+  double policy_loss = 0.0;
+  double value_loss = 0.0;
+  double entropy = 0.0;
+  double grad_norm = 0.0;  // before clipping
+  double learning_rate = 0.0;
+  bool skipped = false;   // non-finite loss, gradient or resulting weights: nothing changed
+  int64_t env_steps = 0;  // steps in this batch
+};
+
+// The shape of the network a config asks for, for an env with these sizes.
+NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count);
+
+// Owns the policy (networks + normaliser), the optimizer and the update counters.
+// Single-threaded: one caller at a time. Deterministic: the same construction and the same
+// batches give bit-identical weights.
+class A2CLearner {
+ public:
+  // `total_env_steps` drives the linear learning-rate schedule. The networks are initialised
+  // from `seed`.
+  A2CLearner(const NetworkOptions& network, const A2COptions& a2c, const NetworkShape& shape,
+             uint64_t seed, int64_t total_env_steps);
+
+  // One update from `batch`. Throws std::invalid_argument when a rollout does not fit the
+  // network (obs size, action range, array lengths); the distributed learner validates
+  // messages before. A non-finite loss or gradient skips the step (stats.skipped, counted in
+  // skipped_updates(), logged); the version advances either way.
+  A2CStats Update(std::span<const Rollout> batch);
+
+  const ActorCritic& net() const { return net_; }
+  const RunningNorm& normalizer() const { return norm_; }
+  uint64_t version() const { return version_; }
+  int64_t env_steps() const { return env_steps_; }
+  int64_t skipped_updates() const { return skipped_; }
+  const Optimizer& optimizer() const { return optimizer_; }
+
+  // Restores a checkpoint's state (already validated against shape()): weights, normaliser,
+  // optimizer, counters. Throws std::invalid_argument on mismatch.
+  void Restore(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+               const Optimizer& optimizer, int64_t env_steps, int64_t skipped_updates);
+
+ private:
+  A2COptions options_;
+  int64_t total_env_steps_;
+  ActorCritic net_;
+  RunningNorm norm_;
+  Optimizer optimizer_;
+  uint64_t version_ = 0;
+  int64_t env_steps_ = 0;
+  int64_t skipped_ = 0;
+  // Reused buffers (the update allocates nothing in steady state).
+  A2CLossWorkspace workspace_;
+  MatrixRM obs_, bootstrap_obs_;
+  std::vector<float> values_, bootstrap_values_, advantages_, returns_, grad_, backup_;
+  std::vector<int32_t> actions_;
+};
+
+}  // namespace dronerl

@@ -1,0 +1,59 @@
+// Steps E environments n_steps times with one policy snapshot and fills a Rollout: raw
+// observations, sampled actions, rewards, terminations/truncations, the truncated episodes'
+// final observations and the summaries of episodes that ended. Serial training and the
+// distributed worker both collect with it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "common/actor_critic.h"
+#include "common/env.h"
+#include "common/rollout.h"
+#include "common/running_norm.h"
+
+namespace dronerl {
+
+class RolloutCollector {
+ public:
+  // Takes ownership of the envs (all of the same observation and action sizes; throws
+  // std::invalid_argument otherwise). `seed` drives action sampling and the episode seeds
+  // handed to Env::Reset, so a fixed seed and fixed weights reproduce a rollout exactly.
+  RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps, uint64_t seed);
+
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int n_steps() const { return n_steps_; }
+  int obs_size() const { return obs_size_; }
+  int action_count() const { return action_count_; }
+
+  // Steps every env n_steps times, sampling actions from softmax(actor(normalise(obs))).
+  // Episodes that end are reset at once (auto-reset) and continue in the same rollout.
+  // `net` must fit the envs (std::invalid_argument otherwise). Single-threaded.
+  void Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version, Rollout* out);
+
+  // Forgets the envs' current episodes: the next Collect starts fresh episodes (on resume).
+  void ResetEpisodes() { started_ = false; }
+
+  // The RNG's state as text (std::mt19937_64's stream form) for checkpoints, and back.
+  std::string RngState() const;
+  void SetRngState(const std::string& state);  // throws std::invalid_argument if unreadable
+
+ private:
+  void StartEpisodes();
+
+  std::vector<std::unique_ptr<Env>> envs_;
+  int n_steps_;
+  int obs_size_;
+  int action_count_;
+  std::mt19937_64 rng_;
+  bool started_ = false;
+  std::vector<float> current_obs_;  // [E][obs_size], raw
+  // Reused buffers.
+  std::vector<float> norm_obs_;
+  MatrixRM logits_;
+};
+
+}  // namespace dronerl
