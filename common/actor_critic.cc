@@ -46,9 +46,10 @@ void ActorCritic::Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf*
 void LogSoftmax(const Eigen::Ref<const MatrixRM>& logits, MatrixRM* log_probs) {
   log_probs->resize(logits.rows(), logits.cols());
   for (Eigen::Index r = 0; r < logits.rows(); ++r) {
-    const float max = logits.row(r).maxCoeff();
-    const float lse = std::log((logits.row(r).array() - max).exp().sum()) + max;
-    log_probs->row(r) = logits.row(r).array() - lse;
+    // Shift first: subtracting a large log-sum-exp afterwards would cost float precision.
+    log_probs->row(r) = logits.row(r).array() - logits.row(r).maxCoeff();
+    const float lse = std::log(log_probs->row(r).array().exp().sum());
+    log_probs->row(r).array() -= lse;
   }
 }
 

@@ -32,7 +32,8 @@ TEST(ConfigTest, ShippedConfigsLoad) {
 }
 
 TEST(ConfigTest, OverridesApplyInOrder) {
-  const Config c = ParseConfig("a2c:\n  gamma: 0.9\n", "t", {"a2c.gamma=0.95", "network.hidden=[32, 16]"});
+  const Config c =
+      ParseConfig("a2c:\n  gamma: 0.9\n", "t", {"a2c.gamma=0.95", "network.hidden=[32, 16]"});
   EXPECT_DOUBLE_EQ(c.a2c.gamma, 0.95);
   EXPECT_EQ(c.network.hidden, (std::vector<int>{32, 16}));
 }
