@@ -1,0 +1,55 @@
+// RunDirectory: layout of a run's outputs and the log tee.
+#include "learner/run_directory.h"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <stdexcept>
+
+#include "common/checkpoint.h"
+
+namespace dronerl {
+namespace fs = std::filesystem;
+
+namespace {
+std::string TimestampName() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return std::string("runs/") + buf;
+}
+}  // namespace
+
+RunDirectory::RunDirectory(std::string path, const Config& config, bool resume)
+    : path_(path.empty() ? TimestampName() : path) {
+  std::error_code ec;
+  fs::create_directories(path_ / "checkpoints", ec);
+  if (ec)
+    throw std::runtime_error("cannot create run directory " + path_.string() + ": " + ec.message());
+  const fs::path config_file = path_ / (resume ? "config.resume.yaml" : "config.yaml");
+  WriteFileAtomically(config_file, ConfigToYaml(config));
+
+  previous_logger_ = spdlog::default_logger();
+  auto file_sink =
+      std::make_shared<spdlog::sinks::basic_file_sink_mt>((path_ / "train.log").string());
+  std::vector<spdlog::sink_ptr> sinks(previous_logger_->sinks().begin(),
+                                      previous_logger_->sinks().end());
+  sinks.push_back(file_sink);
+  auto logger = std::make_shared<spdlog::logger>("dronerl", sinks.begin(), sinks.end());
+  logger->set_level(previous_logger_->level());
+  logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);
+}
+
+RunDirectory::~RunDirectory() {
+  spdlog::default_logger()->flush();
+  spdlog::set_default_logger(previous_logger_);
+}
+
+}  // namespace dronerl

@@ -1,0 +1,32 @@
+// A run's whole state <-> proto::Checkpoint: the learner (weights, normaliser, optimizer,
+// counters), the recent-episode window, the collector's RNG and the resolved config.
+#pragma once
+
+#include <string>
+
+#include "checkpoint.pb.h"
+#include "learner/a2c_learner.h"
+#include "learner/training_progress.h"
+
+namespace dronerl {
+
+struct TrainingCounters {
+  int64_t iterations = 0;
+  int64_t episodes = 0;
+  double wall_s = 0.0;  // training wall time so far (continues across --resume)
+};
+
+proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounters& counters,
+                                 const EpisodeWindow& window, const std::string& collector_rng,
+                                 const std::string& config_yaml);
+
+// "" when `checkpoint` can be restored into `learner` (same architecture, sizes, finite), else
+// why not. Used as the CheckpointStore::LoadNewest filter.
+std::string CheckCheckpointFits(const proto::Checkpoint& checkpoint, const A2CLearner& learner);
+
+// Restores everything; call only after CheckCheckpointFits returned "". Throws
+// std::invalid_argument otherwise.
+void RestoreCheckpoint(const proto::Checkpoint& checkpoint, A2CLearner* learner,
+                       TrainingCounters* counters, EpisodeWindow* window);
+
+}  // namespace dronerl
