@@ -9,6 +9,7 @@ namespace dronerl {
 void AddConfigCommand(CLI::App& app, int* exit_code);
 void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
 void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
-void AddTrainCommand(CLI::App& app, int* exit_code);
+void AddTrainCommand(CLI::App& app, int* exit_code);  // tools/train_command.cc
+void AddEvalCommand(CLI::App& app, int* exit_code);   // tools/eval_command.cc
 
 }  // namespace dronerl

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   dronerl::AddTownCommand(app, &exit_code);
   dronerl::AddBenchCommand(app, &exit_code);
   dronerl::AddTrainCommand(app, &exit_code);
+  dronerl::AddEvalCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

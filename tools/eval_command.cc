@@ -1,0 +1,95 @@
+// `dronerl eval --agent policy --checkpoint FILE --routes eval --count 1000 --local
+//  [--json OUT.json] [--csv ROUTES.csv] [--threads N] [--set k=v]...`: flies the greedy policy
+// on a route set in this process (threads over the cores) and prints the paper's Table 1.
+// The world is the checkpoint's own (its saved config), unless --config names another.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "common/checkpoint.h"
+#include "common/config.h"
+#include "common/env_factory.h"
+#include "common/eval_report.h"
+#include "common/policy_agent.h"
+#include "common/route_eval.h"
+#include "tools/commands.h"
+
+namespace dronerl {
+
+void AddEvalCommand(CLI::App& app, int* exit_code) {
+  auto* cmd = app.add_subcommand("eval", "fly an agent on evaluation routes (Table 1)");
+  struct Flags {
+    std::string agent = "policy";
+    std::string checkpoint, config, routes = "eval", json, csv;
+    std::vector<std::string> sets;
+    int count = 0;
+    int threads = -1;
+    bool local = false;
+  };
+  auto f = std::make_shared<Flags>();
+  cmd->add_option("--agent", f->agent, "agent to fly: policy")->check(CLI::IsMember({"policy"}));
+  cmd->add_option("--checkpoint", f->checkpoint, "checkpoint file of a training run");
+  cmd->add_option("--config", f->config, "config of the world (default: the checkpoint's)");
+  cmd->add_option("--set", f->sets, "override a field: section.key=value (repeatable)");
+  cmd->add_option("--routes", f->routes, "route set: eval or train")
+      ->check(CLI::IsMember({"eval", "train"}));
+  cmd->add_option("--count", f->count, "first N routes of the set (0 = all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", f->threads, "threads (default eval.threads; 0 = one per core)");
+  cmd->add_option("--json", f->json, "write the report as JSON here");
+  cmd->add_option("--csv", f->csv, "write one row per route here");
+  cmd->add_flag("--local", f->local, "fly in this process");
+  cmd->callback([=] {
+    if (!f->local) throw CLI::ValidationError("eval", "only --local evaluation is available");
+    if (f->checkpoint.empty())
+      throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
+    proto::Checkpoint checkpoint;
+    const std::string problem = ReadCheckpointFile(f->checkpoint, &checkpoint);
+    if (!problem.empty())
+      throw std::runtime_error("checkpoint " + f->checkpoint + " refused: " + problem);
+    const Config config = f->config.empty()
+                              ? ParseConfig(checkpoint.config_yaml(), f->checkpoint, f->sets)
+                              : LoadConfig(f->config, f->sets);
+    if (config.env.kind != "drone")
+      throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
+                               config.env.kind);
+    auto policy = std::make_shared<PolicySnapshot>();
+    const std::string bad = FromProto(checkpoint.weights(), policy.get());
+    if (!bad.empty()) throw std::runtime_error("checkpoint " + f->checkpoint + ": " + bad);
+    const auto world = SharedWorld(config.env);
+    const int available = static_cast<int>(world->routes(f->routes).size());
+    const int count = f->count == 0 ? available : f->count;
+    if (count > available)
+      throw CLI::ValidationError("--count", std::to_string(count) + " routes asked, the " +
+                                                f->routes + " set has " +
+                                                std::to_string(available));
+    std::vector<int> ids(count);
+    std::iota(ids.begin(), ids.end(), 0);
+    const int threads = f->threads >= 0 ? f->threads : config.eval.threads;
+    PolicyAgent probe(policy);  // refuses a policy that does not fit the drone, before threads
+    const auto start = std::chrono::steady_clock::now();
+    const auto results = FlyRoutes(world, f->routes, ids, threads,
+                                   [&] { return std::make_unique<PolicyAgent>(policy); });
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const EvalReport report = Aggregate(f->agent, f->routes, results, wall);
+    std::cout << MarkdownTable({&report, 1});
+    const std::string json = ReportToJson(report);
+    if (!f->json.empty()) {
+      WriteFileAtomically(f->json, json);
+    } else {
+      std::cout << json;
+    }
+    if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
+    spdlog::info("{} routes in {:.1f} s, policy version {}", count, wall, policy->version);
+    *exit_code = 0;
+  });
+}
+
+}  // namespace dronerl
