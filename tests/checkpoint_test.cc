@@ -1,0 +1,130 @@
+// Checkpoint files on a real disk: round trip, the last K kept, nothing half-written left,
+// truncated / corrupt / other-architecture files refused with the previous good one used.
+#include "common/checkpoint.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/config.h"
+#include "learner/a2c_learner.h"
+#include "learner/training_state.h"
+
+namespace dronerl {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+proto::Checkpoint SampleCheckpoint(const A2CLearner& learner, int64_t iterations) {
+  EpisodeWindow window(4);
+  window.Add(12.5, Outcome::kReached);
+  window.Add(-3.0, Outcome::kCrashObstacle);
+  TrainingCounters counters{iterations, 2, 1.5};
+  return MakeCheckpoint(learner, counters, window, "rng-state", "config: yaml");
+}
+
+A2CLearner MakeLearner(std::vector<int> hidden = {64, 64}) {
+  NetworkOptions net;
+  net.hidden = hidden;
+  return A2CLearner(net, A2COptions{}, ShapeFor(net, 12, 6), 1, 1000);
+}
+
+TEST(CheckpointTest, RoundTripKeepsLastKAndLeavesNoTemporaryFiles) {
+  const fs::path dir = FreshDir("roundtrip");
+  A2CLearner learner = MakeLearner();
+  CheckpointStore store(dir, 2);
+  for (int it = 1; it <= 4; ++it) store.Write(SampleCheckpoint(learner, it * 10), it * 10);
+  const auto files = store.List();
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0].filename(), "checkpoint-000000000040.pb");
+  EXPECT_EQ(files[1].filename(), "checkpoint-000000000030.pb");
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().extension(), ".pb") << entry.path();
+
+  proto::Checkpoint loaded;
+  ASSERT_EQ(ReadCheckpointFile(files[0], &loaded), "");
+  EXPECT_EQ(loaded.counters().iterations(), 40);
+  EXPECT_EQ(loaded.collector_rng(), "rng-state");
+  EXPECT_EQ(CheckCheckpointFits(loaded, learner), "");
+  A2CLearner restored = MakeLearner({64, 64});
+  TrainingCounters counters;
+  EpisodeWindow window(4);
+  RestoreCheckpoint(loaded, &restored, &counters, &window);
+  EXPECT_EQ(counters.iterations, 40);
+  EXPECT_EQ(window.size(), 2);
+  EXPECT_DOUBLE_EQ(window.success_rate(), 0.5);
+  EXPECT_TRUE(std::equal(restored.net().params().begin(), restored.net().params().end(),
+                         learner.net().params().begin()));
+}
+
+TEST(CheckpointTest, TruncatedAndCorruptFilesAreRefusedAndThePreviousOneUsed) {
+  const fs::path dir = FreshDir("corrupt");
+  A2CLearner learner = MakeLearner();
+  CheckpointStore store(dir, 5);
+  store.Write(SampleCheckpoint(learner, 1), 1);
+  const fs::path second = store.Write(SampleCheckpoint(learner, 2), 2);
+  const fs::path third = store.Write(SampleCheckpoint(learner, 3), 3);
+  // Truncate the newest, flip one byte in the middle of the second.
+  fs::resize_file(third, fs::file_size(third) / 2);
+  {
+    std::fstream f(second, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(second) / 2));
+    char c;
+    f.read(&c, 1);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(second) / 2));
+    c ^= 0x5a;
+    f.write(&c, 1);
+  }
+  proto::Checkpoint out;
+  EXPECT_NE(ReadCheckpointFile(third, &out), "");
+  EXPECT_NE(ReadCheckpointFile(second, &out).find("corrupt"), std::string::npos);
+  const auto chosen = store.LoadNewest(nullptr, &out);
+  ASSERT_TRUE(chosen.has_value());
+  EXPECT_EQ(chosen->filename(), "checkpoint-000000000001.pb");
+  EXPECT_EQ(out.counters().iterations(), 1);
+}
+
+TEST(CheckpointTest, OtherArchitectureIsRefusedWithAClearReason) {
+  const fs::path dir = FreshDir("arch");
+  A2CLearner small = MakeLearner({32});
+  A2CLearner configured = MakeLearner();
+  CheckpointStore store(dir, 3);
+  store.Write(SampleCheckpoint(configured, 1), 1);
+  store.Write(SampleCheckpoint(small, 2), 2);
+  proto::Checkpoint out;
+  ASSERT_EQ(ReadCheckpointFile(store.List()[0], &out), "");
+  const std::string reason = CheckCheckpointFits(out, configured);
+  EXPECT_NE(reason.find("architecture"), std::string::npos) << reason;
+  const auto chosen = store.LoadNewest(
+      [&](const proto::Checkpoint& c) { return CheckCheckpointFits(c, configured); }, &out);
+  ASSERT_TRUE(chosen.has_value());
+  EXPECT_EQ(out.counters().iterations(), 1);
+}
+
+TEST(CheckpointTest, NonFiniteWeightsAreNeverSaved) {
+  const fs::path dir = FreshDir("nonfinite");
+  A2CLearner learner = MakeLearner();
+  proto::Checkpoint c = SampleCheckpoint(learner, 1);
+  c.mutable_weights()->set_params(3, std::numeric_limits<float>::infinity());
+  CheckpointStore store(dir, 3);
+  EXPECT_THROW(store.Write(c, 1), std::invalid_argument);
+  EXPECT_TRUE(store.List().empty());
+}
+
+TEST(CheckpointTest, NotACheckpointIsRefused) {
+  const fs::path dir = FreshDir("garbage");
+  { std::ofstream(dir / "checkpoint-000000000007.pb") << "this is not a checkpoint at all"; }
+  CheckpointStore store(dir, 3);
+  proto::Checkpoint out;
+  EXPECT_FALSE(store.LoadNewest(nullptr, &out).has_value());
+}
+
+}  // namespace
+}  // namespace dronerl
