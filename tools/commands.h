@@ -15,5 +15,7 @@ void AddReportCommand(CLI::App& app, int* exit_code);
 std::string RenderReportTable(const std::vector<std::string>& paths);
 void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
 void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
+void AddTrainCommand(CLI::App& app, int* exit_code);  // tools/train_command.cc
+void AddEvalCommand(CLI::App& app, int* exit_code);   // tools/eval_command.cc
 
 }  // namespace dronerl
