@@ -10,6 +10,7 @@
 #include "common/cluster_options.h"
 #include "common/config_fields.h"
 #include "common/eval_options.h"
+#include "common/security_options.h"
 #include "common/env_options.h"
 
 namespace dronerl {
@@ -21,6 +22,7 @@ struct Config {
   TrainOptions train;      // how long, how many envs, checkpoints and logging
   EvalOptions eval;        // evaluation and the A* agent
   ClusterOptions cluster;  // learner sockets, barrier, heartbeats
+  SecurityOptions security;  // CURVE keys and the allow-list of worker keys
 
   template <class V>
   void Visit(V& v) {
@@ -30,6 +32,7 @@ struct Config {
     v.Section("train", train);
     v.Section("eval", eval);
     v.Section("cluster", cluster);
+    v.Section("security", security);
   }
 };
 
