@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
   libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib python3-zmq
+  slurmctld slurmd slurm-client munge iproute2 python3-yaml
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -7,3 +7,4 @@ target_compile_definitions(dronerl_tests PRIVATE
   DRONERL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 include(GoogleTest)
 gtest_discover_tests(dronerl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+add_subdirectory(cluster)

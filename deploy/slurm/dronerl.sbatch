@@ -1,0 +1,98 @@
+#!/bin/bash
+# dronerl on Slurm: the learner runs as the job's first task (on its first node), workers run
+# with srun on every other task, all sharing a run directory on shared storage; when the
+# learner ends, the workers are stopped and the job exits with the learner's exit code.
+#
+#   sbatch --nodes=4 --ntasks-per-node=8 deploy/slurm/dronerl.sbatch
+#   (1 learner + 31 workers; see deploy/slurm/README.md for sizing and the variables below)
+#
+#SBATCH --job-name=dronerl
+#SBATCH --ntasks=2
+#SBATCH --time=24:00:00
+#SBATCH --output=dronerl-%j.out
+#
+# Settings (environment variables; sbatch passes the submitting shell's environment):
+#   DRONERL_BIN          directory of dronerl, dronerl-learner, dronerl-worker (build/bin)
+#   DRONERL_CONFIG       the YAML config (configs/default.yaml)
+#   DRONERL_RUN_DIR      run directory on storage every node sees ($SLURM_SUBMIT_DIR/runs/slurm-$SLURM_JOB_ID)
+#   DRONERL_ENVS         envs per worker (the learner's train.num_envs divided by the workers is a good start)
+#   DRONERL_BIND_HOST    address the learner binds (0.0.0.0: every interface of its node)
+#   DRONERL_CONTROL_PORT, DRONERL_WEIGHTS_PORT, DRONERL_STATUS_PORT   fixed ports (5555-5557)
+#   DRONERL_KEYS         directory from `dronerl keygen` holding learner.secret, learner.public,
+#                        worker.secret and allowed_keys: turns CURVE security on (recommended)
+#   DRONERL_SET          extra "--set key=value" arguments for the learner, space separated
+#   DRONERL_RESUME=1     resume the run directory's newest checkpoint
+set -euo pipefail
+
+BIN=${DRONERL_BIN:-$SLURM_SUBMIT_DIR/build/bin}
+CONFIG=${DRONERL_CONFIG:-$SLURM_SUBMIT_DIR/configs/default.yaml}
+RUN_DIR=${DRONERL_RUN_DIR:-$SLURM_SUBMIT_DIR/runs/slurm-$SLURM_JOB_ID}
+BIND_HOST=${DRONERL_BIND_HOST:-0.0.0.0}
+CONTROL_PORT=${DRONERL_CONTROL_PORT:-5555}
+WEIGHTS_PORT=${DRONERL_WEIGHTS_PORT:-5556}
+STATUS_PORT=${DRONERL_STATUS_PORT:-5557}
+NTASKS=${SLURM_NTASKS:-1}
+WORKERS=$((NTASKS - 1))
+if [ "$WORKERS" -lt 1 ]; then
+  echo "dronerl.sbatch: the job needs at least 2 tasks (1 learner + workers), it has $NTASKS" >&2
+  exit 2
+fi
+
+# The learner's host is the job's first node, named by Slurm itself; the batch script runs there.
+LEARNER_HOST=$(scontrol show hostnames "$SLURM_JOB_NODELIST" | head -n 1)
+mkdir -p "$RUN_DIR"
+echo "dronerl.sbatch: job $SLURM_JOB_ID, learner on $LEARNER_HOST, $WORKERS workers on $SLURM_JOB_NODELIST, run dir $RUN_DIR"
+
+learner_args=(--config "$CONFIG" --run-dir "$RUN_DIR"
+  --set "cluster.bind_host=$BIND_HOST" --set "cluster.control_port=$CONTROL_PORT"
+  --set "cluster.weights_port=$WEIGHTS_PORT" --set "cluster.status_port=$STATUS_PORT"
+  --set "cluster.min_workers=$WORKERS")
+worker_args=(--learner "tcp://$LEARNER_HOST:$CONTROL_PORT")
+[ -n "${DRONERL_ENVS:-}" ] && worker_args+=(--envs "$DRONERL_ENVS")
+if [ -n "${DRONERL_KEYS:-}" ]; then
+  learner_args+=(--set security.enabled=true
+    --set "security.server_secret_key_file=$DRONERL_KEYS/learner.secret"
+    --set "security.server_public_key_file=$DRONERL_KEYS/learner.public"
+    --set "security.allowed_keys_file=$DRONERL_KEYS/allowed_keys")
+  worker_args+=(--server-public-key "$DRONERL_KEYS/learner.public"
+    --secret-key "$DRONERL_KEYS/worker.secret")
+fi
+[ "${DRONERL_RESUME:-0}" = 1 ] && learner_args+=(--resume)
+# shellcheck disable=SC2206  # DRONERL_SET is a list of --set words on purpose
+[ -n "${DRONERL_SET:-}" ] && learner_args+=(${DRONERL_SET})
+
+# Each step takes exactly the CPUs of its tasks (--exact), so learner and workers never share.
+srun --nodes=1 --ntasks=1 --nodelist="$LEARNER_HOST" --exact --kill-on-bad-exit=1 \
+  "$BIN/dronerl-learner" "${learner_args[@]}" &
+learner_pid=$!
+
+# Workers need the learner listening; they reconnect with back-off anyway, so waiting for
+# endpoints.json only keeps their logs quiet.
+for _ in $(seq 600); do
+  [ -s "$RUN_DIR/endpoints.json" ] && break
+  kill -0 "$learner_pid" 2>/dev/null || break
+  sleep 0.1
+done
+echo "dronerl.sbatch: learner endpoints $(cat "$RUN_DIR/endpoints.json" 2>/dev/null || echo '(none yet)')"
+
+srun --ntasks="$WORKERS" --exact --kill-on-bad-exit=0 \
+  "$BIN/dronerl-worker" "${worker_args[@]}" &
+workers_pid=$!
+
+# A cancelled or timed-out job: pass the signal on, so the learner writes its checkpoint.
+stop_all() {
+  kill -TERM "$learner_pid" "$workers_pid" 2>/dev/null || true
+}
+trap stop_all TERM INT
+
+# A trapped signal interrupts `wait`; keep waiting while the learner writes its checkpoint.
+learner_rc=0
+while :; do
+  learner_rc=0
+  wait "$learner_pid" || learner_rc=$?
+  kill -0 "$learner_pid" 2>/dev/null || break
+done
+echo "dronerl.sbatch: learner exited with $learner_rc; stopping the workers"
+kill -TERM "$workers_pid" 2>/dev/null || true
+wait "$workers_pid" 2>/dev/null || true
+exit "$learner_rc"

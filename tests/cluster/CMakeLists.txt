@@ -1,0 +1,7 @@
+# Cluster tests with real daemons and namespaces: shell scripts that skip (exit 77) with a
+# clear message where this machine cannot run them.
+add_test(NAME ClusterSlurmTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterSlurmTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
+                     RUN_SERIAL TRUE)

@@ -1,0 +1,116 @@
+# A throw-away single-node Slurm cluster for tests, sourced by tests/cluster/*_test.sh:
+# munged, slurmctld and slurmd run as children of the test with every file in $SLURM_TMP,
+# on free ports, and are stopped by slurm_cluster_stop (call it from an EXIT trap).
+#
+#   slurm_cluster_start DIR   # DIR: a fresh directory (shared "storage" for the job too)
+#   SLURM_CONF=... sbatch ... # the environment points the Slurm clients at this cluster
+#   slurm_cluster_stop
+
+# Prints the reason and exits 77 (ctest's SKIP_RETURN_CODE) when this machine cannot run Slurm.
+slurm_cluster_can_run() {
+  local missing=()
+  for tool in munged slurmctld slurmd sbatch srun scontrol sinfo; do
+    command -v "$tool" > /dev/null || missing+=("$tool")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "SKIP: Slurm is not installed (missing: ${missing[*]}); deploy/install-deps.sh installs slurmctld slurmd slurm-client munge"
+    exit 77
+  fi
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "SKIP: the Slurm test starts slurmd, which must run as root (this is uid $(id -u))"
+    exit 77
+  fi
+}
+
+# A TCP port nobody listens on now (the kernel picks it).
+free_port() {
+  python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+}
+
+slurm_cluster_start() {
+  SLURM_TMP=$1
+  mkdir -p "$SLURM_TMP"/{state,spool,log}
+  chmod 755 "$SLURM_TMP"
+  # munge: a fresh key and a private socket, so the host's munge (if any) is untouched.
+  mkdir -p "$SLURM_TMP/munge"
+  chmod 755 "$SLURM_TMP/munge"  # clients of every user must reach the socket
+  dd if=/dev/urandom of="$SLURM_TMP/munge/munge.key" bs=1024 count=1 status=none
+  chmod 400 "$SLURM_TMP/munge/munge.key"
+  MUNGE_SOCKET=$SLURM_TMP/munge/munge.socket
+  munged --force --foreground --key-file="$SLURM_TMP/munge/munge.key" --socket="$MUNGE_SOCKET" \
+    --pid-file="$SLURM_TMP/munge/munged.pid" --log-file="$SLURM_TMP/log/munged.log" \
+    --seed-file="$SLURM_TMP/munge/munged.seed" 2> "$SLURM_TMP/log/munged.err" &
+  MUNGED_PID=$!
+  for _ in $(seq 50); do [ -S "$MUNGE_SOCKET" ] && break; sleep 0.1; done
+  [ -S "$MUNGE_SOCKET" ] || { echo "FAIL: munged did not start"; cat "$SLURM_TMP/log/munged.log"; return 1; }
+
+  # This machine as the one node: slurmd -C reports its CPUs, sockets and memory.
+  SLURM_NODE=$(hostname -s)
+  local node_line
+  node_line=$(slurmd -C | head -1)
+  export SLURM_CONF=$SLURM_TMP/slurm.conf
+  cat > "$SLURM_CONF" <<CONF
+ClusterName=dronerltest
+SlurmctldHost=$SLURM_NODE(127.0.0.1)
+SlurmctldPort=$(free_port)
+SlurmdPort=$(free_port)
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$MUNGE_SOCKET
+StateSaveLocation=$SLURM_TMP/state
+SlurmdSpoolDir=$SLURM_TMP/spool
+SlurmctldPidFile=$SLURM_TMP/slurmctld.pid
+SlurmdPidFile=$SLURM_TMP/slurmd.pid
+SlurmctldLogFile=$SLURM_TMP/log/slurmctld.log
+SlurmdLogFile=$SLURM_TMP/log/slurmd.log
+SlurmctldDebug=info
+SlurmdDebug=info
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+MpiDefault=none
+SchedulerType=sched/builtin
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+ReturnToService=2
+MailProg=/bin/true
+PlugStackConfig=$SLURM_TMP/plugstack.conf
+KillWait=5
+MinJobAge=600
+$node_line NodeAddr=127.0.0.1 State=UNKNOWN
+PartitionName=test Nodes=$SLURM_NODE Default=YES MaxTime=10 State=UP OverSubscribe=NO
+CONF
+  : > "$SLURM_TMP/plugstack.conf"
+  slurmctld -D -c -f "$SLURM_CONF" > "$SLURM_TMP/log/slurmctld.out" 2>&1 &
+  SLURMCTLD_PID=$!
+  slurmd -D -f "$SLURM_CONF" -N "$SLURM_NODE" > "$SLURM_TMP/log/slurmd.out" 2>&1 &
+  SLURMD_PID=$!
+  local state=""
+  for _ in $(seq 150); do
+    state=$(sinfo -h -n "$SLURM_NODE" -o %T 2>/dev/null || true)
+    [ "$state" = idle ] && break
+    sleep 0.2
+  done
+  if [ "$state" != idle ]; then
+    echo "FAIL: the Slurm node did not become idle (state '$state')"
+    tail -n 20 "$SLURM_TMP"/log/slurmctld.log "$SLURM_TMP"/log/slurmd.log "$SLURM_TMP"/log/*.out
+    return 1
+  fi
+  echo "slurm: node $SLURM_NODE idle ($node_line)"
+}
+
+# Stops the daemons this test started (by pid), waiting for each; safe to call twice.
+slurm_cluster_stop() {
+  local pid
+  for pid in ${SLURMD_PID:-} ${SLURMCTLD_PID:-} ${MUNGED_PID:-}; do
+    kill -TERM "$pid" 2>/dev/null || continue
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+  done
+  SLURMD_PID="" SLURMCTLD_PID="" MUNGED_PID=""
+}
