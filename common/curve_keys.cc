@@ -120,8 +120,8 @@ std::string ReadCurveKeyFile(const std::string& path) {
 
 CurveKeyPair ReadCurveSecretKeyFile(const std::string& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0077) != 0)
-    spdlog::warn("secret key file {} is readable by other users (mode {:o}); chmod 600 it", path,
+  if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0007) != 0)
+    spdlog::warn("secret key file {} is readable by every user (mode {:o}); chmod 600 it", path,
                  st.st_mode & 0777);
   const std::string secret = ReadCurveKeyFile(path);
   return {CurvePublicKeyOf(secret), secret};

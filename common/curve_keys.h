@@ -40,8 +40,8 @@ CurveKeyPair WriteCurveKeyPair(const std::string& dir, const std::string& name);
 // Reads one key (public or secret) from a key file.
 std::string ReadCurveKeyFile(const std::string& path);
 
-// Reads a secret key file and derives its public key. Warns (spdlog) when the file is readable
-// by group or others.
+// Reads a secret key file and derives its public key. Warns (spdlog) when every user may read
+// the file (group-readable is Kubernetes' way to share a Secret with a non-root fsGroup).
 CurveKeyPair ReadCurveSecretKeyFile(const std::string& path);
 
 // The public keys of an allow-list file.

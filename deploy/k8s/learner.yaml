@@ -1,0 +1,79 @@
+# The learner: one pod (it owns the weights and the run directory), a volume for the run
+# directory so a restarted pod resumes from its newest checkpoint, and a Service naming its
+# three ports for the workers and status clients.
+apiVersion: v1
+kind: PersistentVolumeClaim
+metadata:
+  name: dronerl-run
+  labels: {app.kubernetes.io/name: dronerl}
+spec:
+  accessModes: [ReadWriteOnce]
+  resources:
+    requests:
+      storage: 10Gi
+---
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: dronerl-learner
+  labels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: learner}
+spec:
+  replicas: 1  # exactly one learner
+  strategy:
+    type: Recreate  # never two learners on one run directory
+  selector:
+    matchLabels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: learner}
+  template:
+    metadata:
+      labels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: learner}
+    spec:
+      securityContext:
+        runAsNonRoot: true
+        runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001
+      containers:
+        - name: learner
+          image: dronerl:0.1.0
+          command: [/usr/local/bin/dronerl-learner]
+          args: [--config, /etc/dronerl/config.yaml, --run-dir, /var/lib/dronerl/run, --resume]
+          ports:
+            - {name: control, containerPort: 5555, protocol: TCP}
+            - {name: weights, containerPort: 5556, protocol: TCP}
+            - {name: status, containerPort: 5557, protocol: TCP}
+          resources:
+            requests: {cpu: "2", memory: 2Gi}
+            limits: {memory: 4Gi}
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
+          volumeMounts:
+            - {name: config, mountPath: /etc/dronerl/config.yaml, subPath: config.yaml, readOnly: true}
+            - {name: keys, mountPath: /etc/dronerl/keys, readOnly: true}
+            - {name: run, mountPath: /var/lib/dronerl/run}
+      volumes:
+        - name: config
+          configMap: {name: dronerl-config}
+        - name: keys
+          secret:
+            secretName: dronerl-keys
+            defaultMode: 0440  # group = fsGroup, so the non-root user reads it
+            items:
+              - {key: learner.secret, path: learner.secret}
+              - {key: learner.public, path: learner.public}
+              - {key: allowed_keys, path: allowed_keys}
+        - name: run
+          persistentVolumeClaim: {claimName: dronerl-run}
+---
+apiVersion: v1
+kind: Service
+metadata:
+  name: dronerl-learner
+  labels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: learner}
+spec:
+  selector: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: learner}
+  ports:
+    - {name: control, port: 5555, targetPort: control, protocol: TCP}
+    - {name: weights, port: 5556, targetPort: weights, protocol: TCP}
+    - {name: status, port: 5557, targetPort: status, protocol: TCP}

@@ -1,0 +1,45 @@
+# The worker pool: `replicas` is the number of workers (kubectl scale deployment/dronerl-worker
+# --replicas=N). A worker needs only the learner's address and its keys; it gets the config
+# from the learner. Workers join at the next policy version and leave without stopping training.
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: dronerl-worker
+  labels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: worker}
+spec:
+  replicas: 4
+  selector:
+    matchLabels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: worker}
+  template:
+    metadata:
+      labels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: worker}
+    spec:
+      securityContext:
+        runAsNonRoot: true
+        runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001
+      containers:
+        - name: worker
+          image: dronerl:0.1.0
+          command: [/usr/local/bin/dronerl-worker]
+          args: [--learner, "tcp://dronerl-learner:5555", --envs, "16",
+                 --server-public-key, /etc/dronerl/keys/learner.public,
+                 --secret-key, /etc/dronerl/keys/worker.secret]
+          resources:
+            requests: {cpu: "1", memory: 512Mi}
+            limits: {memory: 1Gi}
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
+          volumeMounts:
+            - {name: keys, mountPath: /etc/dronerl/keys, readOnly: true}
+      volumes:
+        - name: keys
+          secret:
+            secretName: dronerl-keys
+            defaultMode: 0440  # group = fsGroup, so the non-root user reads it
+            items:
+              - {key: learner.public, path: learner.public}
+              - {key: worker.secret, path: worker.secret}

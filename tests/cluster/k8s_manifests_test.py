@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""Checks deploy/k8s/ and deploy/Dockerfile as far as a machine without Kubernetes or a
+container engine can: every manifest parses, the Service, the containers and the config name
+the same three ports, the worker dials the Service's control port, images agree, the config is
+a valid dronerl config (checked by the real `dronerl config`), every key file the config names
+is mounted from the Secret, and the programs' flags exist.
+
+    k8s_manifests_test.py SOURCE_DIR BIN_DIR
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+try:
+    import yaml
+except ImportError:
+    print("SKIP: python3-yaml is not installed; deploy/install-deps.sh installs it")
+    sys.exit(77)
+
+SOURCE, BIN = sys.argv[1], sys.argv[2]
+K8S = os.path.join(SOURCE, "deploy", "k8s")
+failures = []
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+
+
+docs = {}
+for name in sorted(os.listdir(K8S)):
+    if name.endswith(".yaml"):
+        with open(os.path.join(K8S, name)) as f:
+            for doc in yaml.safe_load_all(f):
+                if doc:
+                    docs[(doc["kind"], doc.get("metadata", {}).get("name", name))] = doc
+
+learner = docs[("Deployment", "dronerl-learner")]
+worker = docs[("Deployment", "dronerl-worker")]
+service = docs[("Service", "dronerl-learner")]
+config_map = docs[("ConfigMap", "dronerl-config")]
+secret = docs[("Secret", "dronerl-keys")]
+check(("PersistentVolumeClaim", "dronerl-run") in docs, "no PersistentVolumeClaim for the run dir")
+kustomization = yaml.safe_load(open(os.path.join(K8S, "kustomization.yaml")))
+check("secret.yaml" not in kustomization["resources"],
+      "kustomization must not apply the placeholder Secret over the real one")
+
+config = yaml.safe_load(config_map["data"]["config.yaml"])
+cluster = config["cluster"]
+ports = {"control": cluster["control_port"], "weights": cluster["weights_port"],
+         "status": cluster["status_port"]}
+
+# Ports: the config, the learner container and the Service agree.
+learner_container = learner["spec"]["template"]["spec"]["containers"][0]
+container_ports = {p["name"]: p["containerPort"] for p in learner_container["ports"]}
+service_ports = {p["name"]: (p["port"], p["targetPort"]) for p in service["spec"]["ports"]}
+check(container_ports == ports, f"learner containerPorts {container_ports} != config {ports}")
+for name, port in ports.items():
+    check(service_ports.get(name) == (port, name),
+          f"Service port {name} is {service_ports.get(name)}, want ({port}, '{name}')")
+check(cluster["bind_host"] == "0.0.0.0", "the learner must bind 0.0.0.0 to be reachable in a pod")
+check(service["spec"]["selector"] == learner["spec"]["selector"]["matchLabels"],
+      "the Service does not select the learner's pods")
+check(learner["spec"]["replicas"] == 1 and learner["spec"]["strategy"]["type"] == "Recreate",
+      "exactly one learner, replaced not rolled")
+
+# The worker dials the Service's control port and has the flags the worker program takes.
+worker_container = worker["spec"]["template"]["spec"]["containers"][0]
+worker_args = worker_container["args"]
+learner_address = worker_args[worker_args.index("--learner") + 1]
+check(learner_address == f"tcp://{service['metadata']['name']}:{ports['control']}",
+      f"worker dials {learner_address}, not the Service's control port")
+check(learner_container["image"] == worker_container["image"], "learner and worker images differ")
+image_name = learner_container["image"].split(":")[0]
+check(any(i["name"] == image_name for i in kustomization.get("images", [])),
+      "kustomization does not pin the image")
+
+# Every key file the config names, and every file the worker names, is mounted from the Secret.
+def mounted_files(pod_spec, container):
+    files = {}
+    volumes = {v["name"]: v for v in pod_spec["volumes"]}
+    for mount in container["volumeMounts"]:
+        volume = volumes[mount["name"]]
+        if "secret" in volume:
+            check(volume["secret"]["secretName"] == secret["metadata"]["name"], "wrong Secret")
+            for item in volume["secret"]["items"]:
+                check(item["key"] in secret["stringData"], f"Secret has no key {item['key']}")
+                files[os.path.join(mount["mountPath"], item["path"])] = item["key"]
+    return files
+
+security = config["security"]
+learner_files = mounted_files(learner["spec"]["template"]["spec"], learner_container)
+for field in ("server_secret_key_file", "server_public_key_file", "allowed_keys_file"):
+    check(security[field] in learner_files, f"security.{field} {security[field]} is not mounted")
+worker_files = mounted_files(worker["spec"]["template"]["spec"], worker_container)
+for flag in ("--server-public-key", "--secret-key"):
+    path = worker_args[worker_args.index(flag) + 1]
+    check(path in worker_files, f"worker {flag} {path} is not mounted")
+check("learner.secret" not in worker_files.values(), "workers must never get the learner's secret")
+
+# Non-root everywhere, and the same user as the image.
+dockerfile = open(os.path.join(SOURCE, "deploy", "Dockerfile")).read()
+check(len(re.findall(r"^FROM debian:12", dockerfile, re.M)) >= 2, "Dockerfile is not a multi-stage Debian 12 build")
+user = re.search(r"^USER (\d+)", dockerfile, re.M)
+check(user is not None and user.group(1) != "0", "the image must run as a non-root numeric USER")
+for deployment in (learner, worker):
+    ctx = deployment["spec"]["template"]["spec"]["securityContext"]
+    check(ctx.get("runAsNonRoot") is True and str(ctx.get("runAsUser")) == (user.group(1) if user else ""),
+          f"{deployment['metadata']['name']} does not run as the image's non-root user")
+for program in ("dronerl-learner", "dronerl-worker"):
+    check(program in dockerfile, f"the image does not contain {program}")
+    check(any(c["command"][0].endswith(program) for c in (learner_container, worker_container)),
+          f"no container runs {program}")
+for port in ports.values():
+    check(re.search(rf"^EXPOSE .*\b{port}\b", dockerfile, re.M) is not None, f"image does not EXPOSE {port}")
+
+# The ConfigMap's config is a valid dronerl config: the real validator says so (key files are
+# only read at learner start-up, so their absence here is fine).
+with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+    f.write(config_map["data"]["config.yaml"])
+result = subprocess.run([os.path.join(BIN, "dronerl"), "config", "--config", f.name],
+                        capture_output=True, text=True)
+os.unlink(f.name)
+check(result.returncode == 0, f"dronerl config rejects the ConfigMap: {(result.stdout + result.stderr).strip()}")
+
+# The flags the manifests pass exist in the programs (when they are built).
+for program, container in (("dronerl-learner", learner_container), ("dronerl-worker", worker_container)):
+    path = os.path.join(BIN, program)
+    if not os.access(path, os.X_OK):
+        print(f"note: {program} is not built; its flags are not checked")
+        continue
+    help_text = subprocess.run([path, "--help"], capture_output=True, text=True).stdout
+    for flag in [a for a in container["args"] if a.startswith("--")]:
+        check(flag in help_text, f"{program} has no flag {flag}")
+
+if failures:
+    print("FAIL:\n  " + "\n  ".join(failures))
+    sys.exit(1)
+print(f"PASS: {len(docs)} manifests parse; ports {ports}; worker dials {learner_address}; "
+      f"image {learner_container['image']} runs as uid {user.group(1)}; config valid")
