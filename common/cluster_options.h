@@ -15,7 +15,8 @@ struct ClusterOptions {
   int barrier_timeout_ms = 5000;
   int heartbeat_interval_ms = 500;
   int heartbeat_liveness = 6;  // missed heartbeats before a peer is dropped
-  int max_message_mb = 64;
+  int max_message_mb = 64;  // one message; the socket drops a peer sending over twice this
+  int min_workers = 1;      // training workers that must have joined before iteration 1
 
   template <class V>
   void Visit(V& v) {
@@ -26,7 +27,8 @@ struct ClusterOptions {
     v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
     v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
     v.Field("heartbeat_liveness", heartbeat_liveness, Positive());
-    v.Field("max_message_mb", max_message_mb, Positive());
+    v.Field("max_message_mb", max_message_mb, InRange(1, 1024));
+    v.Field("min_workers", min_workers, InRange(1, 4096));
   }
 };
 
