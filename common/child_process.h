@@ -26,7 +26,7 @@ class ChildProcess {
   ChildProcess& operator=(const ChildProcess&) = delete;
 
   pid_t pid() const { return pid_; }
-  bool running();  // false once it has exited (and been reaped)
+  bool running();           // false once it has exited (and been reaped)
   void Signal(int signal);  // no-op once it has exited
 
   // Waits up to `timeout_ms` (< 0: forever) for it to exit; returns its exit code (128 + n

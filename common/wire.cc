@@ -14,11 +14,13 @@ bool AllFinite(const Array& values) {
   return true;
 }
 
-bool Finite(double v) { return std::isfinite(v); }
+bool Finite(double v) {
+  return std::isfinite(v);
+}
 
 std::string Mismatch(const char* name, int64_t got, int64_t want) {
-  return std::string("rollout.") + name + " has " + std::to_string(got) + " elements, its shape declares " +
-         std::to_string(want);
+  return std::string("rollout.") + name + " has " + std::to_string(got) +
+         " elements, its shape declares " + std::to_string(want);
 }
 
 }  // namespace
@@ -95,8 +97,10 @@ WireStatus CheckRollout(const wire::Rollout& r, const WireLimits& limits,
   const int64_t obs = r.obs_size();
   if (r.observations().size() != steps * obs)
     return WireStatus::Error(Mismatch("obs", r.observations().size(), steps * obs));
-  if (r.actions().size() != steps) return WireStatus::Error(Mismatch("actions", r.actions().size(), steps));
-  if (r.rewards().size() != steps) return WireStatus::Error(Mismatch("rewards", r.rewards().size(), steps));
+  if (r.actions().size() != steps)
+    return WireStatus::Error(Mismatch("actions", r.actions().size(), steps));
+  if (r.rewards().size() != steps)
+    return WireStatus::Error(Mismatch("rewards", r.rewards().size(), steps));
   if (static_cast<int64_t>(r.terminated().size()) != steps)
     return WireStatus::Error(Mismatch("terminated", r.terminated().size(), steps));
   if (static_cast<int64_t>(r.truncated().size()) != steps)
@@ -128,8 +132,7 @@ WireStatus CheckRollout(const wire::Rollout& r, const WireLimits& limits,
     return WireStatus::Error("rollout holds a non-finite number (NaN or infinity)");
   if (!Finite(r.collect_seconds()) || r.collect_seconds() < 0)
     return WireStatus::Error("rollout.collect_seconds must be finite and >= 0");
-  if (r.episodes().size() > steps)
-    return WireStatus::Error("rollout has more episodes than steps");
+  if (r.episodes().size() > steps) return WireStatus::Error("rollout has more episodes than steps");
   for (const auto& e : r.episodes()) {
     if (e.outcome() < 1 || e.outcome() >= kOutcomeCount)
       return WireStatus::Error("rollout episode with an invalid outcome");

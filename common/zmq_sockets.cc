@@ -11,7 +11,9 @@ SocketSecurityHook& Hook() {
 
 }  // namespace
 
-void SetSocketSecurityHook(SocketSecurityHook hook) { Hook() = std::move(hook); }
+void SetSocketSecurityHook(SocketSecurityHook hook) {
+  Hook() = std::move(hook);
+}
 
 zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type, SocketSide side,
                          const SocketSettings& settings) {

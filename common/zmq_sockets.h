@@ -15,10 +15,10 @@ namespace dronerl {
 enum class SocketSide { kServer, kClient };
 
 struct SocketSettings {
-  int linger_ms = 0;           // shutdown never waits for unsent messages
-  int send_hwm = 1000;         // queued messages per peer before sends drop or time out
+  int linger_ms = 0;    // shutdown never waits for unsent messages
+  int send_hwm = 1000;  // queued messages per peer before sends drop or time out
   int receive_hwm = 1000;
-  int send_timeout_ms = 1000;  // a blocking send gives up after this (EAGAIN, not a hang)
+  int send_timeout_ms = 1000;      // a blocking send gives up after this (EAGAIN, not a hang)
   int64_t max_message_bytes = -1;  // ZMQ_MAXMSGSIZE: larger frames drop the connection
   int heartbeat_interval_ms = 0;   // ZMTP heartbeats (0 = off): detects dead TCP peers
 };

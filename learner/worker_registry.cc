@@ -47,14 +47,16 @@ std::vector<uint32_t> WorkerRegistry::DropSilent(int64_t now_ms, int64_t timeout
   return dropped;
 }
 
-std::vector<uint32_t> WorkerRegistry::LiveTrainerIds() const {
+std::vector<uint32_t> WorkerRegistry::LiveTrainerIds(uint64_t version) const {
   std::vector<uint32_t> ids;
   for (const auto& [id, w] : workers_)
-    if (w.alive && w.trains()) ids.push_back(id);
+    if (w.alive && w.trains() && w.first_version <= version) ids.push_back(id);
   return ids;
 }
 
-int WorkerRegistry::live_count() const { return static_cast<int>(live_by_routing_id_.size()); }
+int WorkerRegistry::live_count() const {
+  return static_cast<int>(live_by_routing_id_.size());
+}
 
 void WorkerRegistry::ForgetOldestDead() {
   for (auto it = workers_.begin(); it != workers_.end(); ++it) {

@@ -7,8 +7,8 @@
 namespace dronerl {
 
 RolloutCollector::RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps,
-                                   uint64_t seed)
-    : envs_(std::move(envs)), n_steps_(n_steps), rng_(seed) {
+                                   uint64_t seed, int64_t first_env_index)
+    : envs_(std::move(envs)), n_steps_(n_steps) {
   if (envs_.empty()) throw std::invalid_argument("RolloutCollector: no envs");
   if (n_steps <= 0) throw std::invalid_argument("RolloutCollector: n_steps must be > 0");
   obs_size_ = envs_[0]->observation_size();
@@ -17,11 +17,17 @@ RolloutCollector::RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n
     if (env->observation_size() != obs_size_ || env->action_count() != action_count_)
       throw std::invalid_argument("RolloutCollector: envs of different sizes");
   current_obs_.resize(envs_.size() * obs_size_);
+  for (size_t e = 0; e < envs_.size(); ++e) {
+    const uint64_t index = static_cast<uint64_t>(first_env_index) + e;
+    std::seed_seq words{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                        static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32)};
+    rngs_.emplace_back(words);
+  }
 }
 
 void RolloutCollector::StartEpisodes() {
   for (size_t e = 0; e < envs_.size(); ++e)
-    envs_[e]->Reset(rng_(), {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
+    envs_[e]->Reset(rngs_[e](), {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
   started_ = true;
 }
 
@@ -59,7 +65,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
       const size_t i = static_cast<size_t>(t) * num_envs + e;
       const int action =
           SampleAction({logits_.data() + e * action_count_, static_cast<size_t>(action_count_)},
-                       UniformUnit(rng_));
+                       UniformUnit(rngs_[e]));
       std::span<float> env_obs(current_obs_.data() + e * obs, obs);
       const StepResult result = envs_[e]->Step(action, env_obs);
       out->actions[i] = action;
@@ -72,7 +78,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
         out->truncated_obs.insert(out->truncated_obs.end(), env_obs.begin(), env_obs.end());
       }
       out->episodes.push_back(envs_[e]->summary());
-      envs_[e]->Reset(rng_(), env_obs);
+      envs_[e]->Reset(rngs_[e](), env_obs);
     }
   }
   out->last_obs = current_obs_;
@@ -80,16 +86,16 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
 
 std::string RolloutCollector::RngState() const {
   std::ostringstream out;
-  out << rng_;
+  for (const auto& rng : rngs_) out << rng << "\n";
   return out.str();
 }
 
 void RolloutCollector::SetRngState(const std::string& state) {
   std::istringstream in(state);
-  std::mt19937_64 rng;
-  in >> rng;
+  std::vector<std::mt19937_64> rngs(rngs_.size());
+  for (auto& rng : rngs) in >> rng;
   if (in.fail()) throw std::invalid_argument("collector RNG state is unreadable");
-  rng_ = rng;
+  rngs_ = std::move(rngs);
 }
 
 }  // namespace dronerl

@@ -20,9 +20,12 @@ namespace dronerl {
 class RolloutCollector {
  public:
   // Takes ownership of the envs (all of the same observation and action sizes; throws
-  // std::invalid_argument otherwise). `seed` drives action sampling and the episode seeds
-  // handed to Env::Reset, so a fixed seed and fixed weights reproduce a rollout exactly.
-  RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps, uint64_t seed);
+  // std::invalid_argument otherwise). Env e has its own RNG seeded from (`seed`, its global
+  // index first_env_index + e); it drives that env's action sampling and the episode seeds
+  // handed to its Reset, so a fixed seed and fixed weights reproduce a rollout exactly, and
+  // E envs in one process give the same experience as E/2 in each of two workers.
+  RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps, uint64_t seed,
+                   int64_t first_env_index = 0);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int n_steps() const { return n_steps_; }
@@ -37,7 +40,7 @@ class RolloutCollector {
   // Forgets the envs' current episodes: the next Collect starts fresh episodes (on resume).
   void ResetEpisodes() { started_ = false; }
 
-  // The RNG's state as text (std::mt19937_64's stream form) for checkpoints, and back.
+  // The RNGs' state as text (std::mt19937_64's stream form, one per env) for checkpoints.
   std::string RngState() const;
   void SetRngState(const std::string& state);  // throws std::invalid_argument if unreadable
 
@@ -48,7 +51,7 @@ class RolloutCollector {
   int n_steps_;
   int obs_size_;
   int action_count_;
-  std::mt19937_64 rng_;
+  std::vector<std::mt19937_64> rngs_;  // one per env
   bool started_ = false;
   std::vector<float> current_obs_;  // [E][obs_size], raw
   // Reused buffers.

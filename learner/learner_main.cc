@@ -1,0 +1,43 @@
+// dronerl-learner: parses flags, runs the LearnerServer until training ends or SIGINT/SIGTERM.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+
+#include "common/config.h"
+#include "learner/learner_server.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) {
+  g_stop.store(true);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dronerl-learner: the synchronous A2C learner that workers connect to"};
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::string run_dir = "runs/learner";
+  bool resume = false;
+  app.add_option("--config", config_path, "YAML config file")->required();
+  app.add_option("--set", sets, "override a field: section.key=value (repeatable)");
+  app.add_option("--run-dir", run_dir, "run directory (metrics, checkpoints, endpoints.json)");
+  app.add_flag("--resume", resume, "continue from the newest good checkpoint in --run-dir");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+  try {
+    const dronerl::Config config = dronerl::LoadConfig(config_path, sets);
+    dronerl::LearnerServer server(config, run_dir, resume);
+    return server.Run(g_stop);
+  } catch (const dronerl::ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("learner failed: {}", e.what());
+    return 1;
+  }
+}

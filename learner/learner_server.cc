@@ -1,0 +1,361 @@
+// LearnerServer: one poll loop over the control and status sockets; updates when the barrier
+// completes or times out; heartbeats and silence checks on a fixed interval.
+#include "learner/learner_server.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "common/zmq_sockets.h"
+
+namespace dronerl {
+namespace {
+
+const char* RoleName(wire::Role role) {
+  switch (role) {
+    case wire::ROLE_TRAIN:
+      return "train";
+    case wire::ROLE_EVAL:
+      return "eval";
+    default:
+      return "any";
+  }
+}
+
+// Writes `text` to `path` atomically: a temporary file, then rename.
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string PeerName(const std::string& routing_id) {
+  static const char* hex = "0123456789abcdef";
+  std::string name;
+  for (unsigned char c : routing_id) {
+    name += hex[c >> 4];
+    name += hex[c & 15];
+  }
+  return name;
+}
+
+constexpr size_t kMaxLoggedPeers = 1024;
+constexpr int kMaxMessagesPerPoll = 256;  // status requests get a turn even under a flood
+
+}  // namespace
+
+LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, bool resume)
+    : config_(config),
+      run_dir_(run_dir),
+      session_(config, run_dir, resume),
+      context_(1),
+      start_(std::chrono::steady_clock::now()) {
+  const auto& c = config_.cluster;
+  limits_.max_message_bytes = static_cast<size_t>(c.max_message_mb) << 20;
+  SocketSettings settings;
+  settings.linger_ms = 0;
+  settings.send_timeout_ms = 100;
+  settings.heartbeat_interval_ms = c.heartbeat_interval_ms;
+  // The socket's ceiling is twice the message limit: between the two a message is received,
+  // counted and dropped; beyond it libzmq drops the sender's connection before buffering.
+  settings.max_message_bytes = 2 * static_cast<int64_t>(limits_.max_message_bytes);
+  settings.receive_hwm = 100;
+  control_ = MakeSocket(context_, zmq::socket_type::router, SocketSide::kServer, settings);
+  weights_ = MakeSocket(context_, zmq::socket_type::pub, SocketSide::kServer, settings);
+  settings.max_message_bytes = 4096;  // status requests are one word
+  status_ = MakeSocket(context_, zmq::socket_type::rep, SocketSide::kServer, settings);
+  endpoints_.control = BindTcp(control_, c.bind_host, c.control_port);
+  endpoints_.weights = BindTcp(weights_, c.bind_host, c.weights_port);
+  endpoints_.status = BindTcp(status_, c.bind_host, c.status_port);
+
+  WriteFileAtomically(run_dir_ + "/config.yaml", ConfigToYaml(config_));
+  WriteFileAtomically(run_dir_ + "/endpoints.json",
+                      "{\"control\": \"" + endpoints_.control + "\", \"weights\": \"" +
+                          endpoints_.weights + "\", \"status\": \"" + endpoints_.status + "\"}\n");
+  std::cout << "learner control " << endpoints_.control << " weights " << endpoints_.weights
+            << " status " << endpoints_.status << std::endl;
+
+  wire::Envelope envelope;
+  *envelope.mutable_weights() = session_.weights();
+  weights_message_ = EncodeEnvelope(envelope);
+}
+
+LearnerServer::~LearnerServer() = default;
+
+int64_t LearnerServer::NowMs() const {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
+                                                               start_)
+      .count();
+}
+
+double LearnerServer::WallS() const {
+  return static_cast<double>(NowMs()) / 1000.0;
+}
+
+int LearnerServer::Run(const std::atomic<bool>& stop) {
+  const auto& c = config_.cluster;
+  zmq::pollitem_t items[] = {{control_.handle(), 0, ZMQ_POLLIN, 0},
+                             {status_.handle(), 0, ZMQ_POLLIN, 0}};
+  while (!stop.load()) {
+    zmq::poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
+    if (items[0].revents & ZMQ_POLLIN) HandleControl();
+    if (items[1].revents & ZMQ_POLLIN) HandleStatus();
+    if (NowMs() >= next_heartbeat_ms_) {
+      SendHeartbeats();
+      DropSilentWorkers();
+      next_heartbeat_ms_ = NowMs() + c.heartbeat_interval_ms;
+    }
+    AdvanceBarrier();
+    if (session_.Finished(WallS())) break;
+  }
+  state_ = "done";
+  session_.SaveCheckpoint(WallS());
+  session_.MaybeLog(WallS(), steps_per_sec_, /*force=*/true);
+  spdlog::info("learner done: iteration {} env_steps {}", session_.progress().iteration,
+               session_.progress().env_steps);
+  return 0;
+}
+
+void LearnerServer::HandleControl() {
+  for (int n = 0; n < kMaxMessagesPerPoll; ++n) {
+    const ReceiveStatus received = ReceiveMessage(control_, limits_.max_message_bytes, 2, &frames_);
+    if (received == ReceiveStatus::kNothing) return;
+    if (received != ReceiveStatus::kOk) {
+      CountBadMessage("", received == ReceiveStatus::kTooLarge
+                              ? "message larger than cluster.max_message_mb"
+                              : "message with more than one frame");
+      continue;
+    }
+    const std::string routing_id = frames_[0].to_string();
+    if (frames_.size() != 2) {
+      CountBadMessage(routing_id, "message without a payload frame");
+      continue;
+    }
+    wire::Envelope envelope;
+    const WireStatus status =
+        DecodeEnvelope(frames_[1].data(), frames_[1].size(), limits_, &envelope);
+    if (!status.ok()) {
+      if (WorkerRecord* w = registry_.FindLive(routing_id)) registry_.Heard(*w, NowMs());
+      CountBadMessage(routing_id, status.message());
+      continue;
+    }
+    if (envelope.has_hello()) {
+      OnHello(routing_id, envelope.hello());
+      continue;
+    }
+    WorkerRecord* worker = registry_.FindLive(routing_id);
+    if (!worker) {
+      wire::Envelope reject;
+      reject.mutable_reject()->set_reason("unknown worker: say hello");
+      SendTo(routing_id, reject);
+      continue;
+    }
+    registry_.Heard(*worker, NowMs());
+    switch (envelope.body_case()) {
+      case wire::Envelope::kHeartbeat:
+        break;
+      case wire::Envelope::kWeightsRequest:
+        SendWeightsTo(routing_id);
+        break;
+      case wire::Envelope::kRollout:
+        OnRollout(*worker, envelope.rollout());
+        break;
+      case wire::Envelope::kTaskResult:
+        break;  // evaluation jobs are scheduled elsewhere
+      default:
+        CountBadMessage(routing_id, "a message only the learner sends");
+        break;
+    }
+  }
+}
+
+void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& hello) {
+  const int envs = hello.envs() > 0 ? hello.envs() : config_.train.num_envs;
+  WorkerRecord& w = registry_.Join(routing_id, hello, envs, NowMs());
+  // A worker joining while a barrier is open rolls out from the next version on.
+  w.first_version = session_.version() + (barrier_.empty() ? 0 : 1);
+  wire::Envelope envelope;
+  auto* welcome = envelope.mutable_welcome();
+  welcome->set_worker_id(w.id);
+  welcome->set_config_yaml(ConfigToYaml(config_));
+  welcome->set_weights_endpoint(endpoints_.weights);
+  welcome->set_status_endpoint(endpoints_.status);
+  welcome->set_env_offset(w.env_offset);
+  welcome->set_envs(envs);
+  *welcome->mutable_weights() = session_.weights();
+  welcome->set_heartbeat_interval_ms(config_.cluster.heartbeat_interval_ms);
+  welcome->set_heartbeat_liveness(config_.cluster.heartbeat_liveness);
+  welcome->set_first_version(w.first_version);
+  SendTo(routing_id, envelope);
+  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} from version {}", w.id,
+               w.host, w.pid, RoleName(w.role), envs, w.env_offset, w.first_version);
+}
+
+void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout) {
+  RolloutShape shape;
+  shape.num_envs = worker.envs;
+  shape.n_steps = config_.a2c.n_steps;
+  shape.obs_size = session_.obs_size();
+  shape.action_count = session_.action_count();
+  const WireStatus status = CheckRollout(rollout, limits_, shape);
+  if (!status.ok()) {
+    CountBadMessage(worker.routing_id, status.message());
+    return;
+  }
+  RolloutFromWire(rollout, &decoded_);
+  const int64_t steps = decoded_.env_steps();
+  const auto result = barrier_.Offer(worker.id, std::move(decoded_));
+  if (result == RolloutBarrier::OfferResult::kAccepted) {
+    worker.env_steps += steps;
+  } else {
+    ++worker.rollouts_dropped;
+    spdlog::debug("worker {}: rollout of version {} dropped (barrier waits for {})", worker.id,
+                  rollout.policy_version(), barrier_.version());
+  }
+}
+
+void LearnerServer::SendTo(const std::string& routing_id, wire::Envelope& envelope) {
+  const std::string bytes = EncodeEnvelope(envelope);
+  // ROUTER never blocks: a message to a gone or full peer is dropped, which heartbeats cover.
+  control_.send(zmq::buffer(routing_id), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+  control_.send(zmq::buffer(bytes), zmq::send_flags::dontwait);
+}
+
+void LearnerServer::SendWeightsTo(const std::string& routing_id) {
+  control_.send(zmq::buffer(routing_id), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+  control_.send(zmq::buffer(weights_message_), zmq::send_flags::dontwait);
+}
+
+void LearnerServer::PublishWeights() {
+  wire::Envelope envelope;
+  *envelope.mutable_weights() = session_.weights();
+  weights_message_ = EncodeEnvelope(envelope);
+  weights_.send(zmq::buffer(weights_message_), zmq::send_flags::dontwait);
+}
+
+void LearnerServer::SendHeartbeats() {
+  wire::Envelope envelope;
+  envelope.mutable_heartbeat()->set_policy_version(session_.version());
+  const std::string bytes = EncodeEnvelope(envelope);
+  for (const auto& [id, w] : registry_.workers()) {
+    if (!w.alive) continue;
+    control_.send(zmq::buffer(w.routing_id), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    control_.send(zmq::buffer(bytes), zmq::send_flags::dontwait);
+  }
+}
+
+void LearnerServer::DropSilentWorkers() {
+  const auto& c = config_.cluster;
+  const int64_t timeout = int64_t{c.heartbeat_interval_ms} * c.heartbeat_liveness;
+  for (uint32_t id : registry_.DropSilent(NowMs(), timeout)) {
+    barrier_.Drop(id);
+    spdlog::warn("worker {} dropped: silent for more than {} ms", id, timeout);
+  }
+}
+
+void LearnerServer::AdvanceBarrier() {
+  const int64_t now = NowMs();
+  const uint64_t version = session_.version();
+  if (barrier_.empty()) {
+    const auto live = registry_.LiveTrainerIds(version);
+    const size_t needed = !updated_ ? static_cast<size_t>(config_.cluster.min_workers) : 1;
+    if (live.size() >= needed) {
+      barrier_.Open(version, live, now);
+      state_ = "training";
+    } else if (live.empty()) {
+      state_ = "waiting_for_workers";
+    }
+    return;
+  }
+  const bool timed_out = barrier_.TimedOut(now, config_.cluster.barrier_timeout_ms);
+  if (!barrier_.complete() && !timed_out) return;
+  if (barrier_.received() == 0) {  // timed out with nothing: wait again with whoever is live
+    barrier_.Open(version, registry_.LiveTrainerIds(version), now);
+    return;
+  }
+  for (uint32_t id : barrier_.pending())
+    spdlog::warn("worker {} lagging: no rollout of version {} within {} ms", id, version,
+                 config_.cluster.barrier_timeout_ms);
+  const std::vector<Rollout> batch = barrier_.Take();
+  session_.Update(batch, WallS());
+  updated_ = true;
+  PublishWeights();
+  const double wall = WallS();
+  if (wall - rate_window_start_s_ >= 2.0) {
+    steps_per_sec_ = static_cast<double>(session_.progress().env_steps - rate_window_steps_) /
+                     (wall - rate_window_start_s_);
+    rate_window_start_s_ = wall;
+    rate_window_steps_ = session_.progress().env_steps;
+  }
+  session_.MaybeLog(wall, steps_per_sec_);
+  barrier_.Open(session_.version(), registry_.LiveTrainerIds(session_.version()), now);
+}
+
+void LearnerServer::HandleStatus() {
+  for (int n = 0; n < kMaxMessagesPerPoll; ++n) {
+    zmq::message_t request;
+    if (!status_.recv(request, zmq::recv_flags::dontwait)) return;
+    while (request.more()) (void)status_.recv(request);  // REQ sends one frame; drain others
+    const std::string reply = request.to_string_view() == "status"
+                                  ? StatusJson()
+                                  : std::string("{\"error\": \"unknown request: send status\"}");
+    status_.send(zmq::buffer(reply), zmq::send_flags::dontwait);
+  }
+}
+
+std::string LearnerServer::StatusJson() const {
+  wire::StatusReport report;
+  const auto& p = session_.progress();
+  report.set_state(state_);
+  report.set_iteration(static_cast<uint32_t>(p.iteration));
+  report.set_policy_version(static_cast<uint32_t>(session_.version()));
+  report.set_env_steps(static_cast<double>(p.env_steps));
+  report.set_steps_per_sec(steps_per_sec_);
+  report.set_episodes(static_cast<double>(p.episodes));
+  report.set_success_rate(p.success_rate);
+  report.set_mean_return(p.mean_return);
+  report.set_last_checkpoint(p.last_checkpoint);
+  report.set_bad_messages(bad_messages_);
+  report.set_run_dir(run_dir_);
+  report.set_uptime_s(WallS());
+  const int64_t now = NowMs();
+  uint32_t alive = 0;
+  for (const auto& [id, w] : registry_.workers()) {
+    auto* s = report.add_workers();
+    s->set_id(id);
+    s->set_host(w.host);
+    s->set_role(RoleName(w.role));
+    s->set_alive(w.alive);
+    s->set_last_heartbeat_ms(static_cast<double>(now - w.last_heard_ms));
+    s->set_env_steps(static_cast<double>(w.env_steps));
+    s->set_rollouts_dropped(w.rollouts_dropped);
+    s->set_envs(w.envs);
+    s->set_pid(w.pid);
+    alive += w.alive;
+  }
+  report.set_workers_alive(alive);
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(report, &json, options);
+  return json;
+}
+
+void LearnerServer::CountBadMessage(const std::string& peer, const std::string& problem) {
+  ++bad_messages_;
+  if (logged_peers_.size() >= kMaxLoggedPeers) logged_peers_.clear();
+  if (!logged_peers_.insert(peer).second) return;
+  spdlog::warn("bad message from peer {} dropped ({} so far; logged once per peer): {}",
+               peer.empty() ? "(unknown)" : PeerName(peer), bad_messages_, problem);
+}
+
+}  // namespace dronerl

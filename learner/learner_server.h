@@ -1,0 +1,88 @@
+// The learner process's event loop: control ROUTER (hello, heartbeats, rollouts, weights
+// requests) -> membership + rollout barrier -> TrainingSession update -> weights PUB; the
+// status REP answers "status" with JSON at any time. Everything runs on the caller's thread.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+#include <zmq.hpp>
+
+#include "common/config.h"
+#include "common/wire.h"
+#include "learner/rollout_barrier.h"
+#include "learner/training_session.h"
+#include "learner/worker_registry.h"
+
+namespace dronerl {
+
+struct LearnerEndpoints {
+  std::string control;
+  std::string weights;
+  std::string status;
+};
+
+class LearnerServer {
+ public:
+  // Creates (or, with `resume`, continues) the run in `run_dir`, binds the three sockets on
+  // cluster.bind_host and the configured ports, and writes RUN_DIR/endpoints.json and
+  // RUN_DIR/config.yaml. Throws std::runtime_error / zmq::error_t on start-up failure.
+  LearnerServer(const Config& config, const std::string& run_dir, bool resume);
+  ~LearnerServer();
+
+  const LearnerEndpoints& endpoints() const { return endpoints_; }
+
+  // Serves and trains until the stop criteria are met (returns 0) or `stop` becomes true
+  // (returns 0 after a final checkpoint). Exceptions from the update propagate.
+  int Run(const std::atomic<bool>& stop);
+
+  // The status as the status socket answers it (JSON).
+  std::string StatusJson() const;
+
+ private:
+  int64_t NowMs() const;
+  void HandleControl();
+  void HandleStatus();
+  void OnHello(const std::string& routing_id, const wire::Hello& hello);
+  void OnRollout(WorkerRecord& worker, const wire::Rollout& rollout);
+  void SendTo(const std::string& routing_id, wire::Envelope& envelope);
+  void SendWeightsTo(const std::string& routing_id);
+  void PublishWeights();
+  void SendHeartbeats();
+  void DropSilentWorkers();
+  void AdvanceBarrier();
+  void CountBadMessage(const std::string& peer, const std::string& problem);
+  double WallS() const;
+
+  Config config_;
+  std::string run_dir_;
+  WireLimits limits_;
+  TrainingSession session_;
+  WorkerRegistry registry_;
+  RolloutBarrier barrier_;
+
+  zmq::context_t context_;
+  zmq::socket_t control_;
+  zmq::socket_t weights_;
+  zmq::socket_t status_;
+  LearnerEndpoints endpoints_;
+  std::string weights_message_;  // the encoded Weights envelope of the current version
+
+  std::chrono::steady_clock::time_point start_;
+  int64_t next_heartbeat_ms_ = 0;
+  bool updated_ = false;  // this process has done an update (min_workers applies before)
+  std::string state_ = "waiting_for_workers";
+  uint32_t bad_messages_ = 0;
+  std::set<std::string> logged_peers_;  // peers whose bad message was logged already
+  Rollout decoded_;                     // reused decode buffer
+  std::vector<zmq::message_t> frames_;
+  // steps/s over a sliding window of about two seconds
+  double rate_window_start_s_ = 0.0;
+  int64_t rate_window_steps_ = 0;
+  double steps_per_sec_ = 0.0;
+};
+
+}  // namespace dronerl

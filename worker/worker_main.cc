@@ -1,0 +1,41 @@
+// dronerl-worker: parses flags, runs a WorkerClient until SIGINT/SIGTERM.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+
+#include "worker/worker_client.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) {
+  g_stop.store(true);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dronerl-worker: steps environments for a dronerl learner"};
+  dronerl::WorkerOptions options;
+  std::string role = "any";
+  app.add_option("--learner", options.learner, "the learner's control endpoint tcp://HOST:PORT")
+      ->required();
+  app.add_option("--envs", options.envs, "environments to step (default: the learner's)")
+      ->check(CLI::Range(0, 4096));
+  app.add_option("--role", role, "train, eval or any")
+      ->check(CLI::IsMember({"train", "eval", "any"}));
+  CLI11_PARSE(app, argc, argv);
+  options.role = role == "train"  ? dronerl::wire::ROLE_TRAIN
+                 : role == "eval" ? dronerl::wire::ROLE_EVAL
+                                  : dronerl::wire::ROLE_ANY;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+  try {
+    dronerl::WorkerClient worker(options);
+    return worker.Run(g_stop);
+  } catch (const std::exception& e) {
+    spdlog::error("worker failed: {}", e.what());
+    return 1;
+  }
+}
