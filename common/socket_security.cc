@@ -95,10 +95,13 @@ ZapAuthenticator::Counts LearnerSecurity::counts() const {
   return authenticator_ ? authenticator_->counts() : ZapAuthenticator::Counts{};
 }
 
+const char* LearnerSecurity::status_access() const {
+  return !options_.enabled ? "open" : (options_.allow_loopback_status ? "loopback" : "curve");
+}
+
 std::string LearnerSecurity::StatusJson() const {
   const auto c = counts();
-  const char* access =
-      !options_.enabled ? "open" : (options_.allow_loopback_status ? "loopback" : "curve");
+  const char* access = status_access();
   return std::string("{\"enabled\":") + (options_.enabled ? "true" : "false") +
          ",\"allowed_keys\":" + std::to_string(allowed_key_count_) +
          ",\"admitted\":" + std::to_string(c.admitted) +

@@ -45,6 +45,9 @@ class LearnerSecurity {
 
   bool enabled() const { return options_.enabled; }
   const std::string& public_key() const { return keys_.public_key; }
+  size_t allowed_key_count() const { return allowed_key_count_; }
+  // "open" (security off), "loopback" (key-less status on 127.0.0.1) or "curve".
+  const char* status_access() const;
   ZapAuthenticator::Counts counts() const;
 
   // For the status JSON: {"enabled":true,"allowed_keys":N,"admitted":A,"refused":R,

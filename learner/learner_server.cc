@@ -57,6 +57,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
       run_dir_(run_dir),
       session_(config, run_dir, resume),
       context_(1),
+      security_(context_, config.security, config.cluster.bind_host),
       start_(std::chrono::steady_clock::now()) {
   const auto& c = config_.cluster;
   limits_.max_message_bytes = static_cast<size_t>(c.max_message_mb) << 20;
@@ -72,9 +73,12 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   weights_ = MakeSocket(context_, zmq::socket_type::pub, SocketSide::kServer, settings);
   settings.max_message_bytes = 4096;  // status requests are one word
   status_ = MakeSocket(context_, zmq::socket_type::rep, SocketSide::kServer, settings);
+  security_.Secure(control_, LearnerSocket::kControl);
+  security_.Secure(weights_, LearnerSocket::kWeights);
+  security_.Secure(status_, LearnerSocket::kStatus);
   endpoints_.control = BindTcp(control_, c.bind_host, c.control_port);
   endpoints_.weights = BindTcp(weights_, c.bind_host, c.weights_port);
-  endpoints_.status = BindTcp(status_, c.bind_host, c.status_port);
+  endpoints_.status = BindTcp(status_, security_.StatusBindHost(c.bind_host), c.status_port);
 
   WriteFileAtomically(run_dir_ + "/config.yaml", ConfigToYaml(config_));
   WriteFileAtomically(run_dir_ + "/endpoints.json",
@@ -147,11 +151,18 @@ void LearnerServer::HandleControl() {
       CountBadMessage(routing_id, status.message());
       continue;
     }
+    // With CURVE, libzmq attached the sender's authenticated key; a rollout counts for the
+    // key that joined on this connection, never for an id a message claims.
+    const std::string key = AuthenticatedKey(frames_[1]);
     if (envelope.has_hello()) {
-      OnHello(routing_id, envelope.hello());
+      OnHello(routing_id, envelope.hello(), key);
       continue;
     }
     WorkerRecord* worker = registry_.FindLive(routing_id);
+    if (worker && worker->key != key) {
+      CountBadMessage(routing_id, "message from a key other than the one that said hello");
+      continue;
+    }
     if (!worker) {
       wire::Envelope reject;
       reject.mutable_reject()->set_reason("unknown worker: say hello");
@@ -177,9 +188,11 @@ void LearnerServer::HandleControl() {
   }
 }
 
-void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& hello) {
+void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& hello,
+                            const std::string& key) {
   const int envs = hello.envs() > 0 ? hello.envs() : config_.train.num_envs;
   WorkerRecord& w = registry_.Join(routing_id, hello, envs, NowMs());
+  w.key = key;
   // A worker joining while a barrier is open rolls out from the next version on.
   w.first_version = session_.version() + (barrier_.empty() ? 0 : 1);
   wire::Envelope envelope;
@@ -195,8 +208,9 @@ void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& he
   welcome->set_heartbeat_liveness(config_.cluster.heartbeat_liveness);
   welcome->set_first_version(w.first_version);
   SendTo(routing_id, envelope);
-  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} from version {}", w.id,
-               w.host, w.pid, RoleName(w.role), envs, w.env_offset, w.first_version);
+  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} from version {}{}{}",
+               w.id, w.host, w.pid, RoleName(w.role), envs, w.env_offset, w.first_version,
+               key.empty() ? "" : " key ", key);
 }
 
 void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout) {
@@ -339,9 +353,19 @@ std::string LearnerServer::StatusJson() const {
     s->set_rollouts_dropped(w.rollouts_dropped);
     s->set_envs(w.envs);
     s->set_pid(w.pid);
+    s->set_key(w.key);
     alive += w.alive;
   }
   report.set_workers_alive(alive);
+  const auto counts = security_.counts();
+  auto* security = report.mutable_security();
+  security->set_enabled(security_.enabled());
+  security->set_allowed_keys(static_cast<uint32_t>(security_.allowed_key_count()));
+  security->set_admitted(static_cast<double>(counts.admitted));
+  security->set_refused(static_cast<double>(counts.refused()));
+  security->set_refused_key(static_cast<double>(counts.refused_key));
+  security->set_refused_handshake(static_cast<double>(counts.refused_handshake));
+  security->set_status_access(security_.status_access());
   google::protobuf::util::JsonPrintOptions options;
   options.always_print_primitive_fields = true;
   options.preserve_proto_field_names = true;

@@ -12,6 +12,7 @@
 #include <zmq.hpp>
 
 #include "common/config.h"
+#include "common/socket_security.h"
 #include "common/wire.h"
 #include "learner/rollout_barrier.h"
 #include "learner/training_session.h"
@@ -46,7 +47,7 @@ class LearnerServer {
   int64_t NowMs() const;
   void HandleControl();
   void HandleStatus();
-  void OnHello(const std::string& routing_id, const wire::Hello& hello);
+  void OnHello(const std::string& routing_id, const wire::Hello& hello, const std::string& key);
   void OnRollout(WorkerRecord& worker, const wire::Rollout& rollout);
   void SendTo(const std::string& routing_id, wire::Envelope& envelope);
   void SendWeightsTo(const std::string& routing_id);
@@ -65,6 +66,7 @@ class LearnerServer {
   RolloutBarrier barrier_;
 
   zmq::context_t context_;
+  LearnerSecurity security_;  // before the sockets: its ZAP handler must outlive them
   zmq::socket_t control_;
   zmq::socket_t weights_;
   zmq::socket_t status_;

@@ -15,6 +15,7 @@ namespace dronerl {
 struct WorkerRecord {
   uint32_t id = 0;
   std::string routing_id;  // the ROUTER's identity of this worker's connection
+  std::string key;         // its authenticated CURVE public key; "" without security
   std::string host;
   int pid = 0;
   wire::Role role = wire::ROLE_ANY;

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <csignal>
 
+#include "common/socket_security.h"
+#include "common/zmq_sockets.h"
 #include "worker/worker_client.h"
 
 namespace {
@@ -24,6 +26,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   app.add_option("--role", role, "train, eval or any")
       ->check(CLI::IsMember({"train", "eval", "any"}));
+  dronerl::CurveClientOptions keys;
+  app.add_option("--server-public-key", keys.server_public_key_file,
+                 "the learner's CURVE public key file (security on: with --secret-key)");
+  app.add_option("--secret-key", keys.secret_key_file,
+                 "this worker's CURVE secret key file; its public key must be on the allow-list");
   CLI11_PARSE(app, argc, argv);
   options.role = role == "train"  ? dronerl::wire::ROLE_TRAIN
                  : role == "eval" ? dronerl::wire::ROLE_EVAL
@@ -32,6 +39,13 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGPIPE, SIG_IGN);
   try {
+    if (keys.enabled()) {
+      zmq::context_t probe;  // read and check the key files once, at start-up
+      zmq::socket_t socket(probe, zmq::socket_type::dealer);
+      dronerl::SecureClientSocket(socket, keys);
+      dronerl::SetSocketSecurityHook(
+          [keys](zmq::socket_t& s, dronerl::SocketSide) { dronerl::SecureClientSocket(s, keys); });
+    }
     dronerl::WorkerClient worker(options);
     return worker.Run(g_stop);
   } catch (const std::exception& e) {
