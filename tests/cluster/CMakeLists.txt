@@ -9,3 +9,7 @@ add_test(NAME ClusterK8sManifestsTest
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests_test.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(ClusterK8sManifestsTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+add_test(NAME ClusterSecurityProcessesTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_processes_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterSecurityProcessesTest PROPERTIES TIMEOUT 120)

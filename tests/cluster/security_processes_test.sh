@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# CURVE security with real processes on loopback: a learner with security on, one worker with
+# an allowed key, and three intruders (an unknown key, no key, the wrong learner public key).
+# The allowed worker trains; no intruder ever joins, gets weights or adds a rollout; the
+# refusals are counted in status.
+#   tests/cluster/security_processes_test.sh SOURCE_DIR BIN_DIR
+set -euo pipefail
+SOURCE_DIR=$(cd "$1" && pwd)
+BIN_DIR=$(cd "$2" && pwd)
+HERE=$(cd "$(dirname "$0")" && pwd)
+source "$HERE/test_helpers.sh"
+
+TMP=$(mktemp -d /tmp/dronerl-security-test.XXXXXX)
+PIDS=()
+cleanup() {
+  local rc=$?
+  trap - EXIT
+  stop_pids "${PIDS[@]}"
+  [ "$rc" -ne 0 ] && tail -n 20 "$TMP"/*.log
+  rm -rf "$TMP"
+  exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+K=$TMP/keys
+for name in learner worker intruder impostor; do
+  "$BIN_DIR/dronerl" keygen --out "$K" --name "$name" > /dev/null
+done
+grep -v '^#' "$K/worker.public" > "$K/allowed_keys"
+WORKER_KEY=$(cat "$K/allowed_keys")
+INTRUDER_KEY=$(grep -v '^#' "$K/intruder.public")
+
+CONFIG=$(test_config "$SOURCE_DIR" "$BIN_DIR" "$TMP")
+"$BIN_DIR/dronerl-learner" --config "$CONFIG" --run-dir "$TMP/run" \
+  --set train.max_wall_s=60 --set train.total_env_steps=100000000 \
+  --set security.enabled=true --set "security.server_secret_key_file=$K/learner.secret" \
+  --set "security.server_public_key_file=$K/learner.public" \
+  --set "security.allowed_keys_file=$K/allowed_keys" > "$TMP/learner.log" 2>&1 &
+PIDS+=($!)
+wait_for_file "$TMP/run/endpoints.json" 10 || fail "the learner wrote no endpoints.json"
+CONTROL=$(json_field "$TMP/run/endpoints.json" control)
+
+worker() {  # name, then worker flags
+  local name=$1
+  shift
+  "$BIN_DIR/dronerl-worker" --learner "$CONTROL" --envs 4 "$@" > "$TMP/$name.log" 2>&1 &
+  PIDS+=($!)
+}
+worker allowed --server-public-key "$K/learner.public" --secret-key "$K/worker.secret"
+worker unknown_key --server-public-key "$K/learner.public" --secret-key "$K/intruder.secret"
+worker no_key
+worker wrong_server_key --server-public-key "$K/impostor.public" --secret-key "$K/worker.secret"
+
+# Wait until training is under way and every kind of refusal has been counted.
+status=""
+for _ in $(seq 100); do
+  sleep 0.1
+  status=$(probe_status "$TMP/run") || continue
+  python3_json "$status" 'd["iteration"] >= 5 and d["security"]["refused_key"] >= 1 and d["security"]["refused_handshake"] >= 2' && break
+done
+echo "status: $status"
+[ -n "$status" ] || fail "the learner never answered status"
+python3_json "$status" 'd["security"]["enabled"] and d["security"]["status_access"] == "loopback"' ||
+  fail "status does not report security on with loopback status"
+python3_json "$status" 'd["iteration"] >= 5' || fail "the allowed worker did not train"
+python3_json "$status" "[w['key'] for w in d['workers']] == ['$WORKER_KEY']" ||
+  fail "the workers in status are not exactly the allowed key"
+python3_json "$status" "all(w['env_steps'] > 0 for w in d['workers'])" ||
+  fail "the allowed worker's rollouts were not counted"
+python3_json "$status" 'd["security"]["refused_key"] >= 1' || fail "the unknown key's refusal was not counted"
+python3_json "$status" 'd["security"]["refused_handshake"] >= 2' ||
+  fail "the no-key and wrong-server-key refusals were not counted"
+grep -q "refused key $INTRUDER_KEY" "$TMP/learner.log" || fail "the unknown key's refusal was not logged"
+for name in unknown_key no_key wrong_server_key; do
+  if grep -q "joined" "$TMP/$name.log"; then fail "intruder $name joined the learner"; fi
+done
+grep -q "joined" "$TMP/allowed.log" || fail "the allowed worker never joined"
+echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key and wrong learner key refused and counted"
