@@ -71,7 +71,7 @@ python3_json "$status" "all(w['env_steps'] > 0 for w in d['workers'])" ||
 python3_json "$status" 'd["security"]["refused_key"] >= 1' || fail "the unknown key's refusal was not counted"
 python3_json "$status" 'd["security"]["refused_handshake"] >= 2' ||
   fail "the no-key and wrong-server-key refusals were not counted"
-grep -q "refused key $INTRUDER_KEY" "$TMP/learner.log" || fail "the unknown key's refusal was not logged"
+grep -qF "refused key $INTRUDER_KEY" "$TMP/learner.log" || fail "the unknown key's refusal was not logged"
 for name in unknown_key no_key wrong_server_key; do
   if grep -q "joined" "$TMP/$name.log"; then fail "intruder $name joined the learner"; fi
 done
