@@ -126,7 +126,7 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
 
 void LearnerServer::HandleControl() {
   for (int n = 0; n < kMaxMessagesPerPoll; ++n) {
-    const ReceiveStatus received = ReceiveMessage(control_, limits_.max_message_bytes, 2, &frames_);
+    const ReceiveStatus received = ReceiveMessage(control_, limits_.max_message_bytes, 3, &frames_);
     if (received == ReceiveStatus::kNothing) return;
     if (received != ReceiveStatus::kOk) {
       CountBadMessage("", received == ReceiveStatus::kTooLarge
@@ -135,6 +135,14 @@ void LearnerServer::HandleControl() {
       continue;
     }
     const std::string routing_id = frames_[0].to_string();
+    if (frames_.size() == 3 && frames_[1].size() == 0) {
+      // A REQ client (dronerl status --learner CONTROL): [id][empty][request].
+      const std::string reply = StatusReply(frames_[2].to_string_view());
+      control_.send(zmq::buffer(routing_id), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+      control_.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+      control_.send(zmq::buffer(reply), zmq::send_flags::dontwait);
+      continue;
+    }
     if (frames_.size() != 2) {
       CountBadMessage(routing_id, "message without a payload frame");
       continue;
@@ -304,11 +312,13 @@ void LearnerServer::HandleStatus() {
     zmq::message_t request;
     if (!status_.recv(request, zmq::recv_flags::dontwait)) return;
     while (request.more()) (void)status_.recv(request);  // REQ sends one frame; drain others
-    const std::string reply = request.to_string_view() == "status"
-                                  ? StatusJson()
-                                  : std::string("{\"error\": \"unknown request: send status\"}");
-    status_.send(zmq::buffer(reply), zmq::send_flags::dontwait);
+    status_.send(zmq::buffer(StatusReply(request.to_string_view())), zmq::send_flags::dontwait);
   }
+}
+
+std::string LearnerServer::StatusReply(std::string_view request) const {
+  if (request == "status") return StatusJson();
+  return "{\"error\": \"unknown request; send the UTF-8 text status\"}";
 }
 
 std::string LearnerServer::StatusJson() const {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 #include <zmq.hpp>
 
@@ -41,6 +42,9 @@ class LearnerServer {
 
   // The status as the status socket answers it (JSON).
   std::string StatusJson() const;
+
+  // The answer to one status-socket request: the JSON for "status", else a JSON error.
+  std::string StatusReply(std::string_view request) const;
 
  private:
   int64_t NowMs() const;

@@ -7,5 +7,6 @@
 namespace dronerl {
 
 void AddConfigCommand(CLI::App& app, int* exit_code);
+void AddStatusCommand(CLI::App& app, int* exit_code);
 
 }  // namespace dronerl
