@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   dronerl::AddConfigCommand(app, &exit_code);
   dronerl::AddKeygenCommand(app, &exit_code);
+  dronerl::AddStatusCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
