@@ -10,7 +10,9 @@
 #include <iostream>
 #include <thread>
 
+#include "common/socket_security.h"
 #include "common/status_client.h"
+#include "common/zmq_sockets.h"
 #include "tools/commands.h"
 
 namespace dronerl {
@@ -77,7 +79,16 @@ void AddStatusCommand(CLI::App& app, int* exit_code) {
   cmd->add_flag("--watch", *watch, "refresh every second until Ctrl-C");
   cmd->add_option("--timeout-ms", *timeout_ms, "wait per try (3 tries)")
       ->check(CLI::Range(1, 60000));
+  auto keys = std::make_shared<CurveClientOptions>();
+  cmd->add_option("--server-public-key", keys->server_public_key_file,
+                  "the learner's CURVE public key file (a learner whose status needs keys)");
+  cmd->add_option("--secret-key", keys->secret_key_file,
+                  "your CURVE secret key file; its public key must be on the allow-list");
   cmd->callback([=] {
+    if (keys->enabled()) {
+      const CurveClientOptions k = *keys;
+      SetSocketSecurityHook([k](zmq::socket_t& s, SocketSide) { SecureClientSocket(s, k); });
+    }
     std::string endpoint = *learner;
     if (endpoint.empty()) {
       if (run_dir->empty()) {

@@ -13,3 +13,8 @@ add_test(NAME ClusterSecurityProcessesTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_processes_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(ClusterSecurityProcessesTest PROPERTIES TIMEOUT 120)
+add_test(NAME ClusterMultiHostTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterMultiHostTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150
+                     RUN_SERIAL TRUE)
