@@ -2,7 +2,8 @@
 # CURVE security with real processes on loopback: a learner with security on, one worker with
 # an allowed key, and three intruders (an unknown key, no key, the wrong learner public key).
 # The allowed worker trains; no intruder ever joins, gets weights or adds a rollout; the
-# refusals are counted in status.
+# refusals are counted in status. Status here needs a key too (allow_loopback_status: false):
+# `dronerl status` with the operator's allowed key answers, without a key it does not.
 #   tests/cluster/security_processes_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 SOURCE_DIR=$(cd "$1" && pwd)
@@ -24,11 +25,11 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 K=$TMP/keys
-for name in learner worker intruder impostor; do
+for name in learner worker operator intruder impostor; do
   "$BIN_DIR/dronerl" keygen --out "$K" --name "$name" > /dev/null
 done
-grep -v '^#' "$K/worker.public" > "$K/allowed_keys"
-WORKER_KEY=$(cat "$K/allowed_keys")
+grep -hv '^#' "$K/worker.public" "$K/operator.public" > "$K/allowed_keys"
+WORKER_KEY=$(grep -v '^#' "$K/worker.public")
 INTRUDER_KEY=$(grep -v '^#' "$K/intruder.public")
 
 CONFIG=$(test_config "$SOURCE_DIR" "$BIN_DIR" "$TMP")
@@ -36,7 +37,8 @@ CONFIG=$(test_config "$SOURCE_DIR" "$BIN_DIR" "$TMP")
   --set train.max_wall_s=60 --set train.total_env_steps=100000000 \
   --set security.enabled=true --set "security.server_secret_key_file=$K/learner.secret" \
   --set "security.server_public_key_file=$K/learner.public" \
-  --set "security.allowed_keys_file=$K/allowed_keys" > "$TMP/learner.log" 2>&1 &
+  --set "security.allowed_keys_file=$K/allowed_keys" --set security.allow_loopback_status=false \
+  > "$TMP/learner.log" 2>&1 &
 PIDS+=($!)
 wait_for_file "$TMP/run/endpoints.json" 10 || fail "the learner wrote no endpoints.json"
 CONTROL=$(json_field "$TMP/run/endpoints.json" control)
@@ -56,13 +58,17 @@ worker wrong_server_key --server-public-key "$K/impostor.public" --secret-key "$
 status=""
 for _ in $(seq 100); do
   sleep 0.1
-  status=$(probe_status "$TMP/run") || continue
+  status=$("$BIN_DIR/dronerl" status --run-dir "$TMP/run" --json --timeout-ms 500 \
+    --server-public-key "$K/learner.public" --secret-key "$K/operator.secret" 2> /dev/null) || continue
   python3_json "$status" 'd["iteration"] >= 5 and d["security"]["refused_key"] >= 1 and d["security"]["refused_handshake"] >= 2' && break
 done
 echo "status: $status"
 [ -n "$status" ] || fail "the learner never answered status"
-python3_json "$status" 'd["security"]["enabled"] and d["security"]["status_access"] == "loopback"' ||
-  fail "status does not report security on with loopback status"
+python3_json "$status" 'd["security"]["enabled"] and d["security"]["status_access"] == "curve"' ||
+  fail "status does not report security on with keyed status"
+if "$BIN_DIR/dronerl" status --run-dir "$TMP/run" --json --timeout-ms 300 > /dev/null 2>&1; then
+  fail "status answered a client without a key"
+fi
 python3_json "$status" 'd["iteration"] >= 5' || fail "the allowed worker did not train"
 python3_json "$status" "[w['key'] for w in d['workers']] == ['$WORKER_KEY']" ||
   fail "the workers in status are not exactly the allowed key"
@@ -76,4 +82,4 @@ for name in unknown_key no_key wrong_server_key; do
   if grep -q "joined" "$TMP/$name.log"; then fail "intruder $name joined the learner"; fi
 done
 grep -q "joined" "$TMP/allowed.log" || fail "the allowed worker never joined"
-echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key and wrong learner key refused and counted"
+echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key and wrong learner key refused and counted; keyed status answers only an allowed key"
