@@ -1,7 +1,8 @@
-// The one hook between sockets and security: the learner passes each of its sockets through
-// LearnerSecurity::Secure() before bind(); workers and clients pass theirs through
-// SecureClientSocket() before connect(). With security off both are no-ops (and the learner
-// warns when it binds beyond loopback).
+// The one hook between sockets and security. The learner passes each of its sockets through
+// LearnerSecurity::Secure() before bind() (learner/learner_server.cc); workers and clients
+// install SecureClientSocket() as the socket factory's hook (common/zmq_sockets.h), so every
+// socket they make is a CURVE client. With security off both are no-ops (and the learner warns
+// when it binds beyond loopback).
 //
 //   LearnerSecurity security(context, config.security, config.cluster.bind_host);  // first
 //   security.Secure(control, LearnerSocket::kControl);  control.bind(...);
@@ -9,6 +10,8 @@
 //   security.Secure(status, LearnerSocket::kStatus);
 //   status.bind("tcp://" + security.StatusBindHost(bind_host) + ":" + port);
 //   ... on each received control frame: AuthenticatedKey(frame) names the worker's key.
+//
+//   SetSocketSecurityHook([keys](zmq::socket_t& s, SocketSide) { SecureClientSocket(s, keys); });
 #pragma once
 
 #include <string>
