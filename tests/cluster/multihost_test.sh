@@ -16,7 +16,8 @@ TMP=$(mktemp -d /tmp/dronerl-multihost-test.XXXXXX)
 PIDS=()
 cleanup() {
   local rc=$?
-  trap - EXIT
+  trap "" INT TERM  # a second signal must not cut the clean-up short
+  set +e            # nor a failing command
   stop_pids "${PIDS[@]}"
   netns_hosts_down
   [ "$rc" -ne 0 ] && tail -n 15 "$TMP"/*.log

@@ -15,7 +15,8 @@ TMP=$(mktemp -d /tmp/dronerl-security-test.XXXXXX)
 PIDS=()
 cleanup() {
   local rc=$?
-  trap - EXIT
+  trap "" INT TERM  # a second signal must not cut the clean-up short
+  set +e            # nor a failing command
   stop_pids "${PIDS[@]}"
   [ "$rc" -ne 0 ] && tail -n 20 "$TMP"/*.log
   rm -rf "$TMP"

@@ -37,6 +37,10 @@ slurm_cluster_start() {
   dd if=/dev/urandom of="$SLURM_TMP/munge/munge.key" bs=1024 count=1 status=none
   chmod 400 "$SLURM_TMP/munge/munge.key"
   MUNGE_SOCKET=$SLURM_TMP/munge/munge.socket
+  # Every process of this cluster (daemons, slurmstepd, job tasks) inherits this path; that is
+  # how slurm_kill_leftovers finds them, even those that run in sessions of their own.
+  export SLURM_CONF=$SLURM_TMP/slurm.conf
+  slurm_start_reaper
   munged --force --foreground --key-file="$SLURM_TMP/munge/munge.key" --socket="$MUNGE_SOCKET" \
     --pid-file="$SLURM_TMP/munge/munged.pid" --log-file="$SLURM_TMP/log/munged.log" \
     --seed-file="$SLURM_TMP/munge/munged.seed" 2> "$SLURM_TMP/log/munged.err" &
@@ -48,7 +52,6 @@ slurm_cluster_start() {
   SLURM_NODE=$(hostname -s)
   local node_line
   node_line=$(slurmd -C | head -1)
-  export SLURM_CONF=$SLURM_TMP/slurm.conf
   cat > "$SLURM_CONF" <<CONF
 ClusterName=dronerltest
 SlurmctldHost=$SLURM_NODE(127.0.0.1)
@@ -103,7 +106,22 @@ CONF
   echo "slurm: node $SLURM_NODE idle ($node_line)"
 }
 
-# Stops the daemons this test started (by pid), waiting for each; safe to call twice.
+# Cancels a job and waits (10 s at most) until it has left the node, so its learner can stop
+# cleanly; slurm_cluster_stop kills whatever is left. A no-op once slurmctld is gone.
+slurm_cancel_and_wait() {
+  local job=$1 state deadline=$((SECONDS + 10))
+  kill -0 "${SLURMCTLD_PID:-0}" 2> /dev/null || return 0
+  timeout 5 scancel "$job" 2> /dev/null || true
+  while [ $SECONDS -lt $deadline ]; do
+    state=$(timeout 2 scontrol show job "$job" -o 2> /dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p') || true
+    case "$state" in RUNNING | COMPLETING | PENDING | CONFIGURING) sleep 0.1 ;; *) break ;; esac
+  done
+}
+
+# Stops the daemons this test started (by pid), waiting for each, then kills whatever of this
+# cluster is left: slurmstepd and job tasks run in their own sessions (a signal to the test's
+# process group misses them), but every one of them carries this cluster's SLURM_CONF path in
+# its environment, and no other process does. Safe to call twice.
 slurm_cluster_stop() {
   local pid
   for pid in ${SLURMD_PID:-} ${SLURMCTLD_PID:-} ${MUNGED_PID:-}; do
@@ -113,4 +131,30 @@ slurm_cluster_stop() {
     wait "$pid" 2>/dev/null || true
   done
   SLURMD_PID="" SLURMCTLD_PID="" MUNGED_PID=""
+  [ -n "${SLURM_CONF:-}" ] && slurm_kill_leftovers "$SLURM_CONF" $$
+  return 0
+}
+
+# Kills every process whose environment holds SLURM_CONF=$1, except pid $2 (the caller).
+slurm_kill_leftovers() {
+  local environ pid
+  for environ in /proc/[0-9]*/environ; do
+    pid=${environ#/proc/}
+    pid=${pid%/environ}
+    [ "$pid" = "$2" ] && continue
+    if { tr '\0' '\n' < "$environ"; } 2> /dev/null | grep -qxF "SLURM_CONF=$1"; then
+      kill -KILL "$pid" 2> /dev/null || true
+    fi
+  done
+}
+
+# If the test itself is killed (SIGKILL from a time-out), a detached watcher without SLURM_CONF
+# in its own environment still kills the cluster and removes its files (SLURM_TMP, or the
+# directory SLURM_REAPER_REMOVES names).
+slurm_start_reaper() {
+  local test_pid=$$ conf=$SLURM_CONF dir=${SLURM_REAPER_REMOVES:-$SLURM_TMP}
+  env -u SLURM_CONF setsid bash -c "$(declare -f slurm_kill_leftovers)
+    while kill -0 $test_pid 2> /dev/null; do sleep 0.5; done
+    slurm_kill_leftovers '$conf' \$\$
+    rm -rf '$dir'" > /dev/null 2>&1 < /dev/null &
 }

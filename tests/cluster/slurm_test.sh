@@ -17,8 +17,9 @@ chmod 755 "$TMP"
 JOB_ID=""
 cleanup() {
   local rc=$?
-  trap - EXIT INT TERM
-  [ -n "$JOB_ID" ] && scancel "$JOB_ID" 2>/dev/null || true
+  trap "" INT TERM  # a second signal must not cut the clean-up short
+  set +e            # nor a failing command
+  [ -n "$JOB_ID" ] && slurm_cancel_and_wait "$JOB_ID"
   slurm_cluster_stop
   if [ "$rc" -ne 0 ]; then
     echo "--- slurm logs (test failed with $rc) ---"
@@ -30,7 +31,7 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-slurm_cluster_start "$TMP/slurm"
+SLURM_REAPER_REMOVES=$TMP slurm_cluster_start "$TMP/slurm"
 
 # Until the distributed programs are built, prove the cluster itself with a two-step job.
 if [ ! -x "$BIN_DIR/dronerl-learner" ] || [ ! -x "$BIN_DIR/dronerl-worker" ]; then
