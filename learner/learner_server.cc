@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/checkpoint.h"
 #include "common/zmq_sockets.h"
 
 namespace dronerl {
@@ -24,17 +25,6 @@ const char* RoleName(wire::Role role) {
     default:
       return "any";
   }
-}
-
-// Writes `text` to `path` atomically: a temporary file, then rename.
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 std::string PeerName(const std::string& routing_id) {
@@ -54,8 +44,8 @@ constexpr int kMaxMessagesPerPoll = 256;  // status requests get a turn even und
 
 LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, bool resume)
     : config_(config),
-      run_dir_(run_dir),
       session_(config, run_dir, resume),
+      run_dir_(session_.run_dir().string()),
       context_(1),
       start_(std::chrono::steady_clock::now()) {
   const auto& c = config_.cluster;
@@ -76,8 +66,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   endpoints_.weights = BindTcp(weights_, c.bind_host, c.weights_port);
   endpoints_.status = BindTcp(status_, c.bind_host, c.status_port);
 
-  WriteFileAtomically(run_dir_ + "/config.yaml", ConfigToYaml(config_));
-  WriteFileAtomically(run_dir_ + "/endpoints.json",
+  WriteFileAtomically(session_.run_dir() / "endpoints.json",
                       "{\"control\": \"" + endpoints_.control + "\", \"weights\": \"" +
                           endpoints_.weights + "\", \"status\": \"" + endpoints_.status + "\"}\n");
   std::cout << "learner control " << endpoints_.control << " weights " << endpoints_.weights
@@ -104,6 +93,7 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
   const auto& c = config_.cluster;
   zmq::pollitem_t items[] = {{control_.handle(), 0, ZMQ_POLLIN, 0},
                              {status_.handle(), 0, ZMQ_POLLIN, 0}};
+  std::string stop_reason;
   while (!stop.load()) {
     zmq::poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
     if (items[0].revents & ZMQ_POLLIN) HandleControl();
@@ -114,13 +104,19 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
       next_heartbeat_ms_ = NowMs() + c.heartbeat_interval_ms;
     }
     AdvanceBarrier();
-    if (session_.Finished(WallS())) break;
+    stop_reason = session_.StopReason();
+    if (!stop_reason.empty()) break;
   }
+  if (stop_reason.empty()) stop_reason = "signal";
   state_ = "done";
-  session_.SaveCheckpoint(WallS());
-  session_.MaybeLog(WallS(), steps_per_sec_, /*force=*/true);
-  spdlog::info("learner done: iteration {} env_steps {}", session_.progress().iteration,
-               session_.progress().env_steps);
+  session_.SaveCheckpoint();
+  session_.MaybeLog(/*force=*/true);
+  spdlog::info(
+      "learner stopped ({}): {} env steps, {} iterations, {} episodes, {:.1f} s, "
+      "mean return {:.2f}, success {:.1f}%, checkpoint {}",
+      stop_reason, session_.env_steps(), session_.iterations(), session_.episodes(),
+      session_.wall_s(), session_.window().mean_return(), 100.0 * session_.window().success_rate(),
+      session_.last_checkpoint());
   return 0;
 }
 
@@ -293,17 +289,17 @@ void LearnerServer::AdvanceBarrier() {
     spdlog::warn("worker {} lagging: no rollout of version {} within {} ms", id, version,
                  config_.cluster.barrier_timeout_ms);
   const std::vector<Rollout> batch = barrier_.Take();
-  session_.Update(batch, WallS());
+  session_.Update(batch);
   updated_ = true;
   PublishWeights();
   const double wall = WallS();
-  if (wall - rate_window_start_s_ >= 2.0) {
-    steps_per_sec_ = static_cast<double>(session_.progress().env_steps - rate_window_steps_) /
+  if (wall - rate_window_start_s_ >= 1.0) {
+    steps_per_sec_ = static_cast<double>(session_.env_steps() - rate_window_steps_) /
                      (wall - rate_window_start_s_);
     rate_window_start_s_ = wall;
-    rate_window_steps_ = session_.progress().env_steps;
+    rate_window_steps_ = session_.env_steps();
   }
-  session_.MaybeLog(wall, steps_per_sec_);
+  session_.MaybeLog();
   barrier_.Open(session_.version(), registry_.LiveTrainerIds(session_.version()), now);
 }
 
@@ -323,16 +319,15 @@ std::string LearnerServer::StatusReply(std::string_view request) const {
 
 std::string LearnerServer::StatusJson() const {
   wire::StatusReport report;
-  const auto& p = session_.progress();
   report.set_state(state_);
-  report.set_iteration(static_cast<uint32_t>(p.iteration));
+  report.set_iteration(static_cast<uint32_t>(session_.iterations()));
   report.set_policy_version(static_cast<uint32_t>(session_.version()));
-  report.set_env_steps(static_cast<double>(p.env_steps));
+  report.set_env_steps(static_cast<double>(session_.env_steps()));
   report.set_steps_per_sec(steps_per_sec_);
-  report.set_episodes(static_cast<double>(p.episodes));
-  report.set_success_rate(p.success_rate);
-  report.set_mean_return(p.mean_return);
-  report.set_last_checkpoint(p.last_checkpoint);
+  report.set_episodes(static_cast<double>(session_.episodes()));
+  report.set_success_rate(session_.window().success_rate());
+  report.set_mean_return(session_.window().mean_return());
+  report.set_last_checkpoint(session_.last_checkpoint());
   report.set_bad_messages(bad_messages_);
   report.set_run_dir(run_dir_);
   report.set_uptime_s(WallS());
