@@ -63,9 +63,9 @@ class LearnerServer {
   double WallS() const;
 
   Config config_;
+  TrainingSession session_;
   std::string run_dir_;
   WireLimits limits_;
-  TrainingSession session_;
   WorkerRegistry registry_;
   RolloutBarrier barrier_;
 

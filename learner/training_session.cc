@@ -1,9 +1,8 @@
-// TrainingSession: merge -> A2CLearner::Update -> counters, episode window, weights message.
+// TrainingSession: merge -> A2CLearner::Update -> window, counters, metrics, checkpoints.
 #include "learner/training_session.h"
 
 #include <spdlog/spdlog.h>
 
-#include <filesystem>
 #include <stdexcept>
 
 #include "common/env_factory.h"
@@ -13,8 +12,11 @@
 namespace dronerl {
 
 TrainingSession::TrainingSession(const Config& config, const std::string& run_dir, bool resume)
-    : config_(config), run_dir_(run_dir) {
-  std::filesystem::create_directories(run_dir_);
+    : config_(config),
+      run_(run_dir, config, resume),
+      store_(run_.checkpoints(), config.train.keep_checkpoints),
+      window_(config.train.success_window),
+      config_yaml_(ConfigToYaml(config)) {
   {
     const auto probe = MakeEnv(config_);  // the env's sizes shape the network
     obs_size_ = probe->observation_size();
@@ -23,18 +25,27 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
   learner_ = std::make_unique<A2CLearner>(config_.network, config_.a2c,
                                           ShapeFor(config_.network, obs_size_, action_count_),
                                           config_.train.seed, config_.train.total_env_steps);
-  if (resume) throw std::runtime_error("--resume: no checkpoint support in this build yet");
-  const std::string metrics_path = run_dir_ + "/metrics.csv";
-  const bool fresh = !std::filesystem::exists(metrics_path) || !resume;
-  metrics_.open(metrics_path, fresh ? std::ios::trunc : std::ios::app);
-  if (!metrics_) throw std::runtime_error("cannot write " + metrics_path);
-  if (fresh)
-    metrics_ << "iteration,env_steps,wall_s,steps_per_sec,episodes,mean_return,success_rate,"
-                "policy_loss,value_loss,entropy,grad_norm,learning_rate\n";
+  if (resume) {
+    proto::Checkpoint checkpoint;
+    const auto path = store_.LoadNewest(
+        [&](const proto::Checkpoint& c) { return CheckCheckpointFits(c, *learner_); }, &checkpoint);
+    if (!path)
+      throw std::runtime_error("--resume: no loadable checkpoint in " + store_.dir().string());
+    RestoreCheckpoint(checkpoint, learner_.get(), &counters_, &window_);
+    wall_before_s_ = counters_.wall_s;
+    last_checkpoint_ = path->string();
+    spdlog::info("resumed from {}: {} env steps, iteration {}", path->string(),
+                 learner_->env_steps(), counters_.iterations);
+  }
+  metrics_ = std::make_unique<MetricsCsv>(run_.metrics_csv());
+  steps_at_last_log_ = learner_->env_steps();
   RefreshWeights();
 }
 
-TrainingSession::~TrainingSession() = default;
+double TrainingSession::wall_s() const {
+  return wall_before_s_ +
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
 
 void TrainingSession::RefreshWeights() {
   weights_.set_version(learner_->version());
@@ -42,61 +53,54 @@ void TrainingSession::RefreshWeights() {
       ToProto(learner_->net(), learner_->normalizer(), learner_->version());
 }
 
-A2CStats TrainingSession::Update(std::span<const Rollout> batch, double wall_s) {
+void TrainingSession::Update(std::span<const Rollout> batch) {
   MergeRollouts(batch, &merged_);
   last_stats_ = learner_->Update({&merged_, 1});
-  RecordEpisodes(merged_.episodes);
-  progress_.iteration = static_cast<int64_t>(learner_->version());
-  progress_.env_steps = learner_->env_steps();
-  progress_.wall_s = wall_offset_s_ + wall_s;
+  ++counters_.iterations;
+  for (const EpisodeSummary& e : merged_.episodes) window_.Add(e.episode_return, e.outcome);
+  counters_.episodes += static_cast<int64_t>(merged_.episodes.size());
   RefreshWeights();
-  if (progress_.iteration % config_.train.checkpoint_every_iters == 0) SaveCheckpoint(wall_s);
-  return last_stats_;
+  if (counters_.iterations % config_.train.checkpoint_every_iters == 0) SaveCheckpoint();
 }
 
-void TrainingSession::RecordEpisodes(const std::vector<EpisodeSummary>& episodes) {
-  for (const auto& e : episodes) {
-    recent_.push_back(e);
-    if (recent_.size() > static_cast<size_t>(config_.train.success_window)) recent_.pop_front();
-  }
-  progress_.episodes += static_cast<int64_t>(episodes.size());
-  if (recent_.empty()) return;
-  double returns = 0.0;
-  int reached = 0;
-  for (const auto& e : recent_) {
-    returns += e.episode_return;
-    reached += e.outcome == Outcome::kReached;
-  }
-  progress_.mean_return = returns / static_cast<double>(recent_.size());
-  progress_.success_rate = static_cast<double>(reached) / static_cast<double>(recent_.size());
-}
-
-void TrainingSession::MaybeLog(double wall_s, double steps_per_sec, bool force) {
-  if (!force && wall_s - last_log_wall_s_ < config_.train.log_every_s) return;
-  last_log_wall_s_ = wall_s;
-  const auto& p = progress_;
-  const auto& s = last_stats_;
-  metrics_ << p.iteration << ',' << p.env_steps << ',' << wall_offset_s_ + wall_s << ','
-           << steps_per_sec << ',' << p.episodes << ',' << p.mean_return << ',' << p.success_rate
-           << ',' << s.policy_loss << ',' << s.value_loss << ',' << s.entropy << ',' << s.grad_norm
-           << ',' << s.learning_rate << '\n';
-  metrics_.flush();
+void TrainingSession::MaybeLog(bool force) {
+  const double now = wall_s();
+  const double since = now - last_log_s_;
+  if (!force && since < config_.train.log_every_s) return;
+  if (since > 0)
+    steps_per_sec_ = static_cast<double>(learner_->env_steps() - steps_at_last_log_) / since;
+  MetricsRow row;
+  row.env_steps = learner_->env_steps();
+  row.wall_s = now;
+  row.steps_per_sec = steps_per_sec_;
+  row.mean_return = window_.mean_return();
+  row.success_rate = window_.success_rate();
+  row.stats = last_stats_;
+  metrics_->Append(row);
   spdlog::info(
-      "iteration {} env_steps {} steps/s {:.0f} episodes {} mean_return {:.2f} "
-      "success {:.3f}",
-      p.iteration, p.env_steps, steps_per_sec, p.episodes, p.mean_return, p.success_rate);
+      "iter {} | steps {} | {:.0f} steps/s | return {:.2f} | success {:.1f}% ({} "
+      "episodes) | entropy {:.3f}",
+      counters_.iterations, learner_->env_steps(), steps_per_sec_, row.mean_return,
+      100.0 * row.success_rate, window_.size(), last_stats_.entropy);
+  last_log_s_ = now;
+  steps_at_last_log_ = learner_->env_steps();
 }
 
-bool TrainingSession::Finished(double wall_s) const {
-  const auto& p = progress_;
-  return p.env_steps >= config_.train.total_env_steps ||
-         wall_offset_s_ + wall_s >= config_.train.max_wall_s ||
-         (p.episodes >= config_.train.success_window &&
-          p.success_rate >= config_.train.target_success_rate);
+std::string TrainingSession::StopReason() const {
+  const TrainOptions& train = config_.train;
+  if (learner_->env_steps() >= train.total_env_steps) return "total_env_steps";
+  if (wall_s() >= train.max_wall_s) return "max_wall_s";
+  if (window_.full() && window_.success_rate() >= train.target_success_rate)
+    return "target_success_rate";
+  return "";
 }
 
-void TrainingSession::SaveCheckpoint(double wall_s) {
-  (void)wall_s;  // written through common/checkpoint once that lands
+void TrainingSession::SaveCheckpoint() {
+  counters_.wall_s = wall_s();
+  // Workers own their collectors' RNGs; a resumed run's workers start fresh episodes.
+  const auto path = store_.Write(MakeCheckpoint(*learner_, counters_, window_, "", config_yaml_),
+                                 counters_.iterations);
+  last_checkpoint_ = path.string();
 }
 
 }  // namespace dronerl

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   dronerl::AddConfigCommand(app, &exit_code);
   dronerl::AddKeygenCommand(app, &exit_code);
+  dronerl::AddTownCommand(app, &exit_code);
+  dronerl::AddBenchCommand(app, &exit_code);
+  dronerl::AddTrainCommand(app, &exit_code);
   dronerl::AddStatusCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
