@@ -35,8 +35,16 @@ spec:
       containers:
         - name: learner
           image: dronerl:0.1.0
-          command: [/usr/local/bin/dronerl-learner]
-          args: [--config, /etc/dronerl/config.yaml, --run-dir, /var/lib/dronerl/run, --resume]
+          # --resume only when the volume holds a checkpoint (a restarted or moved pod): the
+          # learner refuses --resume on an empty run directory.
+          command: [/bin/sh, -c]
+          args:
+            - |
+              set -- --config /etc/dronerl/config.yaml --run-dir /var/lib/dronerl/run
+              if ls /var/lib/dronerl/run/checkpoints/checkpoint-* > /dev/null 2>&1; then
+                set -- "$@" --resume
+              fi
+              exec /usr/local/bin/dronerl-learner "$@"
           ports:
             - {name: control, containerPort: 5555, protocol: TCP}
             - {name: weights, containerPort: 5556, protocol: TCP}

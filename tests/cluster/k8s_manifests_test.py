@@ -111,7 +111,7 @@ for deployment in (learner, worker):
           f"{deployment['metadata']['name']} does not run as the image's non-root user")
 for program in ("dronerl-learner", "dronerl-worker"):
     check(program in dockerfile, f"the image does not contain {program}")
-    check(any(c["command"][0].endswith(program) for c in (learner_container, worker_container)),
+    check(any(program in " ".join(c["command"] + c["args"]) for c in (learner_container, worker_container)),
           f"no container runs {program}")
 for port in ports.values():
     check(re.search(rf"^EXPOSE .*\b{port}\b", dockerfile, re.M) is not None, f"image does not EXPOSE {port}")
@@ -132,7 +132,9 @@ for program, container in (("dronerl-learner", learner_container), ("dronerl-wor
         print(f"note: {program} is not built; its flags are not checked")
         continue
     help_text = subprocess.run([path, "--help"], capture_output=True, text=True).stdout
-    for flag in [a for a in container["args"] if a.startswith("--")]:
+    flags = set(re.findall(r"(?<![\w-])--[a-z][a-z-]+", " ".join(container["args"])))
+    check(flags, f"no flags found for {program}")
+    for flag in sorted(flags):
         check(flag in help_text, f"{program} has no flag {flag}")
 
 if failures:

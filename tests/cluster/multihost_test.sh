@@ -36,7 +36,7 @@ for name in learner w1 w2; do "$BIN_DIR/dronerl" keygen --out "$K" --name "$name
 grep -hv '^#' "$K/w1.public" "$K/w2.public" > "$K/allowed_keys"
 
 LEARNER_ADDR=${NETNS_ADDR[learner]}
-CONFIG=$(test_config "$SOURCE_DIR" "$BIN_DIR" "$TMP")
+CONFIG=$SOURCE_DIR/configs/smoke.yaml
 # `ip netns exec` execs the program, so $! is the program's own pid.
 ip netns exec "$(netns_name learner)" "$BIN_DIR/dronerl-learner" --config "$CONFIG" --run-dir "$TMP/run" \
   --set "cluster.bind_host=$LEARNER_ADDR" --set cluster.min_workers=2 \

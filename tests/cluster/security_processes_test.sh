@@ -33,7 +33,7 @@ grep -hv '^#' "$K/worker.public" "$K/operator.public" > "$K/allowed_keys"
 WORKER_KEY=$(grep -v '^#' "$K/worker.public")
 INTRUDER_KEY=$(grep -v '^#' "$K/intruder.public")
 
-CONFIG=$(test_config "$SOURCE_DIR" "$BIN_DIR" "$TMP")
+CONFIG=$SOURCE_DIR/configs/smoke.yaml
 "$BIN_DIR/dronerl-learner" --config "$CONFIG" --run-dir "$TMP/run" \
   --set train.max_wall_s=60 --set train.total_env_steps=100000000 \
   --set security.enabled=true --set "security.server_secret_key_file=$K/learner.secret" \

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Slurm launch, for real: starts a single-node Slurm cluster on this machine (munged,
 # slurmctld, slurmd; tests/cluster/slurm_cluster.sh), submits deploy/slurm/dronerl.sbatch with
-# configs/smoke.yaml (cartpole.yaml where the build has no drone world yet) and CURVE keys, asks the learner for its status while the job runs, and
+# configs/smoke.yaml and CURVE keys, asks the learner for its status while the job runs, and
 # checks the job's exit code, state and checkpoint. Every daemon is stopped on any exit.
 #   tests/cluster/slurm_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
@@ -33,17 +33,6 @@ trap 'exit 130' INT TERM
 
 SLURM_REAPER_REMOVES=$TMP slurm_cluster_start "$TMP/slurm"
 
-# Until the distributed programs are built, prove the cluster itself with a two-step job.
-if [ ! -x "$BIN_DIR/dronerl-learner" ] || [ ! -x "$BIN_DIR/dronerl-worker" ]; then
-  echo "dronerl-learner/dronerl-worker not built: running the Slurm harness check only"
-  printf '#!/bin/bash\nsrun -n1 --exact hostname &\nsrun -n1 --exact true\nwait\n' > "$TMP/simple.sh"
-  sbatch --wait --ntasks=2 --time=1 -o "$TMP/simple.out" "$TMP/simple.sh" > /dev/null
-  cat "$TMP/simple.out"
-  scontrol show job -o | grep -q "ExitCode=0:0" || fail "the simple job did not exit 0"
-  echo "PASS (harness only): a two-step Slurm job completed with exit code 0:0"
-  exit 0
-fi
-
 # The job's shared storage is $TMP/shared; the key directory holds the learner's key pair, one
 # worker key pair and the allow-list naming that worker.
 RUN_DIR=$TMP/shared/run
@@ -52,7 +41,7 @@ KEYS=$TMP/shared/keys
 "$BIN_DIR/dronerl" keygen --out "$KEYS" --name worker > /dev/null
 grep -v '^#' "$KEYS/worker.public" > "$KEYS/allowed_keys"
 
-CONFIG=$(test_config "$SOURCE_DIR" "$BIN_DIR" "$TMP")
+CONFIG=$SOURCE_DIR/configs/smoke.yaml
 # Learner + 1 worker: one task per CPU of a 2-CPU machine, with the script's --exact steps.
 JOB_ID=$(DRONERL_BIN=$BIN_DIR DRONERL_CONFIG=$CONFIG \
   DRONERL_SET="--set train.total_env_steps=40000 --set train.max_wall_s=20" \
@@ -91,15 +80,8 @@ echo "--- job: state $state, exit code $exit_code ---"
 [ "$exit_code" = "0:0" ] || fail "job exit code is '$exit_code', not 0:0"
 [ -n "$status_json" ] || fail "the learner never answered status during the run"
 grep -q '"policy_version"' <<< "$status_json" || fail "status lacks policy_version"
-checkpoint_note="checkpoint written"
-checkpoints=$(find "$RUN_DIR" -name '*.ckpt' -o -name 'checkpoint*' | head -n 5)
-if [ -n "$checkpoints" ]; then
-  echo "checkpoint: $checkpoints"
-elif grep -q "written through common/checkpoint once that lands" "$SOURCE_DIR/learner/training_session.cc"; then
-  echo "WARNING: this build's learner does not write checkpoints yet (learner/training_session.cc); checkpoint check not applied"
-  checkpoint_note="no checkpoint (this build writes none yet)"
-else
-  fail "no checkpoint in $RUN_DIR: $(ls "$RUN_DIR")"
-fi
+checkpoints=$(find "$RUN_DIR" -type f \( -name '*.ckpt' -o -name 'checkpoint*' \) | head -n 5)
+[ -n "$checkpoints" ] || fail "no checkpoint in $RUN_DIR: $(ls -R "$RUN_DIR")"
+echo "checkpoint: $checkpoints"
 grep -q "learner exited with 0" "$TMP/shared/job.out" || fail "the batch script did not see the learner end cleanly"
-echo "PASS: Slurm job $JOB_ID_DONE completed with exit code 0:0, status answered, $checkpoint_note"
+echo "PASS: Slurm job $JOB_ID_DONE completed with exit code 0:0, status answered, checkpoint written"

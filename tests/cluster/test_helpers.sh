@@ -27,21 +27,6 @@ wait_for_file() {  # path, seconds
   return 1
 }
 
-# configs/smoke.yaml where this build has the drone world; otherwise configs/cartpole.yaml
-# (said on stderr), so the cluster tests exercise the real programs either way.
-test_config() {  # source dir, bin dir, scratch dir
-  local out
-  out=$(timeout 2 "$2/dronerl-learner" --config "$1/configs/smoke.yaml" --run-dir "$3/probe" \
-    --set cluster.bind_host=127.0.0.1 2>&1 || true)
-  rm -rf "$3/probe"
-  if grep -q "not part of this build" <<< "$out"; then
-    echo "note: this build has no drone world; using configs/cartpole.yaml" >&2
-    echo "$1/configs/cartpole.yaml"
-  else
-    echo "$1/configs/smoke.yaml"
-  fi
-}
-
 # Stops processes by pid: TERM, a moment, then KILL; waits for each.
 stop_pids() {
   local pid
