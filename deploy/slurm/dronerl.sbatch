@@ -92,7 +92,7 @@ while :; do
   wait "$learner_pid" || learner_rc=$?
   kill -0 "$learner_pid" 2>/dev/null || break
 done
-echo "dronerl.sbatch: learner exited with $learner_rc; stopping the workers"
+echo "dronerl.sbatch: learner exited with $learner_rc; stopping the workers (srun reports them killed)"
 kill -TERM "$workers_pid" 2>/dev/null || true
 wait "$workers_pid" 2>/dev/null || true
 exit "$learner_rc"
