@@ -1,0 +1,106 @@
+// TrainingSession: merge -> A2CLearner::Update -> window, counters, metrics, checkpoints.
+#include "learner/training_session.h"
+
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+#include "common/env_factory.h"
+#include "common/policy_weights.h"
+#include "learner/rollout_merge.h"
+
+namespace dronerl {
+
+TrainingSession::TrainingSession(const Config& config, const std::string& run_dir, bool resume)
+    : config_(config),
+      run_(run_dir, config, resume),
+      store_(run_.checkpoints(), config.train.keep_checkpoints),
+      window_(config.train.success_window),
+      config_yaml_(ConfigToYaml(config)) {
+  {
+    const auto probe = MakeEnv(config_);  // the env's sizes shape the network
+    obs_size_ = probe->observation_size();
+    action_count_ = probe->action_count();
+  }
+  learner_ = std::make_unique<A2CLearner>(config_.network, config_.a2c,
+                                          ShapeFor(config_.network, obs_size_, action_count_),
+                                          config_.train.seed, config_.train.total_env_steps);
+  if (resume) {
+    proto::Checkpoint checkpoint;
+    const auto path = store_.LoadNewest(
+        [&](const proto::Checkpoint& c) { return CheckCheckpointFits(c, *learner_); }, &checkpoint);
+    if (!path)
+      throw std::runtime_error("--resume: no loadable checkpoint in " + store_.dir().string());
+    RestoreCheckpoint(checkpoint, learner_.get(), &counters_, &window_);
+    wall_before_s_ = counters_.wall_s;
+    last_checkpoint_ = path->string();
+    spdlog::info("resumed from {}: {} env steps, iteration {}", path->string(),
+                 learner_->env_steps(), counters_.iterations);
+  }
+  metrics_ = std::make_unique<MetricsCsv>(run_.metrics_csv());
+  steps_at_last_log_ = learner_->env_steps();
+  RefreshWeights();
+}
+
+double TrainingSession::wall_s() const {
+  return wall_before_s_ +
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void TrainingSession::RefreshWeights() {
+  weights_.set_version(learner_->version());
+  *weights_.mutable_policy() =
+      ToProto(learner_->net(), learner_->normalizer(), learner_->version());
+}
+
+void TrainingSession::Update(std::span<const Rollout> batch) {
+  MergeRollouts(batch, &merged_);
+  last_stats_ = learner_->Update({&merged_, 1});
+  ++counters_.iterations;
+  for (const EpisodeSummary& e : merged_.episodes) window_.Add(e.episode_return, e.outcome);
+  counters_.episodes += static_cast<int64_t>(merged_.episodes.size());
+  RefreshWeights();
+  if (counters_.iterations % config_.train.checkpoint_every_iters == 0) SaveCheckpoint();
+}
+
+void TrainingSession::MaybeLog(bool force) {
+  const double now = wall_s();
+  const double since = now - last_log_s_;
+  if (!force && since < config_.train.log_every_s) return;
+  if (since > 0)
+    steps_per_sec_ = static_cast<double>(learner_->env_steps() - steps_at_last_log_) / since;
+  MetricsRow row;
+  row.env_steps = learner_->env_steps();
+  row.wall_s = now;
+  row.steps_per_sec = steps_per_sec_;
+  row.mean_return = window_.mean_return();
+  row.success_rate = window_.success_rate();
+  row.stats = last_stats_;
+  metrics_->Append(row);
+  spdlog::info(
+      "iter {} | steps {} | {:.0f} steps/s | return {:.2f} | success {:.1f}% ({} "
+      "episodes) | entropy {:.3f}",
+      counters_.iterations, learner_->env_steps(), steps_per_sec_, row.mean_return,
+      100.0 * row.success_rate, window_.size(), last_stats_.entropy);
+  last_log_s_ = now;
+  steps_at_last_log_ = learner_->env_steps();
+}
+
+std::string TrainingSession::StopReason() const {
+  const TrainOptions& train = config_.train;
+  if (learner_->env_steps() >= train.total_env_steps) return "total_env_steps";
+  if (wall_s() >= train.max_wall_s) return "max_wall_s";
+  if (window_.full() && window_.success_rate() >= train.target_success_rate)
+    return "target_success_rate";
+  return "";
+}
+
+void TrainingSession::SaveCheckpoint() {
+  counters_.wall_s = wall_s();
+  // Workers own their collectors' RNGs; a resumed run's workers start fresh episodes.
+  const auto path = store_.Write(MakeCheckpoint(*learner_, counters_, window_, "", config_yaml_),
+                                 counters_.iterations);
+  last_checkpoint_ = path.string();
+}
+
+}  // namespace dronerl

@@ -1,0 +1,83 @@
+// The distributed learner's training state, built from serial mode's parts: the A2C learner
+// (the same update), the run directory, the recent-episode window, metrics.csv, checkpoints
+// and --resume. A barrier batch goes in, the next weights version comes out.
+// Single-threaded (the learner's loop).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "common/checkpoint.h"
+#include "common/config.h"
+#include "common/rollout.h"
+#include "learner/a2c_learner.h"
+#include "learner/run_directory.h"
+#include "learner/training_progress.h"
+#include "learner/training_state.h"
+#include "wire.pb.h"
+
+namespace dronerl {
+
+class TrainingSession {
+ public:
+  // A fresh run in `run_dir` (empty: runs/<timestamp>), or with `resume` the newest good
+  // checkpoint there (counters, window, weights and optimizer continue). Throws
+  // std::runtime_error / std::invalid_argument with one clear line on start-up problems.
+  TrainingSession(const Config& config, const std::string& run_dir, bool resume);
+
+  const std::filesystem::path& run_dir() const { return run_.path(); }
+  int obs_size() const { return obs_size_; }
+  int action_count() const { return action_count_; }
+  uint64_t version() const { return learner_->version(); }
+  int64_t iterations() const { return counters_.iterations; }
+  int64_t env_steps() const { return learner_->env_steps(); }
+  int64_t episodes() const { return counters_.episodes; }
+  const EpisodeWindow& window() const { return window_; }
+  const std::string& last_checkpoint() const { return last_checkpoint_; }
+  const wire::Weights& weights() const { return weights_; }  // of version()
+
+  // One A2C update from a barrier's rollouts (ordered by worker id), merged into one block
+  // so that the update sees exactly serial mode's batch; checkpoints every
+  // checkpoint_every_iters.
+  void Update(std::span<const Rollout> batch);
+
+  // A metrics.csv row and a progress line when log_every_s has passed (or `force`).
+  void MaybeLog(bool force = false);
+
+  // The stop criterion that holds ("total_env_steps", "max_wall_s", "target_success_rate"),
+  // or "".
+  std::string StopReason() const;
+
+  double wall_s() const;  // training wall time, continued across --resume
+  double steps_per_sec() const { return steps_per_sec_; }
+
+  void SaveCheckpoint();
+
+ private:
+  void RefreshWeights();
+
+  Config config_;
+  RunDirectory run_;
+  CheckpointStore store_;
+  int obs_size_ = 0;
+  int action_count_ = 0;
+  std::unique_ptr<A2CLearner> learner_;
+  EpisodeWindow window_;
+  TrainingCounters counters_;
+  std::unique_ptr<MetricsCsv> metrics_;
+  std::string config_yaml_;
+  std::string last_checkpoint_;
+  wire::Weights weights_;
+  Rollout merged_;
+  A2CStats last_stats_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double wall_before_s_ = 0.0;
+  double last_log_s_ = 0.0;
+  int64_t steps_at_last_log_ = 0;
+  double steps_per_sec_ = 0.0;
+};
+
+}  // namespace dronerl
