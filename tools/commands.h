@@ -8,19 +8,18 @@
 
 namespace dronerl {
 
-void AddConfigCommand(CLI::App& app, int* exit_code);
+// One per subcommand, in the order `dronerl --help` lists them; each in tools/<name>_command.cc.
+void AddTrainCommand(CLI::App& app, int* exit_code);
+void AddEvalCommand(CLI::App& app, int* exit_code);
 void AddReportCommand(CLI::App& app, int* exit_code);
+void AddStatusCommand(CLI::App& app, int* exit_code);
+void AddTownCommand(CLI::App& app, int* exit_code);
+void AddPlanCommand(CLI::App& app, int* exit_code);
+void AddBenchCommand(CLI::App& app, int* exit_code);
+void AddKeygenCommand(CLI::App& app, int* exit_code);
+void AddConfigCommand(CLI::App& app, int* exit_code);
 
 // The Table 1 Markdown of `dronerl report` for these evaluation report files.
 std::string RenderReportTable(const std::vector<std::string>& paths);
-void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
-void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
-void AddTrainCommand(CLI::App& app, int* exit_code);  // tools/train_command.cc
-void AddEvalCommand(CLI::App& app, int* exit_code);   // tools/eval_command.cc
-void AddKeygenCommand(CLI::App& app, int* exit_code);
-void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
-void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
-void AddTrainCommand(CLI::App& app, int* exit_code);
-void AddStatusCommand(CLI::App& app, int* exit_code);
 
 }  // namespace dronerl

@@ -10,17 +10,14 @@ int main(int argc, char** argv) {
   CLI::App app{"dronerl: train and compare drone navigation agents"};
   app.require_subcommand(1);
   int exit_code = 0;
-  dronerl::AddConfigCommand(app, &exit_code);
-  dronerl::AddReportCommand(app, &exit_code);
-  dronerl::AddTownCommand(app, &exit_code);
-  dronerl::AddBenchCommand(app, &exit_code);
   dronerl::AddTrainCommand(app, &exit_code);
   dronerl::AddEvalCommand(app, &exit_code);
-  dronerl::AddKeygenCommand(app, &exit_code);
+  dronerl::AddReportCommand(app, &exit_code);
+  dronerl::AddStatusCommand(app, &exit_code);
   dronerl::AddTownCommand(app, &exit_code);
   dronerl::AddBenchCommand(app, &exit_code);
-  dronerl::AddTrainCommand(app, &exit_code);
-  dronerl::AddStatusCommand(app, &exit_code);
+  dronerl::AddKeygenCommand(app, &exit_code);
+  dronerl::AddConfigCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
