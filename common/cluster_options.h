@@ -14,7 +14,8 @@ struct ClusterOptions {
   int status_port = 0;
   int barrier_timeout_ms = 5000;
   int heartbeat_interval_ms = 500;
-  int heartbeat_liveness = 6;  // missed heartbeats before a peer is dropped
+  int heartbeat_liveness = 6;           // missed heartbeats before a peer is dropped
+  int worker_start_timeout_ms = 60000;  // a welcomed worker's time to build its envs
   int max_message_mb = 64;  // one message; the socket drops a peer sending over twice this
   int min_workers = 1;      // training workers that must have joined before iteration 1
 
@@ -27,6 +28,7 @@ struct ClusterOptions {
     v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
     v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
     v.Field("heartbeat_liveness", heartbeat_liveness, Positive());
+    v.Field("worker_start_timeout_ms", worker_start_timeout_ms, Positive());
     v.Field("max_message_mb", max_message_mb, InRange(1, 1024));
     v.Field("min_workers", min_workers, InRange(1, 4096));
   }

@@ -75,6 +75,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   wire::Envelope envelope;
   *envelope.mutable_weights() = session_.weights();
   weights_message_ = EncodeEnvelope(envelope);
+  barrier_ = RolloutBarrier(session_.version());
 }
 
 LearnerServer::~LearnerServer() = default;
@@ -163,6 +164,7 @@ void LearnerServer::HandleControl() {
       continue;
     }
     registry_.Heard(*worker, NowMs());
+    worker->ready = true;  // it speaks after its welcome, so its envs are built
     switch (envelope.body_case()) {
       case wire::Envelope::kHeartbeat:
         break;
@@ -184,8 +186,6 @@ void LearnerServer::HandleControl() {
 void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& hello) {
   const int envs = hello.envs() > 0 ? hello.envs() : config_.train.num_envs;
   WorkerRecord& w = registry_.Join(routing_id, hello, envs, NowMs());
-  // A worker joining while a barrier is open rolls out from the next version on.
-  w.first_version = session_.version() + (barrier_.empty() ? 0 : 1);
   wire::Envelope envelope;
   auto* welcome = envelope.mutable_welcome();
   welcome->set_worker_id(w.id);
@@ -197,10 +197,9 @@ void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& he
   *welcome->mutable_weights() = session_.weights();
   welcome->set_heartbeat_interval_ms(config_.cluster.heartbeat_interval_ms);
   welcome->set_heartbeat_liveness(config_.cluster.heartbeat_liveness);
-  welcome->set_first_version(w.first_version);
   SendTo(routing_id, envelope);
-  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} from version {}", w.id,
-               w.host, w.pid, RoleName(w.role), envs, w.env_offset, w.first_version);
+  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} at version {}", w.id,
+               w.host, w.pid, RoleName(w.role), envs, w.env_offset, session_.version());
 }
 
 void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout) {
@@ -259,7 +258,7 @@ void LearnerServer::SendHeartbeats() {
 void LearnerServer::DropSilentWorkers() {
   const auto& c = config_.cluster;
   const int64_t timeout = int64_t{c.heartbeat_interval_ms} * c.heartbeat_liveness;
-  for (uint32_t id : registry_.DropSilent(NowMs(), timeout)) {
+  for (uint32_t id : registry_.DropSilent(NowMs(), timeout, c.worker_start_timeout_ms)) {
     barrier_.Drop(id);
     spdlog::warn("worker {} dropped: silent for more than {} ms", id, timeout);
   }
@@ -268,26 +267,29 @@ void LearnerServer::DropSilentWorkers() {
 void LearnerServer::AdvanceBarrier() {
   const int64_t now = NowMs();
   const uint64_t version = session_.version();
-  if (barrier_.empty()) {
-    const auto live = registry_.LiveTrainerIds(version);
-    const size_t needed = !updated_ ? static_cast<size_t>(config_.cluster.min_workers) : 1;
+  if (!barrier_.is_open()) {
+    const auto live = registry_.LiveTrainerIds();
+    // Before this process's first update, wait for min_workers so that a fixed set of
+    // workers shapes every batch from the start (reproducible runs, no lone first worker).
+    const size_t needed = updated_ ? 1 : static_cast<size_t>(config_.cluster.min_workers);
     if (live.size() >= needed) {
       barrier_.Open(version, live, now);
       state_ = "training";
-    } else if (live.empty()) {
+    } else {
       state_ = "waiting_for_workers";
     }
     return;
   }
   const bool timed_out = barrier_.TimedOut(now, config_.cluster.barrier_timeout_ms);
   if (!barrier_.complete() && !timed_out) return;
-  if (barrier_.received() == 0) {  // timed out with nothing: wait again with whoever is live
-    barrier_.Open(version, registry_.LiveTrainerIds(version), now);
+  if (barrier_.received() == 0) {  // everyone it waited for died or stayed silent: wait anew
+    barrier_.Close();
     return;
   }
-  for (uint32_t id : barrier_.pending())
+  for (uint32_t id : barrier_.pending()) {
     spdlog::warn("worker {} lagging: no rollout of version {} within {} ms", id, version,
                  config_.cluster.barrier_timeout_ms);
+  }
   const std::vector<Rollout> batch = barrier_.Take();
   session_.Update(batch);
   updated_ = true;
@@ -300,7 +302,8 @@ void LearnerServer::AdvanceBarrier() {
     rate_window_steps_ = session_.env_steps();
   }
   session_.MaybeLog();
-  barrier_.Open(session_.version(), registry_.LiveTrainerIds(session_.version()), now);
+  const auto live = registry_.LiveTrainerIds();
+  if (!live.empty()) barrier_.Open(session_.version(), live, now);
 }
 
 void LearnerServer::HandleStatus() {

@@ -1,28 +1,25 @@
-// The rollout barrier: membership fixed at Open, stale and unexpected rollouts refused.
+// The rollout barrier: one rollout per worker and version, stale versions refused.
 #include "learner/rollout_barrier.h"
 
 namespace dronerl {
 
-void RolloutBarrier::Open(uint64_t version, std::vector<uint32_t> expected, int64_t now_ms) {
+void RolloutBarrier::Open(uint64_t version, const std::vector<uint32_t>& expected, int64_t now_ms) {
+  if (version != version_) received_.clear();
   version_ = version;
+  open_ = true;
   opened_ms_ = now_ms;
-  expected_ = std::set<uint32_t>(expected.begin(), expected.end());
-  pending_ = expected_;
-  received_.clear();
+  pending_.clear();
+  for (uint32_t id : expected)
+    if (!received_.count(id)) pending_.insert(id);
 }
 
 RolloutBarrier::OfferResult RolloutBarrier::Offer(uint32_t worker_id, Rollout&& rollout) {
   if (rollout.policy_version < version_) return OfferResult::kStale;
-  if (rollout.policy_version != version_ || !pending_.count(worker_id))
+  if (rollout.policy_version != version_ || received_.count(worker_id))
     return OfferResult::kUnexpected;
   pending_.erase(worker_id);
   received_[worker_id] = std::move(rollout);
   return OfferResult::kAccepted;
-}
-
-void RolloutBarrier::Drop(uint32_t worker_id) {
-  pending_.erase(worker_id);
-  if (!received_.count(worker_id)) expected_.erase(worker_id);
 }
 
 std::vector<Rollout> RolloutBarrier::Take() {
@@ -30,8 +27,8 @@ std::vector<Rollout> RolloutBarrier::Take() {
   batch.reserve(received_.size());
   for (auto& [id, rollout] : received_) batch.push_back(std::move(rollout));
   received_.clear();
-  expected_.clear();
   pending_.clear();
+  open_ = false;
   return batch;
 }
 

@@ -67,6 +67,7 @@ void TrainingSession::MaybeLog(bool force) {
   const double now = wall_s();
   const double since = now - last_log_s_;
   if (!force && since < config_.train.log_every_s) return;
+  if (force && last_log_s_ > 0 && learner_->env_steps() == steps_at_last_log_) return;
   if (since > 0)
     steps_per_sec_ = static_cast<double>(learner_->env_steps() - steps_at_last_log_) / since;
   MetricsRow row;

@@ -35,10 +35,11 @@ WorkerRecord* WorkerRegistry::Find(uint32_t id) {
   return it == workers_.end() ? nullptr : &it->second;
 }
 
-std::vector<uint32_t> WorkerRegistry::DropSilent(int64_t now_ms, int64_t timeout_ms) {
+std::vector<uint32_t> WorkerRegistry::DropSilent(int64_t now_ms, int64_t timeout_ms,
+                                                 int64_t start_timeout_ms) {
   std::vector<uint32_t> dropped;
   for (auto& [id, w] : workers_) {
-    if (w.alive && now_ms - w.last_heard_ms > timeout_ms) {
+    if (w.alive && now_ms - w.last_heard_ms > (w.ready ? timeout_ms : start_timeout_ms)) {
       w.alive = false;
       live_by_routing_id_.erase(w.routing_id);
       dropped.push_back(id);
@@ -47,10 +48,10 @@ std::vector<uint32_t> WorkerRegistry::DropSilent(int64_t now_ms, int64_t timeout
   return dropped;
 }
 
-std::vector<uint32_t> WorkerRegistry::LiveTrainerIds(uint64_t version) const {
+std::vector<uint32_t> WorkerRegistry::LiveTrainerIds() const {
   std::vector<uint32_t> ids;
   for (const auto& [id, w] : workers_)
-    if (w.alive && w.trains() && w.first_version <= version) ids.push_back(id);
+    if (w.alive && w.ready && w.trains()) ids.push_back(id);
   return ids;
 }
 

@@ -19,8 +19,8 @@ struct WorkerRecord {
   int pid = 0;
   wire::Role role = wire::ROLE_ANY;
   int envs = 0;
-  int64_t env_offset = 0;      // global index of its env 0
-  uint64_t first_version = 0;  // the first weights version it was asked to roll out
+  int64_t env_offset = 0;  // global index of its env 0
+  bool ready = false;      // has spoken since its welcome: its envs are built
   int64_t joined_ms = 0;
   int64_t last_heard_ms = 0;
   bool alive = true;
@@ -43,11 +43,12 @@ class WorkerRegistry {
 
   void Heard(WorkerRecord& worker, int64_t now_ms) { worker.last_heard_ms = now_ms; }
 
-  // Marks members silent for longer than `timeout_ms` as dead and returns their ids.
-  std::vector<uint32_t> DropSilent(int64_t now_ms, int64_t timeout_ms);
+  // Marks members silent for longer than `timeout_ms` (`start_timeout_ms` for members still
+  // building their envs after the welcome) as dead and returns their ids.
+  std::vector<uint32_t> DropSilent(int64_t now_ms, int64_t timeout_ms, int64_t start_timeout_ms);
 
-  // Live training members expected to roll out `version` (joined for it or earlier), ascending.
-  std::vector<uint32_t> LiveTrainerIds(uint64_t version) const;
+  // Live, ready training members (the ones a barrier waits for), ascending.
+  std::vector<uint32_t> LiveTrainerIds() const;
   int live_count() const;
   const std::map<uint32_t, WorkerRecord>& workers() const { return workers_; }
 

@@ -8,6 +8,7 @@
 #include "common/config.h"
 #include "learner/serial_trainer.h"
 #include "tools/commands.h"
+#include "tools/local_launcher.h"
 
 namespace dronerl {
 
@@ -19,6 +20,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
     std::string run_dir;
     bool resume = false;
     bool serial = false;
+    int workers = 0;
   };
   auto flags = std::make_shared<Flags>();
   cmd->add_option("--config", flags->config, "YAML config file")->required();
@@ -26,12 +28,26 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--run-dir", flags->run_dir, "run directory (default runs/<timestamp>)");
   cmd->add_flag("--resume", flags->resume, "continue from the run dir's newest good checkpoint");
   cmd->add_flag("--serial", flags->serial, "envs and learner in this one process");
+  cmd->add_option("--workers", flags->workers,
+                  "a learner and N worker processes on this machine (tools/local_launcher.h)")
+      ->check(CLI::Range(1, 256))
+      ->excludes("--serial");
   cmd->callback([=] {
     const Config config = LoadConfig(flags->config, flags->sets);
     if (flags->resume && flags->run_dir.empty())
       throw CLI::ValidationError("--resume", "needs --run-dir (the run to continue)");
+    if (flags->workers > 0) {
+      LocalLaunchOptions launch;
+      launch.config_path = flags->config;
+      launch.sets = flags->sets;
+      launch.run_dir = flags->run_dir;
+      launch.resume = flags->resume;
+      launch.workers = flags->workers;
+      *exit_code = RunLocalCluster(launch);
+      return;
+    }
     if (!flags->serial)
-      throw CLI::ValidationError("train", "choose a mode: --serial (one process)");
+      throw CLI::ValidationError("train", "choose a mode: --serial (one process) or --workers N");
     const TrainResult result = RunSerialTraining(config, {flags->run_dir, flags->resume});
     *exit_code = 0;
     (void)result;

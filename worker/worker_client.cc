@@ -115,7 +115,6 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
   limits_.max_message_bytes = static_cast<size_t>(config_.cluster.max_message_mb) << 20;
   env_offset_ = welcome.env_offset();
   envs_ = welcome.envs();
-  first_version_ = welcome.first_version();
   heartbeat_interval_ms_ = welcome.heartbeat_interval_ms();
   heartbeat_liveness_ = welcome.heartbeat_liveness();
   const auto [host, port] = SplitEndpoint(welcome.weights_endpoint());
@@ -161,8 +160,8 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
   zmq::pollitem_t items[] = {{control_->handle(), 0, ZMQ_POLLIN, 0},
                              {weights_->handle(), 0, ZMQ_POLLIN, 0}};
   while (!stop.load()) {
-    const bool ready = trains && policy_ && policy_->version >= first_version_ &&
-                       (!last_rolled_version_ || policy_->version > *last_rolled_version_);
+    const bool ready =
+        trains && policy_ && (!last_rolled_version_ || policy_->version > *last_rolled_version_);
     zmq::poll(items, 2, std::chrono::milliseconds(ready ? 0 : 20));
     // Weights broadcasts: decode each, keep the newest.
     while (ReceiveMessage(*weights_, limits_.max_message_bytes, 1, &frames) == ReceiveStatus::kOk) {
@@ -202,8 +201,7 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
       next_heartbeat_ms = now + heartbeat_interval_ms_;
     }
     if (!trains) continue;
-    if (policy_ && policy_->version >= first_version_ &&
-        (!last_rolled_version_ || policy_->version > *last_rolled_version_)) {
+    if (policy_ && (!last_rolled_version_ || policy_->version > *last_rolled_version_)) {
       CollectAndSend();
     } else if ((!policy_ || learner_version_ > policy_->version) && now >= next_request_ms) {
       // A missed broadcast (PUB drops for slow joiners): ask on the control socket.

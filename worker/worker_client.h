@@ -64,7 +64,6 @@ class WorkerClient {
   Config config_;
   int64_t env_offset_ = -1;
   int envs_ = 0;
-  uint64_t first_version_ = 0;
   int heartbeat_interval_ms_ = 500;
   int heartbeat_liveness_ = 6;
   std::string weights_endpoint_;
