@@ -11,5 +11,6 @@ void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
 void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
 void AddTrainCommand(CLI::App& app, int* exit_code);
 void AddStatusCommand(CLI::App& app, int* exit_code);
+void AddDistBenchCommands(CLI::App& bench, int* exit_code);  // tools/dist_bench_command.cc
 
 }  // namespace dronerl

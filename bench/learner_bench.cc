@@ -1,0 +1,306 @@
+// RunLearnerBench: measure a worker core, prepare rollouts, profile the learner's steps
+// in-process, then drive a real learner with replaying peers over TCP loopback.
+#include "bench/learner_bench.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+#include <zmq.hpp>
+
+#include "common/child_process.h"
+#include "common/config.h"
+#include "common/env_factory.h"
+#include "common/policy_weights.h"
+#include "common/status_client.h"
+#include "common/wire.h"
+#include "common/zmq_sockets.h"
+#include "learner/a2c_learner.h"
+#include "learner/rollout_merge.h"
+#include "worker/rollout_collector.h"
+
+namespace dronerl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string ProgramDir() {
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::string(".") : exe.parent_path().string();
+}
+
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "dronerl-bench-XXXXXX").string();
+    path = mkdtemp(pattern.data());
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
+// Replays prepared rollouts to a learner: P DEALER peers and one SUB; every new weights
+// version gets one rollout from each peer, tagged with it.
+class ReplayPeers {
+ public:
+  ReplayPeers(const std::string& control, int peers, int envs, std::vector<wire::Envelope> rollouts)
+      : rollouts_(std::move(rollouts)) {
+    SocketSettings settings;
+    settings.linger_ms = 0;
+    settings.send_timeout_ms = 2000;
+    const std::string host = control.substr(0, control.rfind(':'));
+    for (int p = 0; p < peers; ++p) {
+      peers_.push_back(
+          MakeSocket(context_, zmq::socket_type::dealer, SocketSide::kClient, settings));
+      peers_.back().connect(control);
+      wire::Envelope hello;
+      hello.mutable_hello()->set_host("replay");
+      hello.mutable_hello()->set_pid(getpid());
+      hello.mutable_hello()->set_role(wire::ROLE_TRAIN);
+      hello.mutable_hello()->set_envs(envs);
+      Send(peers_.back(), EncodeEnvelope(hello));
+      wire::Envelope welcome = Receive(peers_.back(), 10000);
+      if (!welcome.has_welcome()) throw std::runtime_error("replay peer got no welcome");
+      if (p == 0) {
+        weights_.emplace(
+            MakeSocket(context_, zmq::socket_type::sub, SocketSide::kClient, settings));
+        weights_->set(zmq::sockopt::subscribe, "");
+        const std::string w = welcome.welcome().weights_endpoint();
+        weights_->connect(host + w.substr(w.rfind(':')));
+      }
+    }
+  }
+
+  // Serves versions until `seconds` pass.
+  void Run(double seconds) {
+    const auto start = Clock::now();
+    uint64_t version = 0;
+    bool sent_for_version = false;
+    auto last_progress = Clock::now();
+    while (Since(start) < seconds) {
+      if (!sent_for_version) {
+        for (size_t p = 0; p < peers_.size(); ++p) {
+          wire::Envelope& e = rollouts_[(p + version) % rollouts_.size()];
+          e.mutable_rollout()->set_policy_version(version);
+          Send(peers_[p], EncodeEnvelope(e));
+        }
+        sent_for_version = true;
+      }
+      zmq::pollitem_t item{weights_->handle(), 0, ZMQ_POLLIN, 0};
+      zmq::poll(&item, 1, std::chrono::milliseconds(20));
+      zmq::message_t message;
+      while (weights_->recv(message, zmq::recv_flags::dontwait)) {
+        wire::Envelope e;
+        if (DecodeEnvelope(message.data(), message.size(), limits_, &e).ok() && e.has_weights() &&
+            e.weights().version() > version) {
+          version = e.weights().version();
+          sent_for_version = false;
+          last_progress = Clock::now();
+        }
+      }
+      for (auto& peer : peers_) {  // drain heartbeats and replies; keep the peers heard
+        while (peer.recv(message, zmq::recv_flags::dontwait)) {
+          wire::Envelope e;
+          if (DecodeEnvelope(message.data(), message.size(), limits_, &e).ok() && e.has_weights() &&
+              e.weights().version() > version) {
+            version = e.weights().version();
+            sent_for_version = false;
+            last_progress = Clock::now();
+          }
+        }
+      }
+      if (Since(last_progress) > 0.1) {  // a missed broadcast: ask, and keep heartbeating
+        for (auto& peer : peers_) {
+          wire::Envelope request;
+          request.mutable_weights_request()->set_have_version(version);
+          Send(peer, EncodeEnvelope(request));
+        }
+        last_progress = Clock::now();
+      }
+    }
+  }
+
+ private:
+  static void Send(zmq::socket_t& socket, const std::string& bytes) {
+    (void)socket.send(zmq::buffer(bytes), zmq::send_flags::none);
+  }
+  wire::Envelope Receive(zmq::socket_t& socket, int timeout_ms) {
+    wire::Envelope e;
+    const auto start = Clock::now();
+    while (Since(start) * 1000 < timeout_ms) {
+      zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
+      zmq::poll(&item, 1, std::chrono::milliseconds(50));
+      zmq::message_t message;
+      if (socket.recv(message, zmq::recv_flags::dontwait) &&
+          DecodeEnvelope(message.data(), message.size(), limits_, &e).ok() && e.has_welcome())
+        return e;
+    }
+    return e;
+  }
+
+  zmq::context_t context_{1};
+  WireLimits limits_;
+  std::vector<zmq::socket_t> peers_;
+  std::optional<zmq::socket_t> weights_;
+  std::vector<wire::Envelope> rollouts_;
+};
+
+}  // namespace
+
+LearnerBenchResult RunLearnerBench(const LearnerBenchOptions& o) {
+  const Config config = LoadConfig(o.config_path, o.sets);
+  LearnerBenchResult r;
+  r.peers = o.peers;
+  r.envs_per_peer = o.envs_per_peer;
+  r.n_steps = config.a2c.n_steps;
+
+  // 1. One worker core: a collector of envs_per_peer envs with the initial policy.
+  std::vector<std::unique_ptr<Env>> envs;
+  for (int e = 0; e < o.envs_per_peer; ++e) envs.push_back(MakeEnv(config));
+  const int obs_size = envs[0]->observation_size();
+  const int action_count = envs[0]->action_count();
+  RolloutCollector collector(std::move(envs), config.a2c.n_steps, config.train.seed, 0);
+  A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, action_count),
+                     config.train.seed, config.train.total_env_steps);
+  Rollout rollout;
+  collector.Collect(learner.net(), learner.normalizer(), 0, &rollout);  // warm-up
+  int64_t collected = 0;
+  const auto collect_start = Clock::now();
+  std::vector<wire::Envelope> prepared;
+  while (Since(collect_start) < 1.5) {
+    collector.Collect(learner.net(), learner.normalizer(), 0, &rollout);
+    collected += rollout.env_steps();
+    if (prepared.size() < 8) {
+      prepared.emplace_back();
+      RolloutToWire(rollout, prepared.back().mutable_rollout());
+    }
+  }
+  r.worker_core_steps_per_sec = static_cast<double>(collected) / Since(collect_start);
+
+  // 2. Bytes on the wire.
+  const std::string rollout_bytes = EncodeEnvelope(prepared[0]);
+  r.rollout_message_bytes = static_cast<double>(rollout_bytes.size());
+  r.rollout_bytes_per_env_step = r.rollout_message_bytes / static_cast<double>(rollout.env_steps());
+  {
+    wire::Envelope weights;
+    weights.mutable_weights()->set_version(1);
+    *weights.mutable_weights()->mutable_policy() = ToProto(learner.net(), learner.normalizer(), 1);
+    r.weights_broadcast_bytes = static_cast<double>(EncodeEnvelope(weights).size());
+    r.weights_bytes_per_env_step =
+        r.weights_broadcast_bytes / static_cast<double>(rollout.env_steps() * o.peers);
+  }
+
+  // 3. Profile the learner's steps for one iteration of P rollouts, in this process.
+  {
+    WireLimits limits;
+    RolloutShape shape{o.envs_per_peer, config.a2c.n_steps, obs_size, action_count};
+    std::vector<std::string> messages;
+    for (int p = 0; p < o.peers; ++p)
+      messages.push_back(EncodeEnvelope(prepared[p % prepared.size()]));
+    std::vector<Rollout> batch(o.peers);
+    Rollout merged;
+    double decode = 0, merge = 0, update = 0, encode = 0;
+    int iterations = 0;
+    const auto start = Clock::now();
+    while (Since(start) < 2.0 || iterations < 3) {
+      auto t = Clock::now();
+      for (int p = 0; p < o.peers; ++p) {
+        wire::Envelope e;
+        if (!DecodeEnvelope(messages[p].data(), messages[p].size(), limits, &e).ok() ||
+            !CheckRollout(e.rollout(), limits, shape).ok())
+          throw std::runtime_error("prepared rollout failed its checks");
+        RolloutFromWire(e.rollout(), &batch[p]);
+      }
+      decode += Since(t);
+      t = Clock::now();
+      MergeRollouts(batch, &merged);
+      merge += Since(t);
+      t = Clock::now();
+      learner.Update({&merged, 1});
+      update += Since(t);
+      t = Clock::now();
+      wire::Envelope weights;
+      *weights.mutable_weights()->mutable_policy() =
+          ToProto(learner.net(), learner.normalizer(), learner.version());
+      const std::string bytes = EncodeEnvelope(weights);
+      encode += Since(t);
+      ++iterations;
+    }
+    r.decode_us = 1e6 * decode / iterations;
+    r.merge_us = 1e6 * merge / iterations;
+    r.update_us = 1e6 * update / iterations;
+    r.weights_encode_us = 1e6 * encode / iterations;
+    r.profile_steps_per_sec =
+        static_cast<double>(merged.env_steps()) * iterations / (decode + merge + update + encode);
+  }
+
+  // 4. End to end: a real learner process fed by replaying peers.
+  ScratchDir scratch;
+  const std::string bin = o.bin_dir.empty() ? ProgramDir() : o.bin_dir;
+  std::vector<std::string> args = {bin + "/dronerl-learner", "--config", o.config_path, "--run-dir",
+                                   scratch.path.string()};
+  std::vector<std::string> sets = o.sets;
+  sets.insert(sets.end(), {"train.total_env_steps=100000000000",
+                           "train.max_wall_s=" + std::to_string(o.seconds + 60),
+                           "train.checkpoint_every_iters=100000000", "train.log_every_s=1000",
+                           "cluster.min_workers=" + std::to_string(o.peers)});
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  ChildProcess learner_process(args, (scratch.path / "learner.out").string());
+  std::string control, status, error;
+  for (int i = 0; i < 1000 && control.empty(); ++i) {
+    if (!learner_process.running()) throw std::runtime_error("the learner exited at start");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    control = EndpointFromRunDir(scratch.path.string(), "control", &error);
+    status = EndpointFromRunDir(scratch.path.string(), "status", &error);
+  }
+  if (control.empty()) throw std::runtime_error("the learner did not listen: " + error);
+  ReplayPeers peers(control, o.peers, o.envs_per_peer, prepared);
+  peers.Run(0.5);  // warm-up
+  auto steps = [&] {
+    const StatusAnswer answer = QueryStatus(status, 2000, 2);
+    wire::StatusReport report;
+    if (!answer.ok || !ParseStatusJson(answer.json, &report, &error))
+      throw std::runtime_error("the learner did not answer its status");
+    return report.env_steps();
+  };
+  const double steps0 = steps();
+  const auto t0 = Clock::now();
+  peers.Run(o.seconds);
+  const double steps1 = steps();
+  r.learner_steps_per_sec = (steps1 - steps0) / Since(t0);
+  learner_process.Stop(5000);
+  r.ratio = r.learner_steps_per_sec / r.worker_core_steps_per_sec;
+  return r;
+}
+
+std::string ToJson(const LearnerBenchResult& r) {
+  char buf[1024];
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"bench\": \"learner\", \"learner_steps_per_sec\": %.0f, "
+      "\"worker_core_steps_per_sec\": %.0f, \"ratio\": %.2f, \"peers\": %d, "
+      "\"envs_per_peer\": %d, \"n_steps\": %d, \"profile_us_per_iteration\": {\"decode_check\": "
+      "%.1f, \"merge\": %.1f, \"a2c_update\": %.1f, \"weights_encode\": %.1f}, "
+      "\"profile_steps_per_sec\": %.0f, \"rollout_message_bytes\": %.0f, "
+      "\"rollout_bytes_per_env_step\": %.1f, \"weights_broadcast_bytes\": %.0f, "
+      "\"weights_bytes_per_env_step\": %.2f}",
+      r.learner_steps_per_sec, r.worker_core_steps_per_sec, r.ratio, r.peers, r.envs_per_peer,
+      r.n_steps, r.decode_us, r.merge_us, r.update_us, r.weights_encode_us, r.profile_steps_per_sec,
+      r.rollout_message_bytes, r.rollout_bytes_per_env_step, r.weights_broadcast_bytes,
+      r.weights_bytes_per_env_step);
+  return buf;
+}
+
+}  // namespace dronerl

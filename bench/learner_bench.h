@@ -1,0 +1,46 @@
+// The learner capacity benchmark: P load-generating peers replay prepared (really collected)
+// rollout messages to a real dronerl-learner as fast as it publishes weights, so the figure
+// is the env steps per second one learner ingests and trains on, against one worker core's
+// collection rate measured in the same run. An in-process profile of the same steps
+// (decode + check, merge, A2C update, weights encode) shows where the learner's time goes,
+// and the message sizes give the bytes on the wire.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dronerl {
+
+struct LearnerBenchOptions {
+  std::string config_path;
+  std::vector<std::string> sets;
+  double seconds = 5.0;
+  int peers = 4;           // virtual workers, all in the barrier
+  int envs_per_peer = 64;  // envs of each replayed rollout
+  std::string bin_dir;     // empty: beside this program
+};
+
+struct LearnerBenchResult {
+  double learner_steps_per_sec = 0;      // end to end, real learner process over loopback
+  double worker_core_steps_per_sec = 0;  // one core collecting with the policy
+  double ratio = 0;                      // learner / worker core
+  int peers = 0;
+  int envs_per_peer = 0;
+  int n_steps = 0;
+  // Profile of one iteration (P rollouts), microseconds, in this process.
+  double decode_us = 0;  // DecodeEnvelope + shape check + copy, all P
+  double merge_us = 0;
+  double update_us = 0;  // A2CLearner::Update
+  double weights_encode_us = 0;
+  double profile_steps_per_sec = 0;  // env steps / (sum of the above)
+  // Bytes on the wire.
+  double rollout_bytes_per_env_step = 0;
+  double rollout_message_bytes = 0;
+  double weights_broadcast_bytes = 0;
+  double weights_bytes_per_env_step = 0;  // one broadcast per iteration, over its steps
+};
+
+LearnerBenchResult RunLearnerBench(const LearnerBenchOptions& options);
+std::string ToJson(const LearnerBenchResult& result);
+
+}  // namespace dronerl

@@ -1,0 +1,55 @@
+// `dronerl bench scaling|learner`: the distributed system's benchmarks (bench/), as children
+// of `dronerl bench`. Each prints one JSON object.
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/learner_bench.h"
+#include "bench/scaling_bench.h"
+#include "tools/commands.h"
+
+namespace dronerl {
+
+void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
+  {
+    auto* cmd = bench.add_subcommand(
+        "scaling", "serial mode vs a learner + W worker processes over TCP loopback");
+    auto o = std::make_shared<ScalingBenchOptions>();
+    auto json = std::make_shared<bool>(false);
+    o->config_path = "configs/default.yaml";
+    cmd->add_option("--config", o->config_path, "YAML config file");
+    cmd->add_option("--set", o->sets, "override a field: section.key=value (repeatable)");
+    cmd->add_option("--seconds", o->seconds, "measured seconds per mode and round")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--rounds", o->rounds, "alternations of serial and distributed")
+        ->check(CLI::Range(1, 20));
+    cmd->add_option("--workers", o->workers, "worker processes")->check(CLI::Range(1, 64));
+    cmd->add_flag("--json", *json, "print JSON (the only format)");
+    cmd->callback([=] {
+      std::cout << ToJson(RunScalingBench(*o)) << std::endl;
+      *exit_code = 0;
+    });
+  }
+  {
+    auto* cmd = bench.add_subcommand(
+        "learner", "learner capacity: replay prepared rollouts at full speed, profile the update");
+    auto o = std::make_shared<LearnerBenchOptions>();
+    auto json = std::make_shared<bool>(false);
+    o->config_path = "configs/default.yaml";
+    cmd->add_option("--config", o->config_path, "YAML config file");
+    cmd->add_option("--set", o->sets, "override a field: section.key=value (repeatable)");
+    cmd->add_option("--seconds", o->seconds, "measured seconds")->check(CLI::PositiveNumber);
+    cmd->add_option("--peers", o->peers, "replaying peers (virtual workers)")
+        ->check(CLI::Range(1, 256));
+    cmd->add_option("--envs", o->envs_per_peer, "envs per replayed rollout")
+        ->check(CLI::Range(1, 4096));
+    cmd->add_flag("--json", *json, "print JSON (the only format)");
+    cmd->callback([=] {
+      std::cout << ToJson(RunLearnerBench(*o)) << std::endl;
+      *exit_code = 0;
+    });
+  }
+}
+
+}  // namespace dronerl
