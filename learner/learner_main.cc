@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dronerl-learner: the synchronous A2C learner that workers connect to"};
   std::string config_path;
   std::vector<std::string> sets;
-  std::string run_dir = "runs/learner";
+  std::string run_dir;  // empty: runs/<UTC timestamp>, as serial mode
   bool resume = false;
   app.add_option("--config", config_path, "YAML config file")->required();
   app.add_option("--set", sets, "override a field: section.key=value (repeatable)");
