@@ -104,12 +104,13 @@ void Mlp::Forward(std::span<const float> params, const Eigen::Ref<const MatrixRM
   }
 }
 
-void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x,
-                   const Cache& cache, const Eigen::Ref<const MatrixRM>& dy,
-                   std::span<float> grad) const {
-  MatrixRM d = dy;  // dL/d(pre-activation) of the current layer
+void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, Cache& cache,
+                   const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad) const {
+  cache.delta.resize(layers_.size());
+  cache.delta.back() = dy;
   for (size_t l = layers_.size(); l-- > 0;) {
     const Layer& layer = layers_[l];
+    const MatrixRM& d = cache.delta[l];
     MatMap gw(grad.data() + layer.weight_offset, layer.in, layer.out);
     RowMap gb(grad.data() + layer.bias_offset, layer.out);
     gb += d.colwise().sum();
@@ -120,9 +121,10 @@ void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixR
     const MatrixRM& input = cache.hidden[l - 1];
     gw.noalias() += input.transpose() * d;
     ConstMatMap w(params.data() + layer.weight_offset, layer.in, layer.out);
-    MatrixRM d_in = d * w.transpose();
+    MatrixRM& d_in = cache.delta[l - 1];
+    d_in.resize(d.rows(), layer.in);
+    d_in.noalias() = d * w.transpose();
     ActivationBackward(activation_, input, d_in);
-    d.swap(d_in);
   }
 }
 

@@ -33,6 +33,9 @@ class Mlp {
   // Activations of one forward pass, kept for Backward. Owned by the caller, reusable.
   struct Cache {
     std::vector<MatrixRM> hidden;  // post-activation of each hidden layer
+    // Backward's scratch, kept so that large batches do not allocate (and page-fault) anew
+    // on every call.
+    std::vector<MatrixRM> delta;  // dL/d(pre-activation) of each layer
   };
 
   Mlp() = default;
@@ -57,9 +60,8 @@ class Mlp {
 
   // Given dL/dy for the forward pass that filled `cache` from `x`, ADDS dL/dparams into `grad`
   // (same layout as params). Does not compute dL/dx.
-  void Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x,
-                const Cache& cache, const Eigen::Ref<const MatrixRM>& dy,
-                std::span<float> grad) const;
+  void Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, Cache& cache,
+                const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad) const;
 
  private:
   int in_ = 0;

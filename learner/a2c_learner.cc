@@ -95,8 +95,7 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
   }
   // 2. Values of every observation and bootstrap observation in one critic pass.
   bootstrap_obs_.topRows(static_cast<Eigen::Index>(rows)) = obs_;
-  Eigen::VectorXf all_values;
-  net_.Values(bootstrap_obs_, &all_values);
+  net_.critic().Forward(net_.params(), bootstrap_obs_, &all_values_, &value_cache_);
 
   // 3. Advantages and returns per rollout.
   advantages_.resize(rows);
@@ -105,7 +104,7 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
   boot_at = rows;
   for (const Rollout& r : batch) {
     const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
-    const float* v = all_values.data();
+    const float* v = all_values_.data();
     ComputeAdvantages(r, {v + at, n}, {v + boot_at, static_cast<size_t>(r.num_envs)},
                       {v + boot_at + r.num_envs, r.truncated_index.size()}, options_.gamma,
                       options_.gae_lambda, {advantages_.data() + at, n}, {returns_.data() + at, n});

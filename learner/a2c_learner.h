@@ -69,7 +69,8 @@ class A2CLearner {
   int64_t skipped_ = 0;
   // Reused buffers (the update allocates nothing in steady state).
   A2CLossWorkspace workspace_;
-  MatrixRM obs_, bootstrap_obs_;
+  MatrixRM obs_, bootstrap_obs_, all_values_;
+  Mlp::Cache value_cache_;
   std::vector<float> values_, bootstrap_values_, advantages_, returns_, grad_, backup_;
   std::vector<int32_t> actions_;
 };

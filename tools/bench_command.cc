@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bench/env_bench.h"
+#include "bench/learner_bench.h"
 #include "common/config.h"
 #include "tools/commands.h"
 
@@ -32,12 +33,32 @@ void AddEnvBench(CLI::App& bench, int* exit_code) {
   });
 }
 
+// `dronerl bench learner [--config F] [--set k=v]... [--seconds S] --json` (the A2C update)
+void AddLearnerBench(CLI::App& bench, int* exit_code) {
+  auto* cmd = bench.add_subcommand("learner", "time the A2C update and policy inference");
+  auto path = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  auto seconds = std::make_shared<double>(1.0);
+  cmd->add_option("--config", *path, "YAML config file (default: built-in defaults)");
+  cmd->add_option("--set", *sets, "override a field: section.key=value (repeatable)");
+  cmd->add_option("--seconds", *seconds, "wall time per batch shape")->check(CLI::PositiveNumber);
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "print JSON (the only format)");
+  cmd->callback([=] {
+    const Config config =
+        path->empty() ? ParseConfig("", "defaults", *sets) : LoadConfig(*path, *sets);
+    std::cout << LearnerBenchJson(config, RunLearnerBench(config, *seconds)) << "\n";
+    *exit_code = 0;
+  });
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app, int* exit_code) {
   auto* bench = app.add_subcommand("bench", "benchmarks that print JSON figures");
   bench->require_subcommand(1);
   AddEnvBench(*bench, exit_code);
+  AddLearnerBench(*bench, exit_code);
 }
 
 }  // namespace dronerl

@@ -1,0 +1,90 @@
+// RunLearnerBench: timed Update calls on fixed synthetic rollouts.
+#include "bench/learner_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+#include <sstream>
+
+#include "common/actor_critic.h"
+#include "learner/a2c_learner.h"
+
+namespace dronerl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Rollout SyntheticRollout(int num_envs, int n_steps, int obs_size, int actions, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Rollout r;
+  r.num_envs = num_envs;
+  r.n_steps = n_steps;
+  r.obs_size = obs_size;
+  const size_t n = static_cast<size_t>(num_envs) * n_steps;
+  r.obs.resize(n * obs_size);
+  for (float& x : r.obs) x = static_cast<float>(UniformUnit(rng) * 20.0 - 10.0);
+  for (size_t i = 0; i < n; ++i) {
+    r.actions.push_back(static_cast<int32_t>(rng() % actions));
+    r.rewards.push_back(static_cast<float>(UniformUnit(rng)));
+    r.terminated.push_back(rng() % 100 == 0);
+    r.truncated.push_back(0);
+  }
+  r.last_obs.assign(r.obs.begin(), r.obs.begin() + static_cast<long>(num_envs) * obs_size);
+  return r;
+}
+
+}  // namespace
+
+std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double seconds_per_shape) {
+  const int obs_size = 12, actions = 6;
+  const std::vector<std::pair<int, int>> shapes = {
+      {config.train.num_envs, config.a2c.n_steps}, {16, 5}, {32, 8}, {64, 8}, {64, 16}};
+  std::vector<LearnerBenchRow> rows;
+  for (auto [num_envs, n_steps] : shapes) {
+    A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, actions), 1,
+                       1'000'000'000);
+    const Rollout rollout = SyntheticRollout(num_envs, n_steps, obs_size, actions, 3);
+    std::vector<double> times;
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds_per_shape);
+    while (Clock::now() < end || times.size() < 5) {
+      const auto t0 = Clock::now();
+      learner.Update({&rollout, 1});
+      times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+    LearnerBenchRow row;
+    row.num_envs = num_envs;
+    row.n_steps = n_steps;
+    row.update_us = times[times.size() / 2];
+    row.update_env_steps_per_s = static_cast<double>(num_envs) * n_steps / (row.update_us * 1e-6);
+    // Collector-style inference: one actor forward over the E current observations.
+    MatrixRM obs = Eigen::Map<const MatrixRM>(rollout.obs.data(), num_envs, obs_size);
+    MatrixRM logits;
+    const int reps = 2000;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < reps; ++i) learner.net().Logits(obs, &logits);
+    row.inference_us_per_env_step =
+        std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps / num_envs;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string LearnerBenchJson(const Config& config, const std::vector<LearnerBenchRow>& rows) {
+  std::ostringstream out;
+  out << "{\"bench\": \"learner\", \"hidden\": [";
+  for (size_t i = 0; i < config.network.hidden.size(); ++i)
+    out << (i ? ", " : "") << config.network.hidden[i];
+  out << "], \"activation\": \"" << config.network.activation << "\", \"shapes\": [";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    out << (i ? ", " : "") << "{\"num_envs\": " << r.num_envs << ", \"n_steps\": " << r.n_steps
+        << ", \"update_us\": " << r.update_us
+        << ", \"update_env_steps_per_s\": " << static_cast<long>(r.update_env_steps_per_s)
+        << ", \"inference_us_per_env_step\": " << r.inference_us_per_env_step << "}";
+  }
+  out << "]}";
+  return out.str();
+}
+
+}  // namespace dronerl
