@@ -1,11 +1,11 @@
-// `dronerl bench scaling|learner`: the distributed system's benchmarks (bench/), as children
-// of `dronerl bench`. Each prints one JSON object.
+// `dronerl bench scaling|learner-capacity`: the distributed system's benchmarks (bench/), as
+// children of `dronerl bench`. Each prints one JSON object.
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "bench/learner_bench.h"
+#include "bench/learner_capacity_bench.h"
 #include "bench/scaling_bench.h"
 #include "tools/commands.h"
 
@@ -33,8 +33,9 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
   }
   {
     auto* cmd = bench.add_subcommand(
-        "learner", "learner capacity: replay prepared rollouts at full speed, profile the update");
-    auto o = std::make_shared<LearnerBenchOptions>();
+        "learner-capacity",
+        "one learner process fed replayed rollouts at full speed; profile; bytes on the wire");
+    auto o = std::make_shared<CapacityBenchOptions>();
     auto json = std::make_shared<bool>(false);
     o->config_path = "configs/default.yaml";
     cmd->add_option("--config", o->config_path, "YAML config file");
@@ -46,7 +47,7 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
         ->check(CLI::Range(1, 4096));
     cmd->add_flag("--json", *json, "print JSON (the only format)");
     cmd->callback([=] {
-      std::cout << ToJson(RunLearnerBench(*o)) << std::endl;
+      std::cout << ToJson(RunCapacityBench(*o)) << std::endl;
       *exit_code = 0;
     });
   }
