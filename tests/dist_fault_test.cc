@@ -164,8 +164,19 @@ TEST(DistFault, StoppedWorkerIsDroppedThenRejoinsWhenContinued) {
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().workers_alive() == 2; }, 10000));
   const auto rejoined = cluster.Status();
   ASSERT_EQ(rejoined.workers_size(), 3);
-  EXPECT_FALSE(rejoined.workers(1).alive());
-  EXPECT_TRUE(WaitFor([&] { return cluster.Status().workers(2).env_steps() > 0; }, 10000));
+  const int pid = cluster.worker(frozen).pid();
+  int dropped_records = 0;
+  for (const auto& w : rejoined.workers()) dropped_records += w.pid() == pid && !w.alive();
+  EXPECT_EQ(dropped_records, 1);
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        const auto now = cluster.Status();
+        for (const auto& w : now.workers())
+          if (w.pid() == pid && w.alive() && w.env_steps() > 0) return true;
+        return false;
+      },
+      10000))
+      << "the continued worker did not train again";
 }
 
 TEST(DistFault, LateWorkerJoinsAtTheNextVersion) {
