@@ -24,9 +24,9 @@ StatusAnswer QueryStatus(const std::string& endpoint, int timeout_ms, int attemp
       zmq::socket_t socket =
           MakeSocket(context, zmq::socket_type::req, SocketSide::kClient, settings);
       socket.connect(endpoint);
-      if (!socket.send(zmq::str_buffer("status"), zmq::send_flags::none)) continue;
+      if (!SendFrame(socket, zmq::str_buffer("status"), zmq::send_flags::none)) continue;
       zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
-      zmq::poll(&item, 1, std::chrono::milliseconds(timeout_ms));
+      Poll(&item, 1, std::chrono::milliseconds(timeout_ms));
       if (!(item.revents & ZMQ_POLLIN)) continue;  // silence: drop this socket, try again
       zmq::message_t reply;
       if (!socket.recv(reply, zmq::recv_flags::dontwait)) continue;

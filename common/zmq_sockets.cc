@@ -1,6 +1,8 @@
 // Socket creation with dronerl's options and the security hook; bounded multipart receive.
 #include "common/zmq_sockets.h"
 
+#include <cerrno>
+
 namespace dronerl {
 namespace {
 
@@ -37,6 +39,24 @@ std::string BindTcp(zmq::socket_t& socket, const std::string& host, int port) {
   return socket.get(zmq::sockopt::last_endpoint);
 }
 
+int Poll(zmq::pollitem_t* items, size_t count, std::chrono::milliseconds timeout) {
+  try {
+    return zmq::poll(items, count, timeout);
+  } catch (const zmq::error_t& e) {
+    if (e.num() == EINTR) return 0;
+    throw;
+  }
+}
+
+bool SendFrame(zmq::socket_t& socket, zmq::const_buffer data, zmq::send_flags flags) {
+  try {
+    return socket.send(data, flags).has_value();
+  } catch (const zmq::error_t& e) {
+    if (e.num() == EINTR) return false;
+    throw;
+  }
+}
+
 ReceiveStatus ReceiveMessage(zmq::socket_t& socket, size_t max_total_bytes, size_t max_frames,
                              std::vector<zmq::message_t>* frames) {
   frames->clear();
@@ -45,9 +65,15 @@ ReceiveStatus ReceiveMessage(zmq::socket_t& socket, size_t max_total_bytes, size
   bool too_many = false;
   while (true) {
     zmq::message_t frame;
-    const auto received =
-        socket.recv(frame, frames->empty() && !too_large && !too_many ? zmq::recv_flags::dontwait
-                                                                      : zmq::recv_flags::none);
+    const bool first = frames->empty() && !too_large && !too_many;
+    zmq::recv_result_t received;
+    try {
+      // The first frame without waiting; the rest of a multipart message is already here.
+      received = socket.recv(frame, first ? zmq::recv_flags::dontwait : zmq::recv_flags::none);
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR || !first) throw;
+      return ReceiveStatus::kNothing;
+    }
     if (!received) return ReceiveStatus::kNothing;  // only possible before the first frame
     total += frame.size();
     const bool more = frame.more();

@@ -3,6 +3,7 @@
 // security hook (CURVE, installed by the cluster layer) before it binds or connects.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -36,6 +37,13 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type, SocketS
 // Binds tcp://host:port (port 0 = a free port the system picks) and returns the endpoint
 // actually bound, read back from the socket. Throws zmq::error_t when the bind fails.
 std::string BindTcp(zmq::socket_t& socket, const std::string& host, int port);
+
+// zmq::poll that returns 0 instead of throwing when a signal interrupts it (EINTR), so a
+// SIGINT/SIGTERM handler's stop flag is seen by the loop around it.
+int Poll(zmq::pollitem_t* items, size_t count, std::chrono::milliseconds timeout);
+
+// Sends one frame; false when it could not be queued (time-out, or a signal interrupted it).
+bool SendFrame(zmq::socket_t& socket, zmq::const_buffer data, zmq::send_flags flags);
 
 // The outcome of receiving one whole (multipart) message without blocking.
 enum class ReceiveStatus { kNothing, kOk, kTooLarge, kTooManyFrames };

@@ -96,7 +96,7 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
                              {status_.handle(), 0, ZMQ_POLLIN, 0}};
   std::string stop_reason;
   while (!stop.load()) {
-    zmq::poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
+    Poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
     if (items[0].revents & ZMQ_POLLIN) HandleControl();
     if (items[1].revents & ZMQ_POLLIN) HandleStatus();
     if (NowMs() >= next_heartbeat_ms_) {

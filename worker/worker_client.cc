@@ -86,7 +86,7 @@ bool WorkerClient::Join(const std::atomic<bool>& stop) {
   std::vector<zmq::message_t> frames;
   while (!stop.load() && NowMs() < deadline) {
     zmq::pollitem_t item{control_->handle(), 0, ZMQ_POLLIN, 0};
-    zmq::poll(&item, 1, std::chrono::milliseconds(50));
+    Poll(&item, 1, std::chrono::milliseconds(50));
     if (ReceiveMessage(*control_, limits_.max_message_bytes, 1, &frames) != ReceiveStatus::kOk)
       continue;
     wire::Envelope reply;
@@ -162,7 +162,7 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     const bool ready =
         trains && policy_ && (!last_rolled_version_ || policy_->version > *last_rolled_version_);
-    zmq::poll(items, 2, std::chrono::milliseconds(ready ? 0 : 20));
+    Poll(items, 2, std::chrono::milliseconds(ready ? 0 : 20));
     // Weights broadcasts: decode each, keep the newest.
     while (ReceiveMessage(*weights_, limits_.max_message_bytes, 1, &frames) == ReceiveStatus::kOk) {
       wire::Envelope message;
@@ -230,7 +230,7 @@ void WorkerClient::CollectAndSend() {
 void WorkerClient::Send(wire::Envelope& envelope) {
   const std::string bytes = EncodeEnvelope(envelope);
   // A full queue (learner gone) makes this fail after the send time-out; heartbeats decide.
-  (void)control_->send(zmq::buffer(bytes), zmq::send_flags::none);
+  (void)SendFrame(*control_, zmq::buffer(bytes), zmq::send_flags::none);
 }
 
 }  // namespace dronerl
