@@ -83,7 +83,8 @@ CheckpointStore::CheckpointStore(fs::path dir, int keep) : dir_(std::move(dir)),
   fs::create_directories(dir_);
 }
 
-fs::path CheckpointStore::Write(const proto::Checkpoint& checkpoint, int64_t iteration) {
+fs::path CheckpointStore::WriteAs(const proto::Checkpoint& checkpoint,
+                                  const std::string& filename) {
   for (float p : checkpoint.weights().params())
     if (!std::isfinite(p)) throw std::invalid_argument("refusing to save non-finite weights");
   proto::CheckpointFile file;
@@ -91,10 +92,15 @@ fs::path CheckpointStore::Write(const proto::Checkpoint& checkpoint, int64_t ite
   if (!checkpoint.SerializeToString(file.mutable_payload()))
     throw std::runtime_error("cannot serialize the checkpoint");
   file.set_payload_fnv1a64(Fnv1a64(file.payload()));
+  const fs::path path = dir_ / filename;
+  WriteFileAtomically(path, file.SerializeAsString());
+  return path;
+}
+
+fs::path CheckpointStore::Write(const proto::Checkpoint& checkpoint, int64_t iteration) {
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint-%012lld.pb", static_cast<long long>(iteration));
-  const fs::path path = dir_ / name;
-  WriteFileAtomically(path, file.SerializeAsString());
+  const fs::path path = WriteAs(checkpoint, name);
   const auto all = List();
   for (size_t i = static_cast<size_t>(keep_); i < all.size(); ++i) {
     std::error_code ec;

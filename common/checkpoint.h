@@ -29,6 +29,9 @@ class CheckpointStore {
   // std::runtime_error on an I/O failure (the previous checkpoints are untouched).
   std::filesystem::path Write(const proto::Checkpoint& checkpoint, int64_t iteration);
 
+  // Writes `filename` (e.g. "best.pb") in the directory atomically, outside the kept series.
+  std::filesystem::path WriteAs(const proto::Checkpoint& checkpoint, const std::string& filename);
+
   // Checkpoint files, newest (highest iteration) first.
   std::vector<std::filesystem::path> List() const;
 

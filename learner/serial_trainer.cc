@@ -10,6 +10,7 @@
 #include "common/checkpoint.h"
 #include "common/env_factory.h"
 #include "learner/a2c_learner.h"
+#include "learner/greedy_validation.h"
 #include "learner/run_directory.h"
 #include "learner/training_progress.h"
 #include "learner/training_state.h"
@@ -55,6 +56,7 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
                shape.ToString(), train.num_envs, config.a2c.n_steps, run.path().string());
 
   MetricsCsv metrics(run.metrics_csv());
+  GreedyValidation validation(config, run.path() / "greedy_eval.csv");
   TrainResult result;
   result.run_dir = run.path().string();
   Rollout rollout;
@@ -113,6 +115,22 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
       steps_at_last_log = learner.env_steps();
     }
     if (counters.iterations % train.checkpoint_every_iters == 0) save();
+    if (validation.due(counters.iterations)) {
+      const EvalReport report = validation.Run(learner.net(), learner.normalizer(),
+                                               learner.version(), learner.env_steps(), wall_now());
+      const bool best = report.reached_pct > validation.best_reached_pct();
+      spdlog::info(
+          "greedy on {} training routes: reached {:.1f}%, crash obstacle {:.1f}%, "
+          "crash floor {:.1f}%, failed {:.1f}%{}",
+          report.routes, report.reached_pct, report.crash_obstacle_pct, report.crash_floor_pct,
+          report.failed_pct, best ? " (best so far)" : "");
+      if (best) {
+        validation.set_best_reached_pct(report.reached_pct);
+        counters.wall_s = wall_now();
+        store.WriteAs(MakeCheckpoint(learner, counters, window, collector.RngState(), config_yaml),
+                      "best.pb");
+      }
+    }
   }
   save();
   result.env_steps = learner.env_steps();

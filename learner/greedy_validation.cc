@@ -1,0 +1,58 @@
+// GreedyValidation: FlyRoutes with the PolicyAgent on training routes.
+#include "learner/greedy_validation.h"
+
+#include <chrono>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "common/env_factory.h"
+#include "common/policy_agent.h"
+#include "common/route_eval.h"
+
+namespace dronerl {
+
+GreedyValidation::GreedyValidation(const Config& config, const std::filesystem::path& csv_path) {
+  if (config.env.kind != "drone" || config.eval.every_iters <= 0) return;
+  world_ = SharedWorld(config.env);
+  every_iters_ = config.eval.every_iters;
+  routes_ = std::min<int>(config.eval.routes_during_training,
+                          static_cast<int>(world_->train_routes().size()));
+  threads_ = config.eval.threads;
+  const bool fresh = !std::filesystem::exists(csv_path);
+  if (!fresh) {  // a resumed run: its best so far is in the rows already written
+    std::ifstream in(csv_path);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      double steps, wall, version, reached;
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &steps, &wall, &version, &reached) == 4)
+        best_reached_pct_ = std::max(best_reached_pct_, reached);
+    }
+  }
+  csv_.open(csv_path, std::ios::app);
+  if (fresh)
+    csv_ << "env_steps,wall_s,version,reached_pct,crash_obstacle_pct,crash_floor_pct,failed_pct\n";
+}
+
+EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+                                 int64_t env_steps, double wall_s) {
+  auto policy = std::make_shared<const PolicySnapshot>(PolicySnapshot{net, norm, version});
+  std::vector<int> ids(routes_);
+  std::iota(ids.begin(), ids.end(), 0);
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = FlyRoutes(world_, "train", ids, threads_,
+                                 [&] { return std::make_unique<PolicyAgent>(policy); });
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const EvalReport report = Aggregate("policy", "train", results, took);
+  char line[256];
+  std::snprintf(line, sizeof line, "%lld,%.3f,%llu,%.2f,%.2f,%.2f,%.2f\n",
+                static_cast<long long>(env_steps), wall_s, static_cast<unsigned long long>(version),
+                report.reached_pct, report.crash_obstacle_pct, report.crash_floor_pct,
+                report.failed_pct);
+  csv_ << line << std::flush;
+  return report;
+}
+
+}  // namespace dronerl
