@@ -36,7 +36,8 @@ const std::string kSmoke = std::string(DRONERL_SOURCE_DIR) + "/configs/smoke.yam
 
 TEST(SerialTrainTest, SmokeConfigTrainsTheDroneAndWritesTheRunDirectory) {
   const fs::path dir = FreshDir("smoke");
-  const Config config = LoadConfig(kSmoke, {"train.log_every_s=0.01"});
+  const Config config = LoadConfig(
+      kSmoke, {"train.log_every_s=0.01", "eval.every_iters=50", "eval.routes_during_training=8"});
   const TrainResult result = RunSerialTraining(config, {dir.string(), false});
   EXPECT_EQ(result.stop_reason, "total_env_steps");
   EXPECT_GE(result.env_steps, config.train.total_env_steps);
@@ -44,6 +45,9 @@ TEST(SerialTrainTest, SmokeConfigTrainsTheDroneAndWritesTheRunDirectory) {
   EXPECT_TRUE(fs::exists(dir / "config.yaml"));
   EXPECT_TRUE(fs::exists(dir / "train.log"));
   EXPECT_GT(CountLines(dir / "metrics.csv"), 1);
+  // Greedy validation on training routes: one row per 50 iterations, and a best checkpoint.
+  EXPECT_EQ(CountLines(dir / "greedy_eval.csv"), 1 + result.iterations / 50);
+  EXPECT_TRUE(fs::exists(dir / "checkpoints" / "best.pb"));
   std::ifstream metrics(dir / "metrics.csv");
   std::string header;
   std::getline(metrics, header);
