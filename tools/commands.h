@@ -16,6 +16,7 @@ void AddStatusCommand(CLI::App& app, int* exit_code);
 void AddTownCommand(CLI::App& app, int* exit_code);
 void AddPlanCommand(CLI::App& app, int* exit_code);
 void AddBenchCommand(CLI::App& app, int* exit_code);
+void AddDistBenchCommands(CLI::App& bench, int* exit_code);  // tools/dist_bench_command.cc
 void AddKeygenCommand(CLI::App& app, int* exit_code);
 void AddConfigCommand(CLI::App& app, int* exit_code);
 
