@@ -7,5 +7,6 @@
 namespace dronerl {
 
 void AddConfigCommand(CLI::App& app, int* exit_code);
+void AddPlanCommand(CLI::App& app, int* exit_code);
 
 }  // namespace dronerl
