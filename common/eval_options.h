@@ -1,15 +1,29 @@
-// Options of evaluation runs and of the A* agent (LiDAR occupancy grid and planner).
+// Options of evaluation runs and of the A* agent (LiDAR occupancy grid, planner, path following).
 #pragma once
+
+#include <string>
 
 #include "common/config_fields.h"
 
 namespace dronerl {
 
+// The A* agent (worker/astar_agent.h). Its speed and acceleration limits are the drone's
+// (env.drone): these fields only shape how it uses them.
 struct AStarOptions {
-  double cell_m = 0.5;           // occupancy grid resolution
+  double cell_m = 0.5;            // occupancy grid resolution
   double inflate_margin_m = 0.5;  // added to the drone's radius when inflating obstacles
-  double replan_min_interval_s = 0.5;
-  int max_expansions = 2'000'000;  // a search past this reports "no path"
+  double replan_min_interval_s = 0.5;  // at most one re-plan per this much flight time
+  int max_expansions = 2'000'000;      // a search past this reports "no path"
+  // LiDAR sweeps per scan: 1 = at the locked altitude only; 3 = also at the locked altitude
+  // +- (drone radius + vertical_margin_m), so roofs and ball tops just below the drone and
+  // ball bottoms just above it are seen too (a single level sweep passes them by).
+  int lidar_sweeps = 3;
+  double vertical_margin_m = 0.15;
+  double corner_speed_mps = 1.5;      // speed through a 90-degree corner of the path
+  double brake_accel_fraction = 0.6;  // planned braking, as a fraction of drone.max_accel_mps2
+  double cross_track_gain_per_s = 1.5;  // lateral set-point per metre off the path
+  double altitude_gain_per_s = 1.5;     // vertical set-point per metre off the locked altitude
+  double deviation_replan_m = 1.5;      // re-plan when the drone is this far off its path
 
   template <class V>
   void Visit(V& v) {
@@ -17,6 +31,14 @@ struct AStarOptions {
     v.Field("inflate_margin_m", inflate_margin_m, NonNegative());
     v.Field("replan_min_interval_s", replan_min_interval_s, NonNegative());
     v.Field("max_expansions", max_expansions, Positive());
+    v.Field("lidar_sweeps", lidar_sweeps,
+            [](int n) -> std::string { return n == 1 || n == 3 ? "" : "must be 1 or 3"; });
+    v.Field("vertical_margin_m", vertical_margin_m, NonNegative());
+    v.Field("corner_speed_mps", corner_speed_mps, Positive());
+    v.Field("brake_accel_fraction", brake_accel_fraction, InRange(0.05, 1.0));
+    v.Field("cross_track_gain_per_s", cross_track_gain_per_s, NonNegative());
+    v.Field("altitude_gain_per_s", altitude_gain_per_s, Positive());
+    v.Field("deviation_replan_m", deviation_replan_m, Positive());
   }
 };
 

@@ -37,13 +37,16 @@ int OccupancyGrid::CountCells(CellState state) const {
   return static_cast<int>(std::count(cells_.begin(), cells_.end(), static_cast<uint8_t>(state)));
 }
 
-std::vector<GridCell> DiscOffsets(double radius_m, double cell_m) {
+std::vector<GridCell> InflationOffsets(double radius_m, double cell_m) {
   const double r = std::max(0.0, radius_m) / cell_m;  // in cells
-  const int reach = static_cast<int>(std::floor(r));
+  const int reach = static_cast<int>(std::ceil(r));
   std::vector<GridCell> offsets;
   for (int dy = -reach; dy <= reach; ++dy) {
     for (int dx = -reach; dx <= reach; ++dx) {
-      if (dx * dx + dy * dy <= r * r + 1e-9) offsets.push_back({dx, dy});
+      // Gap between the two cells' squares along each axis, in cells.
+      const double gx = std::max(0, std::abs(dx) - 1);
+      const double gy = std::max(0, std::abs(dy) - 1);
+      if ((dx == 0 && dy == 0) || gx * gx + gy * gy < r * r) offsets.push_back({dx, dy});
     }
   }
   return offsets;
@@ -55,7 +58,7 @@ void StampBlocked(OccupancyGrid& grid, GridCell center, const std::vector<GridCe
 
 OccupancyGrid Inflated(const OccupancyGrid& grid, double radius_m) {
   OccupancyGrid out = grid;
-  const std::vector<GridCell> offsets = DiscOffsets(radius_m, grid.cell_m());
+  const std::vector<GridCell> offsets = InflationOffsets(radius_m, grid.cell_m());
   for (int y = 0; y < grid.height(); ++y) {
     for (int x = 0; x < grid.width(); ++x) {
       if (grid.at({x, y}) == CellState::kBlocked) StampBlocked(out, {x, y}, offsets);

@@ -63,15 +63,17 @@ class OccupancyGrid {
   std::vector<uint8_t> cells_;
 };
 
-// The cell offsets (dx, dy) whose centres lie within radius_m of the centre of cell (0, 0), the
-// stamp an inflation paints around each blocked cell; {0, 0} is always included.
-std::vector<GridCell> DiscOffsets(double radius_m, double cell_m);
+// The cell offsets (dx, dy) of every cell some point of which lies closer than radius_m to some
+// point of cell (0, 0) ({0, 0} itself included): the stamp an inflation paints around a blocked
+// cell. Measured between whole cells, not centres, so a drone centre anywhere in a cell left
+// free keeps more than radius_m from anything inside a blocked cell, whatever the resolution.
+std::vector<GridCell> InflationOffsets(double radius_m, double cell_m);
 
-// Marks every cell of `grid` within the disc `offsets` around `center` blocked.
+// Marks every cell of `grid` at `offsets` around `center` blocked.
 void StampBlocked(OccupancyGrid& grid, GridCell center, const std::vector<GridCell>& offsets);
 
-// A copy of `grid` in which every cell whose centre lies within radius_m of a blocked cell's
-// centre is blocked; free and unknown cells keep their state otherwise.
+// A copy of `grid` in which every cell closer than radius_m to a blocked cell (as in
+// InflationOffsets) is blocked; other cells keep their state.
 OccupancyGrid Inflated(const OccupancyGrid& grid, double radius_m);
 
 }  // namespace dronerl

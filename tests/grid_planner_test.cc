@@ -168,15 +168,17 @@ TEST(OccupancyGridTest, TransformsAndInflation) {
   EXPECT_TRUE(g.Passable({3, 4}));    // unknown counts as free
   EXPECT_FALSE(g.Passable({20, 4}));  // outside is blocked
 
-  EXPECT_EQ(DiscOffsets(0.0, 1.0).size(), 1u);
-  EXPECT_EQ(DiscOffsets(1.0, 1.0).size(), 5u);
-  EXPECT_EQ(DiscOffsets(1.5, 1.0).size(), 9u);
-  EXPECT_EQ(DiscOffsets(1.0, 0.5).size(), 13u);  // radius 2 cells
+  EXPECT_EQ(InflationOffsets(0.0, 1.0).size(), 1u);
+  EXPECT_EQ(InflationOffsets(0.5, 1.0).size(), 9u);  // the neighbours touch the cell
+  EXPECT_EQ(InflationOffsets(1.0, 1.0).size(), 9u);  // two cells over is exactly 1 away
+  EXPECT_EQ(InflationOffsets(1.01, 1.0).size(), 21u);
+  EXPECT_EQ(InflationOffsets(0.8, 0.5).size(), 25u);  // 0.5 m cells: +-2 cells, corners 0.71 m
   g.Set({10, 5}, CellState::kBlocked);
-  const OccupancyGrid inflated = Inflated(g, 1.0);
-  EXPECT_EQ(inflated.CountCells(CellState::kBlocked), 13);
-  EXPECT_EQ(inflated.at({12, 5}), CellState::kBlocked);
-  EXPECT_EQ(inflated.at({12, 6}), CellState::kUnknown);
+  const OccupancyGrid inflated = Inflated(g, 0.6);  // 1.2 cells
+  EXPECT_EQ(inflated.CountCells(CellState::kBlocked), 21);
+  EXPECT_EQ(inflated.at({12, 4}), CellState::kBlocked);
+  EXPECT_EQ(inflated.at({12, 3}), CellState::kUnknown);
+  EXPECT_EQ(inflated.at({13, 5}), CellState::kUnknown);
   EXPECT_EQ(g.CountCells(CellState::kBlocked), 1);  // the source is untouched
   EXPECT_THROW(OccupancyGrid(0, 3), std::invalid_argument);
 }
