@@ -42,10 +42,10 @@ OccupancyGrid KnownTownGrid(const Town& town, double altitude_m, double drone_ra
   const std::vector<double> sweeps = SweepAltitudes(altitude_m, drone_radius_m, options);
   const double half = 0.5 * options.cell_m;
   for (const Obstacle& o : town.obstacles) {
-    const GridCell lo = raw.WorldToCell({o.centre.x() - o.half_extents.x() - half,
-                                         o.centre.y() - o.half_extents.y() - half});
-    const GridCell hi = raw.WorldToCell({o.centre.x() + o.half_extents.x() + half,
-                                         o.centre.y() + o.half_extents.y() + half});
+    const GridCell lo = raw.WorldToCell(
+        {o.centre.x() - o.half_extents.x() - half, o.centre.y() - o.half_extents.y() - half});
+    const GridCell hi = raw.WorldToCell(
+        {o.centre.x() + o.half_extents.x() + half, o.centre.y() + o.half_extents.y() + half});
     for (double z : sweeps) {
       if (std::abs(z - o.centre.z()) > o.half_extents.z()) continue;  // the sweep passes by
       for (int y = std::max(0, lo.y); y <= std::min(raw.height() - 1, hi.y); ++y) {
@@ -85,6 +85,8 @@ std::vector<PlanePoint> PathPoints(const OccupancyGrid& grid, const std::vector<
   return points;
 }
 
+namespace {
+
 ReferencePath KnownMapShortestPath(const OccupancyGrid& grid, const Route& route,
                                    GridPlanner& planner) {
   ReferencePath path;
@@ -97,6 +99,8 @@ ReferencePath KnownMapShortestPath(const OccupancyGrid& grid, const Route& route
   path.length_m = PolylineLength(path.points) + std::abs(route.target.z() - route.start.z());
   return path;
 }
+
+}  // namespace
 
 ReferencePath KnownMapShortestPath(const Town& town, const Route& route, double drone_radius_m,
                                    const AStarOptions& options, GridPlanner& planner) {
@@ -112,8 +116,8 @@ const OccupancyGrid& ReferencePathCache::GridAt(double altitude_m) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto& slot = grids_[altitude_m];
   if (!slot) {
-    slot = std::make_unique<OccupancyGrid>(KnownTownGrid(
-        world_->town(), altitude_m, world_->options().drone.radius_m, options_));
+    slot = std::make_unique<OccupancyGrid>(
+        KnownTownGrid(world_->town(), altitude_m, world_->options().drone.radius_m, options_));
   }
   return *slot;
 }

@@ -39,8 +39,8 @@ OccupancyGrid KnownTownGrid(const Town& town, double altitude_m, double drone_ra
 
 struct ReferencePath {
   bool found = false;
-  double length_m = 0.0;            // horizontal path plus the altitude change
-  std::vector<PlanePoint> points;   // start ... target in plan view (shortened)
+  double length_m = 0.0;           // horizontal path plus the altitude change
+  std::vector<PlanePoint> points;  // start ... target in plan view (shortened)
 };
 
 // The known-map shortest path of `route` as the A* agent flies it: the altitude change to the

@@ -38,6 +38,7 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   auto* bench = app.add_subcommand("bench", "benchmarks that print JSON figures");
   bench->require_subcommand(1);
   AddEnvBench(*bench, exit_code);
+  AddAStarBench(*bench, exit_code);
 }
 
 }  // namespace dronerl

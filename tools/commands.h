@@ -10,5 +10,6 @@ void AddConfigCommand(CLI::App& app, int* exit_code);
 void AddPlanCommand(CLI::App& app, int* exit_code);   // tools/plan_command.cc
 void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
 void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
+void AddAStarBench(CLI::App& bench, int* exit_code);  // `bench astar`: tools/astar_bench_command.cc
 
 }  // namespace dronerl

@@ -1,0 +1,82 @@
+// The A* baseline: flies one route of a DroneEnv with continuous velocity set-points, seeing
+// the town only through a dense LiDAR at a locked altitude.
+//   LiDAR sweeps (at the sensor's rate) -> LidarGridMap -> A* on the inflated grid (re-planned
+//   when the path ahead is seen blocked, throttled) -> line-of-sight shortening
+//   -> PathFollower -> DroneEnv::StepVelocity
+// Altitude: the drone first climbs or descends, straight up or down, to the target's altitude
+// (routes start in the obstacle-free start zone), then locks it for the whole horizontal
+// flight, so the env's 3-D target-radius test is met in the horizontal plane.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "common/drone_env.h"
+#include "common/eval_options.h"
+#include "common/grid_planner.h"
+#include "common/lidar.h"
+#include "worker/lidar_grid_map.h"
+#include "worker/path_follower.h"
+
+namespace dronerl {
+
+// What one flown route gives.
+struct AStarRouteResult {
+  Outcome outcome = Outcome::kRunning;
+  double flight_time_s = 0.0;  // simulated seconds
+  double path_length_m = 0.0;  // distance flown
+  int steps = 0;               // control steps
+  int plans = 0;               // searches run, the first included
+  int replans = 0;             // searches after the first
+  int failed_plans = 0;        // searches that found no path (on both clearances)
+  int scans = 0;               // LiDAR scans (each of lidar_sweeps sweeps)
+  int64_t expansions = 0;
+  double plan_ms_total = 0.0;
+  double plan_ms_max = 0.0;
+  double max_deviation_m = 0.0;  // farthest the drone got from its path (plan view)
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();  // where the flight ended
+};
+
+// One agent per thread; it reuses its map, planner and scan buffers across routes.
+class AStarAgent {
+ public:
+  // `world` fixes the grid's extent; the drone's limits come from its options.
+  AStarAgent(const World& world, const AStarOptions& options);
+
+  // Resets `env` to `route` (noise_seed seeds the env's distance-sensor noise, which the agent
+  // does not use) and flies it until the episode ends. `env` must be built on a world with the
+  // same town limits as the agent's.
+  AStarRouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed);
+
+  // Keep the positions of the last flight, one per control step (off by default).
+  void set_record_trajectory(bool on) { record_ = on; }
+  const std::vector<Eigen::Vector3d>& trajectory() const { return trajectory_; }
+  const LidarGridMap& map() const { return map_; }
+  const PathFollower& follower() const { return follower_; }
+
+ private:
+  // One scan (every sweep); returns how many inflated cells became blocked.
+  int Scan(DroneEnv& env, AStarRouteResult& result);
+  // Plans from the drone's position to the target on the inflated layer (then the tight one);
+  // false when neither has a path.
+  bool Plan(const Eigen::Vector3d& position, AStarRouteResult& result);
+  // Arc length along the current path of its first blocked point from the drone on, or +inf.
+  double FirstBlockedArc() const;
+
+  AStarOptions options_;
+  DroneOptions drone_;
+  double target_radius_m_;
+  Lidar lidar_;       // the main sweep, at the locked altitude
+  Lidar side_lidar_;  // the sweeps just above and below it
+  LidarGridMap map_;
+  GridPlanner planner_;
+  PathFollower follower_;
+  LidarScan scan_;
+  Route route_;
+  double altitude_m_ = 0.0;
+  bool record_ = false;
+  std::vector<Eigen::Vector3d> trajectory_;
+};
+
+}  // namespace dronerl
