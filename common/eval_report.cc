@@ -1,6 +1,7 @@
 // Aggregate / ReportToJson / WriteRouteCsv / MarkdownTable.
 #include "common/eval_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,9 +20,20 @@ EvalReport Aggregate(const std::string& agent, const std::string& route_set,
   if (results.empty()) return r;
   int counts[kOutcomeCount] = {};
   double time_sum = 0, time_sq = 0, path_sum = 0, return_sum = 0;
+  double spl_sum = 0, plan_ms = 0;
+  int spl_routes = 0, replans = 0, plans = 0;
   for (const RouteResult& x : results) {
     ++counts[static_cast<int>(x.outcome)];
     return_sum += x.episode_return;
+    replans += x.replans;
+    plans += x.plans;
+    plan_ms += x.plan_ms_total;
+    r.plan_ms_max = std::max(r.plan_ms_max, x.plan_ms_max);
+    if (x.reference_length_m >= 0) {
+      ++spl_routes;
+      if (x.outcome == Outcome::kReached)
+        spl_sum += x.reference_length_m / std::max(x.path_length_m, x.reference_length_m);
+    }
     if (x.outcome != Outcome::kReached) continue;
     time_sum += x.flight_time_s;
     time_sq += x.flight_time_s * x.flight_time_s;
@@ -36,6 +48,9 @@ EvalReport Aggregate(const std::string& agent, const std::string& route_set,
   r.out_of_bounds_pct = pct(Outcome::kOutOfBounds);
   r.failed_pct = r.timeout_pct + r.out_of_bounds_pct;
   r.mean_return = return_sum / n;
+  r.spl = spl_routes > 0 ? spl_sum / spl_routes : 0.0;
+  r.replans_mean = replans / n;
+  r.plan_ms_mean = plans > 0 ? plan_ms / plans : 0.0;
   const int reached = counts[static_cast<int>(Outcome::kReached)];
   if (reached > 0) {
     r.flight_time_mean_s = time_sum / reached;
@@ -66,6 +81,10 @@ std::string ReportToJson(const EvalReport& r) {
   field("flight_time_std_s", r.flight_time_std_s);
   field("path_length_mean_m", r.path_length_mean_m);
   field("mean_return", r.mean_return);
+  field("spl", r.spl);
+  field("replans_mean", r.replans_mean);
+  field("plan_ms_mean", r.plan_ms_mean);
+  field("plan_ms_max", r.plan_ms_max);
   field("wall_s", r.wall_s, true);
   out << "}\n";
   return out.str();
@@ -74,11 +93,13 @@ std::string ReportToJson(const EvalReport& r) {
 void WriteRouteCsv(const std::filesystem::path& path, std::span<const RouteResult> results) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << "route,outcome,flight_time_s,path_length_m,steps,episode_return\n";
+  out << "route,outcome,flight_time_s,path_length_m,steps,episode_return,reference_length_m,"
+         "replans\n";
   char line[256];
   for (const RouteResult& x : results) {
-    std::snprintf(line, sizeof line, "%d,%s,%.3f,%.3f,%d,%.4f\n", x.route, OutcomeName(x.outcome),
-                  x.flight_time_s, x.path_length_m, x.steps, x.episode_return);
+    std::snprintf(line, sizeof line, "%d,%s,%.3f,%.3f,%d,%.4f,%.3f,%d\n", x.route,
+                  OutcomeName(x.outcome), x.flight_time_s, x.path_length_m, x.steps,
+                  x.episode_return, x.reference_length_m, x.replans);
     out << line;
   }
   if (!out) throw std::runtime_error("cannot write " + path.string());
@@ -117,6 +138,8 @@ std::string MarkdownTable(std::span<const EvalReport> reports) {
   row(
       "path length, mean of completed", [](const EvalReport& r) { return r.path_length_mean_m; },
       "%.1f m");
+  row(
+      "SPL (vs known-map shortest path)", [](const EvalReport& r) { return r.spl; }, "%.3f");
   return out.str();
 }
 

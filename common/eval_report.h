@@ -18,6 +18,13 @@ struct RouteResult {
   double path_length_m = 0.0;
   int steps = 0;
   double episode_return = 0.0;
+  // SPL's reference: the known-map shortest path (common/known_town_grid.h); < 0 when unknown.
+  double reference_length_m = -1.0;
+  // The A* agent's planner: searches (the first plan included), re-plans and search times.
+  int plans = 0;
+  int replans = 0;
+  double plan_ms_total = 0.0;
+  double plan_ms_max = 0.0;
 };
 
 struct EvalReport {
@@ -31,7 +38,13 @@ struct EvalReport {
   double flight_time_std_s = 0;   // sample standard deviation, over reached routes
   double path_length_mean_m = 0;  // over reached routes
   double mean_return = 0;         // over all routes
-  double wall_s = 0;              // wall time of the evaluation
+  // Success weighted by path length (Anderson et al. 2018): the mean over routes with a
+  // reference of reached * reference / max(flown, reference); 0 when no route has one.
+  double spl = 0;
+  double replans_mean = 0;  // per route (A*; 0 for agents that do not plan)
+  double plan_ms_mean = 0;  // per search, over all searches
+  double plan_ms_max = 0;
+  double wall_s = 0;  // wall time of the evaluation
 };
 
 EvalReport Aggregate(const std::string& agent, const std::string& route_set,
@@ -40,8 +53,8 @@ EvalReport Aggregate(const std::string& agent, const std::string& route_set,
 // One JSON object with every EvalReport field (numbers with 4 decimals).
 std::string ReportToJson(const EvalReport& report);
 
-// route,outcome,flight_time_s,path_length_m,steps,episode_return. Throws std::runtime_error
-// when the file cannot be written.
+// route,outcome,flight_time_s,path_length_m,steps,episode_return,reference_length_m,replans.
+// Throws std::runtime_error when the file cannot be written.
 void WriteRouteCsv(const std::filesystem::path& path, std::span<const RouteResult> results);
 
 // The paper's Table 1 layout: one row per metric, one column per report.

@@ -7,9 +7,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "common/eval_options.h"
+#include "common/eval_report.h"
 #include "common/grid_planner.h"
 #include "common/occupancy_grid.h"
 #include "common/town.h"
@@ -66,6 +69,12 @@ class ReferencePathCache {
   std::mutex mutex_;
   std::map<double, std::unique_ptr<OccupancyGrid>> grids_;  // by altitude; never erased
 };
+
+// Sets reference_length_m of every result (routes of `set`, by RouteResult::route) to its
+// known-map shortest path, for SPL; any agent's results. One thread; about 0.1 ms a route once
+// the few altitudes' grids are built.
+void AddReferenceLengths(std::shared_ptr<const World> world, const AStarOptions& options,
+                         const std::string& set, std::span<RouteResult> results);
 
 // Length of a plan-view polyline in metres.
 double PolylineLength(const std::vector<PlanePoint>& points);

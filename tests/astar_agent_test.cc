@@ -9,8 +9,9 @@
 #include <numeric>
 
 #include "common/collision_world.h"
+#include "common/eval_report.h"
 #include "common/known_town_grid.h"
-#include "worker/astar_evaluation.h"
+#include "common/route_eval.h"
 
 namespace dronerl {
 namespace {
@@ -39,7 +40,7 @@ Flight FlyScene(const Town& town, const Route& route, AStarOptions options = {})
   AStarAgent agent(*world, options);
   agent.set_record_trajectory(true);
   Flight f;
-  f.result = agent.Fly(env, route, 1);
+  f.result = agent.FlyDetailed(env, route, 1);
   f.trajectory = agent.trajectory();
   GridPlanner planner;
   const ReferencePath ref =
@@ -108,7 +109,7 @@ TEST(AStarAgentTest, HandlesAnObstacleFoundLate) {
   DroneEnv env(world);
   AStarAgent agent(*world, AStarOptions{});
   agent.set_record_trajectory(true);
-  const AStarRouteResult r = agent.Fly(env, route, 1);
+  const AStarRouteResult r = agent.FlyDetailed(env, route, 1);
   EXPECT_EQ(r.outcome, Outcome::kReached) << OutcomeName(r.outcome);
   EXPECT_GE(r.replans, 2);  // once for A, once more for B
   // B ended up in the map, and the drone passed above its end.
@@ -152,21 +153,54 @@ TEST(AStarAgentTest, EvaluationIsTheSameOnAnyThreadCount) {
   const auto world = World::Build(options);
   std::vector<int> ids(6);
   std::iota(ids.begin(), ids.end(), 0);
-  const AStarEvaluation one = EvaluateAStar(world, AStarOptions{}, "eval", ids, 1);
-  const AStarEvaluation two = EvaluateAStar(world, AStarOptions{}, "eval", ids, 2);
-  ASSERT_EQ(one.routes.size(), 6u);
+  auto fly = [&](int threads) {
+    auto results = FlyRoutes(world, "eval", ids, threads,
+                             [&] { return std::make_unique<AStarAgent>(*world, AStarOptions{}); });
+    AddReferenceLengths(world, AStarOptions{}, "eval", results);
+    return results;
+  };
+  const std::vector<RouteResult> one = fly(1);
+  const std::vector<RouteResult> two = fly(2);
+  ASSERT_EQ(one.size(), 6u);
   for (size_t i = 0; i < ids.size(); ++i) {
-    EXPECT_EQ(one.routes[i].route_id, ids[i]);
-    EXPECT_EQ(one.routes[i].flight.outcome, two.routes[i].flight.outcome);
-    EXPECT_EQ(one.routes[i].flight.steps, two.routes[i].flight.steps);
-    EXPECT_EQ(one.routes[i].flight.path_length_m, two.routes[i].flight.path_length_m);
-    EXPECT_EQ(one.routes[i].reference_length_m, two.routes[i].reference_length_m);
-    EXPECT_GT(one.routes[i].reference_length_m, 80.0);  // start zone to finish zone
+    EXPECT_EQ(one[i].route, ids[i]);
+    EXPECT_EQ(one[i].outcome, Outcome::kReached) << "route " << i;
+    EXPECT_EQ(one[i].outcome, two[i].outcome);
+    EXPECT_EQ(one[i].steps, two[i].steps);
+    EXPECT_EQ(one[i].path_length_m, two[i].path_length_m);
+    EXPECT_EQ(one[i].reference_length_m, two[i].reference_length_m);
+    EXPECT_GT(one[i].reference_length_m, 80.0);  // start zone to finish zone
+    EXPECT_GE(one[i].plans, 1);
   }
-  EXPECT_EQ(one.count(Outcome::kReached), 6);
-  EXPECT_GT(one.spl(), 0.9);
-  EXPECT_LE(one.spl(), 1.0);
-  EXPECT_THROW(EvaluateAStar(world, AStarOptions{}, "eval", {6}, 1), std::out_of_range);
+  const EvalReport report = Aggregate("astar", "eval", one, 1.0);
+  EXPECT_GT(report.spl, 0.9);
+  EXPECT_LE(report.spl, 1.0);
+  EXPECT_GT(report.plan_ms_mean, 0.0);
+}
+
+TEST(AStarAgentTest, SplByHand) {
+  std::vector<RouteResult> results(3);
+  results[0].outcome = Outcome::kReached;  // flew 120 m where 100 m would do: 100 / 120
+  results[0].path_length_m = 120;
+  results[0].reference_length_m = 100;
+  results[1].outcome = Outcome::kReached;  // shorter than the reference (stops 2 m early): 1
+  results[1].path_length_m = 98;
+  results[1].reference_length_m = 100;
+  results[2].outcome = Outcome::kCrashObstacle;  // failed: 0
+  results[2].path_length_m = 50;
+  results[2].reference_length_m = 100;
+  results[2].replans = 3;
+  results[2].plans = 4;
+  results[2].plan_ms_total = 2.0;
+  results[2].plan_ms_max = 1.5;
+  const EvalReport r = Aggregate("astar", "eval", results, 1.0);
+  EXPECT_NEAR(r.spl, (100.0 / 120.0 + 1.0 + 0.0) / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r.replans_mean, 1.0);
+  EXPECT_DOUBLE_EQ(r.plan_ms_mean, 0.5);
+  EXPECT_DOUBLE_EQ(r.plan_ms_max, 1.5);
+  const std::string json = ReportToJson(r);
+  for (const char* key : {"\"spl\": 0.6111", "\"replans_mean\": 1.0000", "\"plan_ms_max\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 }
 
 }  // namespace

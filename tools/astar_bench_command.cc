@@ -1,54 +1,89 @@
-// `dronerl bench astar [--config F] [--set k=v]... [--count N] [--threads T] --json`: flies the
-// A* agent on the first N evaluation routes and prints one JSON object: outcomes, flight
-// times, SPL, re-plans, planner time per search and the wall time.
-#include <fstream>
+// `dronerl bench astar [--config F] [--set k=v]... [--count N] [--first I] [--threads T]
+// [--csv ROUTES.csv] --json`: flies the A* agent on N evaluation routes over threads and prints
+// one JSON object: outcomes, flight times, SPL, re-plans, planner time per search, and the
+// wall and CPU time of the flights (CPU time shows the cost when other processes share the
+// cores).
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <numeric>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/config.h"
+#include "common/env_factory.h"
+#include "common/eval_report.h"
+#include "common/known_town_grid.h"
+#include "common/route_eval.h"
 #include "tools/commands.h"
-#include "worker/astar_evaluation.h"
+#include "worker/astar_agent.h"
 
 namespace dronerl {
+namespace {
+
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+}  // namespace
 
 void AddAStarBench(CLI::App& bench, int* exit_code) {
   auto* cmd = bench.add_subcommand("astar", "fly the A* agent on the evaluation routes");
-  auto path = std::make_shared<std::string>();
-  auto sets = std::make_shared<std::vector<std::string>>();
-  auto count = std::make_shared<int>(1000);
-  auto threads = std::make_shared<int>(0);
-  auto json = std::make_shared<bool>(false);
-  auto csv = std::make_shared<std::string>();
-  auto first = std::make_shared<int>(0);
-  cmd->add_option("--config", *path, "YAML config file (default: built-in defaults)");
-  cmd->add_option("--set", *sets, "override a field: section.key=value (repeatable)");
-  cmd->add_option("--count", *count, "routes: the first N of the eval set")
+  struct Flags {
+    std::string config, csv;
+    std::vector<std::string> sets;
+    int count = 1000, first = 0, threads = -1;
+    bool json = false;
+  };
+  auto f = std::make_shared<Flags>();
+  cmd->add_option("--config", f->config, "YAML config file (default: built-in defaults)");
+  cmd->add_option("--set", f->sets, "override a field: section.key=value (repeatable)");
+  cmd->add_option("--count", f->count, "routes: N eval routes from --first")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", *threads, "threads (0: eval.threads, then one per core)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--first", *first, "first eval route id")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--csv", *csv, "also write one line per route to this file");
-  cmd->add_flag("--json", *json, "print JSON (the only format)");
+  cmd->add_option("--first", f->first, "first eval route id")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", f->threads, "threads (default eval.threads; 0 = one per core)");
+  cmd->add_option("--csv", f->csv, "also write one row per route here");
+  cmd->add_flag("--json", f->json, "print JSON (the only format)");
   cmd->callback([=] {
     const Config config =
-        path->empty() ? ParseConfig("", "defaults", *sets) : LoadConfig(*path, *sets);
-    const auto world = World::Build(config.env);
+        f->config.empty() ? ParseConfig("", "defaults", f->sets) : LoadConfig(f->config, f->sets);
+    const auto world = SharedWorld(config.env);
     const int size = static_cast<int>(world->eval_routes().size());
-    const int n = std::max(0, std::min(*count, size - *first));
-    std::vector<int> ids(n);
-    std::iota(ids.begin(), ids.end(), *first);
-    const int t = *threads > 0 ? *threads : config.eval.threads;
-    const AStarEvaluation evaluation = EvaluateAStar(world, config.eval.astar, "eval", ids, t);
-    if (!csv->empty()) {
-      std::ofstream out(*csv);
-      out << ToCsv(evaluation);
-      if (!out) throw std::runtime_error("cannot write " + *csv);
-    }
-    std::cout << ToJson(evaluation) << "\n";
+    if (f->first + f->count > size)
+      throw CLI::ValidationError("--count", "routes " + std::to_string(f->first) + ".." +
+                                                std::to_string(f->first + f->count - 1) +
+                                                " asked, the eval set has " + std::to_string(size));
+    std::vector<int> ids(f->count);
+    std::iota(ids.begin(), ids.end(), f->first);
+    const int threads = f->threads >= 0 ? f->threads : config.eval.threads;
+    const double cpu0 = ProcessCpuSeconds();
+    const auto start = std::chrono::steady_clock::now();
+    auto results = FlyRoutes(world, "eval", ids, threads, [&] {
+      return std::make_unique<AStarAgent>(*world, config.eval.astar);
+    });
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu = ProcessCpuSeconds() - cpu0;
+    AddReferenceLengths(world, config.eval.astar, "eval", results);
+    const EvalReport r = Aggregate("astar", "eval", results, wall);
+    if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  "{\"bench\": \"astar\", \"routes\": %d, \"threads\": %d, \"wall_s\": %.3f, "
+                  "\"cpu_s\": %.3f, \"reached_pct\": %.2f, \"crash_obstacle_pct\": %.2f, "
+                  "\"crash_floor_pct\": %.2f, \"failed_pct\": %.2f, \"flight_time_mean_s\": %.3f, "
+                  "\"flight_time_std_s\": %.3f, \"path_length_mean_m\": %.3f, \"spl\": %.4f, "
+                  "\"replans_mean\": %.3f, \"plan_ms_mean\": %.4f, \"plan_ms_max\": %.4f}",
+                  r.routes, threads, wall, cpu, r.reached_pct, r.crash_obstacle_pct,
+                  r.crash_floor_pct, r.failed_pct, r.flight_time_mean_s, r.flight_time_std_s,
+                  r.path_length_mean_m, r.spl, r.replans_mean, r.plan_ms_mean, r.plan_ms_max);
+    std::cout << buf << "\n";
     *exit_code = 0;
   });
 }

@@ -1,7 +1,9 @@
-// `dronerl eval --agent policy --checkpoint FILE --routes eval --count 1000 --local
+// `dronerl eval --agent policy|astar [--checkpoint FILE] --routes eval --count 1000 --local
 //  [--json OUT.json] [--csv ROUTES.csv] [--threads N] [--set k=v]...`: flies the greedy policy
-// on a route set in this process (threads over the cores) and prints the paper's Table 1.
-// The world is the checkpoint's own (its saved config), unless --config names another.
+// or the A* agent on a route set in this process (threads over the cores) and prints the
+// paper's Table 1, with SPL against the known-map shortest path. The world is the
+// checkpoint's own (its saved config), unless --config names another; A* needs no checkpoint
+// (without one or --config it flies the built-in defaults' world).
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -16,9 +18,11 @@
 #include "common/config.h"
 #include "common/env_factory.h"
 #include "common/eval_report.h"
+#include "common/known_town_grid.h"
 #include "common/policy_agent.h"
 #include "common/route_eval.h"
 #include "tools/commands.h"
+#include "worker/astar_agent.h"
 
 namespace dronerl {
 
@@ -33,7 +37,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     bool local = false;
   };
   auto f = std::make_shared<Flags>();
-  cmd->add_option("--agent", f->agent, "agent to fly: policy")->check(CLI::IsMember({"policy"}));
+  cmd->add_option("--agent", f->agent, "agent to fly: policy or astar")
+      ->check(CLI::IsMember({"policy", "astar"}));
   cmd->add_option("--checkpoint", f->checkpoint, "checkpoint file of a training run");
   cmd->add_option("--config", f->config, "config of the world (default: the checkpoint's)");
   cmd->add_option("--set", f->sets, "override a field: section.key=value (repeatable)");
@@ -47,21 +52,31 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_flag("--local", f->local, "fly in this process");
   cmd->callback([=] {
     if (!f->local) throw CLI::ValidationError("eval", "only --local evaluation is available");
-    if (f->checkpoint.empty())
+    const bool astar = f->agent == "astar";
+    if (f->checkpoint.empty() && !astar)
       throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
     proto::Checkpoint checkpoint;
-    const std::string problem = ReadCheckpointFile(f->checkpoint, &checkpoint);
-    if (!problem.empty())
-      throw std::runtime_error("checkpoint " + f->checkpoint + " refused: " + problem);
-    const Config config = f->config.empty()
-                              ? ParseConfig(checkpoint.config_yaml(), f->checkpoint, f->sets)
-                              : LoadConfig(f->config, f->sets);
+    if (!f->checkpoint.empty()) {
+      const std::string problem = ReadCheckpointFile(f->checkpoint, &checkpoint);
+      if (!problem.empty())
+        throw std::runtime_error("checkpoint " + f->checkpoint + " refused: " + problem);
+    }
+    Config config;
+    if (!f->config.empty()) {
+      config = LoadConfig(f->config, f->sets);
+    } else if (!f->checkpoint.empty()) {
+      config = ParseConfig(checkpoint.config_yaml(), f->checkpoint, f->sets);
+    } else {
+      config = ParseConfig("", "defaults", f->sets);
+    }
     if (config.env.kind != "drone")
       throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
                                config.env.kind);
     auto policy = std::make_shared<PolicySnapshot>();
-    const std::string bad = FromProto(checkpoint.weights(), policy.get());
-    if (!bad.empty()) throw std::runtime_error("checkpoint " + f->checkpoint + ": " + bad);
+    if (!astar) {
+      const std::string bad = FromProto(checkpoint.weights(), policy.get());
+      if (!bad.empty()) throw std::runtime_error("checkpoint " + f->checkpoint + ": " + bad);
+    }
     const auto world = SharedWorld(config.env);
     const int available = static_cast<int>(world->routes(f->routes).size());
     const int count = f->count == 0 ? available : f->count;
@@ -72,12 +87,18 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::vector<int> ids(count);
     std::iota(ids.begin(), ids.end(), 0);
     const int threads = f->threads >= 0 ? f->threads : config.eval.threads;
-    PolicyAgent probe(policy);  // refuses a policy that does not fit the drone, before threads
+    // Refuses a policy that does not fit the drone, before threads.
+    if (!astar) {
+      PolicyAgent probe(policy);
+    }
     const auto start = std::chrono::steady_clock::now();
-    const auto results = FlyRoutes(world, f->routes, ids, threads,
-                                   [&] { return std::make_unique<PolicyAgent>(policy); });
+    auto results = FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
+      if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
+      return std::make_unique<PolicyAgent>(policy);
+    });
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    AddReferenceLengths(world, config.eval.astar, f->routes, results);
     const EvalReport report = Aggregate(f->agent, f->routes, results, wall);
     std::cout << MarkdownTable({&report, 1});
     const std::string json = ReportToJson(report);
@@ -87,7 +108,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       std::cout << json;
     }
     if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
-    spdlog::info("{} routes in {:.1f} s, policy version {}", count, wall, policy->version);
+    if (astar) {
+      spdlog::info("{} routes in {:.1f} s, A* agent", count, wall);
+    } else {
+      spdlog::info("{} routes in {:.1f} s, policy version {}", count, wall, policy->version);
+    }
     *exit_code = 0;
   });
 }

@@ -133,7 +133,7 @@ double AStarAgent::FirstBlockedArc() const {
   return kInf;
 }
 
-AStarRouteResult AStarAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
+AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed) {
   AStarRouteResult result;
   std::array<float, kDroneObservationSize> obs{};
   env.Reset(route, noise_seed, obs);
@@ -200,6 +200,21 @@ AStarRouteResult AStarAgent::Fly(DroneEnv& env, const Route& route, uint64_t noi
   result.path_length_m = s.path_length_m;
   result.final_position = env.position();
   return result;
+}
+
+RouteResult AStarAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
+  const AStarRouteResult d = FlyDetailed(env, route, noise_seed);
+  RouteResult r;
+  r.outcome = d.outcome;
+  r.flight_time_s = d.flight_time_s;
+  r.path_length_m = d.path_length_m;
+  r.steps = d.steps;
+  r.episode_return = env.summary().episode_return;
+  r.plans = d.plans;
+  r.replans = d.replans;
+  r.plan_ms_total = d.plan_ms_total;
+  r.plan_ms_max = d.plan_ms_max;
+  return r;
 }
 
 }  // namespace dronerl

@@ -16,6 +16,7 @@
 #include "common/eval_options.h"
 #include "common/grid_planner.h"
 #include "common/lidar.h"
+#include "common/route_eval.h"
 #include "worker/lidar_grid_map.h"
 #include "worker/path_follower.h"
 
@@ -38,8 +39,9 @@ struct AStarRouteResult {
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();  // where the flight ended
 };
 
-// One agent per thread; it reuses its map, planner and scan buffers across routes.
-class AStarAgent {
+// One agent per thread; it reuses its map, planner and scan buffers across routes. A
+// RouteAgent, so FlyRoutes (common/route_eval.h) and `dronerl eval --agent astar` run it.
+class AStarAgent : public RouteAgent {
  public:
   // `world` fixes the grid's extent; the drone's limits come from its options.
   AStarAgent(const World& world, const AStarOptions& options);
@@ -47,7 +49,10 @@ class AStarAgent {
   // Resets `env` to `route` (noise_seed seeds the env's distance-sensor noise, which the agent
   // does not use) and flies it until the episode ends. `env` must be built on a world with the
   // same town limits as the agent's.
-  AStarRouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed);
+  AStarRouteResult FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed);
+
+  // FlyDetailed as a RouteResult (reference_length_m left unknown: see AddReferenceLengths).
+  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
 
   // Keep the positions of the last flight, one per control step (off by default).
   void set_record_trajectory(bool on) { record_ = on; }
