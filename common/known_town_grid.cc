@@ -127,12 +127,13 @@ double ReferencePathCache::Length(const Route& route, GridPlanner& planner) {
   return path.found ? path.length_m : -1.0;
 }
 
-void AddReferenceLengths(std::shared_ptr<const World> world, const AStarOptions& options,
-                         const std::string& set, std::span<RouteResult> results) {
+PlannerStats AddReferenceLengths(std::shared_ptr<const World> world, const AStarOptions& options,
+                                 const std::string& set, std::span<RouteResult> results) {
   ReferencePathCache cache(world, options);
   GridPlanner planner(options.max_expansions);
   for (RouteResult& r : results)
     r.reference_length_m = cache.Length(world->route(set, r.route), planner);
+  return planner.stats();
 }
 
 }  // namespace dronerl

@@ -70,7 +70,10 @@ void AddAStarBench(CLI::App& bench, int* exit_code) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double cpu = ProcessCpuSeconds() - cpu0;
-    AddReferenceLengths(world, config.eval.astar, "eval", results);
+    // The known-map searches (one per route, on the fully known inflated grid of the default
+    // town) time the planner on a whole-town search; the agent's re-plans run on what it has
+    // seen so far.
+    const PlannerStats known = AddReferenceLengths(world, config.eval.astar, "eval", results);
     const EvalReport r = Aggregate("astar", "eval", results, wall);
     if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
     char buf[1024];
@@ -79,10 +82,13 @@ void AddAStarBench(CLI::App& bench, int* exit_code) {
                   "\"cpu_s\": %.3f, \"reached_pct\": %.2f, \"crash_obstacle_pct\": %.2f, "
                   "\"crash_floor_pct\": %.2f, \"failed_pct\": %.2f, \"flight_time_mean_s\": %.3f, "
                   "\"flight_time_std_s\": %.3f, \"path_length_mean_m\": %.3f, \"spl\": %.4f, "
-                  "\"replans_mean\": %.3f, \"plan_ms_mean\": %.4f, \"plan_ms_max\": %.4f}",
+                  "\"replans_mean\": %.3f, \"plan_ms_mean\": %.4f, \"plan_ms_max\": %.4f, "
+                  "\"known_map_plan_ms_mean\": %.4f, \"known_map_plan_ms_max\": %.4f, "
+                  "\"known_map_expansions_mean\": %.1f}",
                   r.routes, threads, wall, cpu, r.reached_pct, r.crash_obstacle_pct,
                   r.crash_floor_pct, r.failed_pct, r.flight_time_mean_s, r.flight_time_std_s,
-                  r.path_length_mean_m, r.spl, r.replans_mean, r.plan_ms_mean, r.plan_ms_max);
+                  r.path_length_mean_m, r.spl, r.replans_mean, r.plan_ms_mean, r.plan_ms_max,
+                  known.mean_ms(), known.max_ms, known.expansions_mean());
     std::cout << buf << "\n";
     *exit_code = 0;
   });
