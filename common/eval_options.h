@@ -32,6 +32,9 @@ struct AStarOptions {
   double tracking_gain_per_s = 4.0;
   double altitude_gain_per_s = 1.5;  // vertical set-point per metre off the locked altitude
   double deviation_replan_m = 1.5;   // re-plan when the drone is this far off its path
+  // Climb (or descend) to the locked altitude while already flying the plan, rather than
+  // straight up first; see worker/astar_agent.h.
+  bool climb_while_flying = true;
 
   template <class V>
   void Visit(V& v) {
@@ -50,6 +53,7 @@ struct AStarOptions {
     v.Field("tracking_gain_per_s", tracking_gain_per_s, Positive());
     v.Field("altitude_gain_per_s", altitude_gain_per_s, Positive());
     v.Field("deviation_replan_m", deviation_replan_m, Positive());
+    v.Field("climb_while_flying", climb_while_flying);
   }
 };
 

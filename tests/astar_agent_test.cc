@@ -84,8 +84,8 @@ TEST(AStarAgentTest, GoesThroughAGap) {
   EXPECT_LT(std::abs(CrossingY(f.trajectory, 20.0)), 2.0);
   EXPECT_GT(f.reference_m, 0.0);
   for (const auto& p : f.trajectory) {
-    if (p.x() > 0.5) {
-      EXPECT_NEAR(p.z(), 6.0, 0.3);  // climbed first, then locked
+    if (p.x() > 10.0) {
+      EXPECT_NEAR(p.z(), 6.0, 0.3);  // climbed on the way, then locked
     }
   }
 }

@@ -151,24 +151,40 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
     return r.done();
   };
 
-  // 1. Straight up or down to the locked altitude, braking so as not to overshoot it.
-  bool done = false;
-  while (!done) {
+  // The vertical set-point towards the locked altitude: as fast as braking allows.
+  auto climb_speed = [&] {
     const double dz = altitude_m_ - env.position().z();
-    const double vz = env.velocity().z();
-    if (std::abs(dz) < 0.1 && std::abs(vz) < 0.3) break;
-    const double reach = std::max(0.0, std::abs(dz) - std::abs(vz) * lag_s);
+    const double reach = std::max(0.0, std::abs(dz) - std::abs(env.velocity().z()) * lag_s);
     const double speed = std::min(
         vmax, std::max(std::sqrt(2 * brake * reach), options_.altitude_gain_per_s * std::abs(dz)));
-    done = step(Eigen::Vector3d(0.0, 0.0, std::copysign(speed, dz)));
+    return std::copysign(speed, dz);
+  };
+  auto at_altitude = [&] {
+    return std::abs(altitude_m_ - env.position().z()) < 0.1 && std::abs(env.velocity().z()) < 0.3;
+  };
+
+  // 1. Without climb_while_flying: straight up or down to the locked altitude first.
+  bool done = false;
+  while (!done && !options_.climb_while_flying && !at_altitude()) {
+    done = step(Eigen::Vector3d(0.0, 0.0, climb_speed()));
   }
 
-  // 2. The horizontal flight at the locked altitude.
+  // 2. The flight at the locked altitude (with climb_while_flying, the climb goes on at first:
+  // the map then holds what the sweeps saw at every altitude passed, a superset of the locked
+  // altitude's obstacles; once there, the map starts afresh and the path is re-planned).
   const double scan_period = lidar_.scan_period_s();
   double next_scan = env.sim_time_s();
   double last_plan = -kInf;
   bool replan = true;
+  bool climbing = !at_altitude();
   while (!done) {
+    if (climbing && at_altitude()) {
+      climbing = false;
+      map_.Reset();
+      next_scan = env.sim_time_s();
+      replan = true;
+      last_plan = -kInf;
+    }
     const double now = env.sim_time_s();
     if (now >= next_scan - 1e-9) {
       next_scan += scan_period;
@@ -186,10 +202,16 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
     const Eigen::Vector3d& v = env.velocity();
     // While a re-plan waits for its turn, brake so as to stop before the blocked point.
     const double stop = replan ? FirstBlockedArc() - options_.cell_m : kInf;
-    const Eigen::Vector2d horizontal = follower_.has_path()
-                                           ? follower_.Command(p.head<2>(), v.head<2>(), stop)
-                                           : Eigen::Vector2d::Zero();
-    const double vz = std::clamp(options_.altitude_gain_per_s * (altitude_m_ - p.z()), -vmax, vmax);
+    Eigen::Vector2d horizontal = follower_.has_path()
+                                     ? follower_.Command(p.head<2>(), v.head<2>(), stop)
+                                     : Eigen::Vector2d::Zero();
+    double vz = std::clamp(options_.altitude_gain_per_s * (altitude_m_ - p.z()), -vmax, vmax);
+    if (climbing) {
+      // The climb has the first claim on the speed limit; the horizontal flight gets the rest.
+      vz = climb_speed();
+      const double room = std::sqrt(std::max(0.0, vmax * vmax - vz * vz));
+      if (horizontal.norm() > room) horizontal *= room / horizontal.norm();
+    }
     done = step(Eigen::Vector3d(horizontal.x(), horizontal.y(), vz));
     result.max_deviation_m = std::max(result.max_deviation_m, follower_.deviation_m());
   }

@@ -3,9 +3,12 @@
 //   LiDAR sweeps (at the sensor's rate) -> LidarGridMap -> A* on the inflated grid (re-planned
 //   when the path ahead is seen blocked, throttled) -> line-of-sight shortening
 //   -> PathFollower -> DroneEnv::StepVelocity
-// Altitude: the drone first climbs or descends, straight up or down, to the target's altitude
-// (routes start in the obstacle-free start zone), then locks it for the whole horizontal
-// flight, so the env's 3-D target-radius test is met in the horizontal plane.
+// Altitude: locked at the target's altitude, so the env's 3-D target-radius test is met in the
+// horizontal plane. The drone climbs or descends to it at the start: with
+// astar.climb_while_flying (the default) while already flying its plan, the climb taking what
+// it needs of the speed limit first, and the map holding everything the sweeps saw on the way
+// (more than is there at the locked altitude: safe); on arrival the map starts afresh at the
+// locked altitude and the path is re-planned. Without it, straight up or down first.
 #pragma once
 
 #include <Eigen/Core>
