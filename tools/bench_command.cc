@@ -60,6 +60,7 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   AddEnvBench(*bench, exit_code);
   AddLearnerBench(*bench, exit_code);
   AddDistBenchCommands(*bench, exit_code);
+  AddAStarBench(*bench, exit_code);
 }
 
 }  // namespace dronerl

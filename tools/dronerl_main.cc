@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   dronerl::AddReportCommand(app, &exit_code);
   dronerl::AddStatusCommand(app, &exit_code);
   dronerl::AddTownCommand(app, &exit_code);
+  dronerl::AddPlanCommand(app, &exit_code);
   dronerl::AddBenchCommand(app, &exit_code);
   dronerl::AddKeygenCommand(app, &exit_code);
   dronerl::AddConfigCommand(app, &exit_code);
