@@ -26,21 +26,21 @@ struct NetworkOptions {
 };
 
 struct A2COptions {
-  int n_steps = 5;
-  double gamma = 0.99;
-  double gae_lambda = 1.0;  // 1.0 = plain n-step returns, as SB3's default
-  double ent_coef = 0.0;
-  double vf_coef = 0.5;
-  double max_grad_norm = 0.5;
-  double learning_rate = 7e-4;
-  std::string lr_schedule = "constant";  // "constant" or "linear" (to 0 at total_env_steps)
+  int n_steps = 5;                       // steps per env per update (the rollout length)
+  double gamma = 0.99;                   // discount
+  double gae_lambda = 1.0;               // 1.0 = plain n-step returns, as SB3's default
+  double ent_coef = 0.0;                 // weight of the entropy bonus
+  double vf_coef = 0.5;                  // weight of the value loss (MSE to the returns)
+  double max_grad_norm = 0.5;            // global-norm gradient clipping
+  double learning_rate = 7e-4;           // initial learning rate
+  std::string lr_schedule = "constant";  // "constant" or "linear" (to 0 at train.total_env_steps)
   std::string optimizer = "rmsprop";     // "rmsprop" (TF-style eps, SB3's RMSpropTFLike) or "adam"
-  double rms_alpha = 0.99;
-  double rms_eps = 1e-5;
+  double rms_alpha = 0.99;               // RMSprop's square-average decay
+  double rms_eps = 1e-5;                 // inside the square root (TensorFlow's placement)
   double adam_beta1 = 0.9;
   double adam_beta2 = 0.999;
   double adam_eps = 1e-8;
-  bool normalize_advantage = false;
+  bool normalize_advantage = false;  // per batch: (A - mean) / (std + 1e-8)
 
   template <class V>
   void Visit(V& v) {
@@ -63,15 +63,15 @@ struct A2COptions {
 };
 
 struct TrainOptions {
-  uint64_t seed = 1;  // network initialisation, action sampling, route choice
+  uint64_t seed = 1;  // network initialisation, action sampling, route choice: same seed, same run
   int num_envs = 16;  // envs in serial mode; in distributed mode, envs per worker
   int64_t total_env_steps = 5'000'000;  // stop criteria: whichever comes first
   double max_wall_s = 1200.0;
   double target_success_rate = 1.01;  // over the recent episodes; > 1 never stops early
   int success_window = 200;           // episodes in "recent"
   double log_every_s = 5.0;           // progress line and metrics row
-  int checkpoint_every_iters = 2000;
-  int keep_checkpoints = 3;
+  int checkpoint_every_iters = 2000;  // plus one at the end of the run
+  int keep_checkpoints = 3;           // the newest K checkpoint-<iteration>.pb files
 
   template <class V>
   void Visit(V& v) {
