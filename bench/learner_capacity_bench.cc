@@ -12,6 +12,7 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "bench/bench_scratch.h"
 #include "common/child_process.h"
 #include "common/config.h"
 #include "common/env_factory.h"
@@ -32,24 +33,6 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string ProgramDir() {
-  std::error_code error;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? std::string(".") : exe.parent_path().string();
-}
-
-struct ScratchDir {
-  std::filesystem::path path;
-  ScratchDir() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "dronerl-bench-XXXXXX").string();
-    path = mkdtemp(pattern.data());
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-};
 
 // Replays prepared rollouts to a learner: P DEALER peers and one SUB; every new weights
 // version gets one rollout from each peer, tagged with it.

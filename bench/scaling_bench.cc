@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bench/bench_scratch.h"
 #include "common/child_process.h"
 #include "common/config.h"
 #include "common/status_client.h"
@@ -21,25 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string ProgramDir() {
-  std::error_code error;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? std::string(".") : exe.parent_path().string();
-}
-
-// A bench run directory, removed afterwards.
-struct ScratchDir {
-  std::filesystem::path path;
-  ScratchDir() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "dronerl-bench-XXXXXX").string();
-    path = mkdtemp(pattern.data());
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-};
 
 std::vector<std::string> LongRunSets(const std::vector<std::string>& sets, double wall_s) {
   std::vector<std::string> all = sets;
