@@ -3,13 +3,24 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace dronerl {
 
 void AddConfigCommand(CLI::App& app, int* exit_code);
+void AddReportCommand(CLI::App& app, int* exit_code);
+
+// The Table 1 Markdown of `dronerl report` for these evaluation report files.
+std::string RenderReportTable(const std::vector<std::string>& paths);
 void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
 void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
+<<<<<<< HEAD
 void AddTrainCommand(CLI::App& app, int* exit_code);
 void AddStatusCommand(CLI::App& app, int* exit_code);
+=======
+void AddTrainCommand(CLI::App& app, int* exit_code);  // tools/train_command.cc
+void AddEvalCommand(CLI::App& app, int* exit_code);   // tools/eval_command.cc
+>>>>>>> main
 
 }  // namespace dronerl
