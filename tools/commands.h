@@ -15,12 +15,8 @@ void AddReportCommand(CLI::App& app, int* exit_code);
 std::string RenderReportTable(const std::vector<std::string>& paths);
 void AddTownCommand(CLI::App& app, int* exit_code);   // tools/town_command.cc
 void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
-<<<<<<< HEAD
-void AddTrainCommand(CLI::App& app, int* exit_code);
-void AddStatusCommand(CLI::App& app, int* exit_code);
-=======
 void AddTrainCommand(CLI::App& app, int* exit_code);  // tools/train_command.cc
 void AddEvalCommand(CLI::App& app, int* exit_code);   // tools/eval_command.cc
->>>>>>> main
+void AddStatusCommand(CLI::App& app, int* exit_code);
 
 }  // namespace dronerl
