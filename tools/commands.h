@@ -18,5 +18,6 @@ void AddBenchCommand(CLI::App& app, int* exit_code);  // tools/bench_command.cc
 void AddTrainCommand(CLI::App& app, int* exit_code);  // tools/train_command.cc
 void AddEvalCommand(CLI::App& app, int* exit_code);   // tools/eval_command.cc
 void AddStatusCommand(CLI::App& app, int* exit_code);
+void AddDistBenchCommands(CLI::App& bench, int* exit_code);  // tools/dist_bench_command.cc
 
 }  // namespace dronerl
