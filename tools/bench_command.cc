@@ -39,6 +39,7 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   bench->require_subcommand(1);
   AddEnvBench(*bench, exit_code);
   AddDistBenchCommands(*bench, exit_code);
+  AddAStarBench(*bench, exit_code);
 }
 
 }  // namespace dronerl

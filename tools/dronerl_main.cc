@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   dronerl::AddConfigCommand(app, &exit_code);
   dronerl::AddReportCommand(app, &exit_code);
+  dronerl::AddPlanCommand(app, &exit_code);
   dronerl::AddTownCommand(app, &exit_code);
   dronerl::AddBenchCommand(app, &exit_code);
   dronerl::AddTrainCommand(app, &exit_code);
