@@ -18,6 +18,9 @@ struct ClusterOptions {
   int worker_start_timeout_ms = 60000;  // a welcomed worker's time to build its envs
   int max_message_mb = 64;  // one message; the socket drops a peer sending over twice this
   int min_workers = 1;      // training workers that must have joined before iteration 1
+  // After the stop criteria: keep serving evaluation jobs on every worker (state "serving")
+  // until SIGTERM/SIGINT, instead of exiting.
+  bool serve_after_training = false;
 
   template <class V>
   void Visit(V& v) {
@@ -31,6 +34,7 @@ struct ClusterOptions {
     v.Field("worker_start_timeout_ms", worker_start_timeout_ms, Positive());
     v.Field("max_message_mb", max_message_mb, InRange(1, 1024));
     v.Field("min_workers", min_workers, InRange(1, 4096));
+    v.Field("serve_after_training", serve_after_training);
   }
 };
 

@@ -17,12 +17,14 @@ PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy)
 
 RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
   env.Reset(route, noise_seed, obs_);
+  trajectory_.clear();
   StepResult step;
   do {
     policy_->norm.Normalize(obs_, norm_obs_);
     policy_->net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), 1, kDroneObservationSize),
                         &logits_);
     step = env.Step(GreedyAction({logits_.data(), static_cast<size_t>(logits_.cols())}), obs_);
+    if (record_) trajectory_.push_back(env.position());
   } while (!step.done());
   const EpisodeSummary s = env.summary();
   RouteResult r;

@@ -16,10 +16,16 @@ class PolicyAgent : public RouteAgent {
   explicit PolicyAgent(std::shared_ptr<const PolicySnapshot> policy);
   RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
 
+  // Records the drone's position after every control step of the next flights (for traces).
+  void set_record_trajectory(bool on) { record_ = on; }
+  const std::vector<Eigen::Vector3d>& trajectory() const { return trajectory_; }
+
  private:
   std::shared_ptr<const PolicySnapshot> policy_;
   std::vector<float> obs_, norm_obs_;
   MatrixRM logits_;
+  bool record_ = false;
+  std::vector<Eigen::Vector3d> trajectory_;
 };
 
 }  // namespace dronerl

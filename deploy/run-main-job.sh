@@ -1,8 +1,107 @@
 #!/usr/bin/env bash
-# The README's main job: installs what is missing, builds, then runs the main job.
+# The README's main job, on a fresh Debian 12 machine, within 20 minutes on 2 cores:
+#   1. installs what is missing (deploy/install-deps.sh) and builds (deploy/build.sh);
+#   2. trains A2C with a learner and two workers on configs/default.yaml (dronerl train
+#      --workers 2) for the wall time left after the build minus what the evaluations need;
+#      the learner then stays up serving evaluation jobs (cluster.serve_after_training);
+#   3. evaluates A2C and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl eval
+#      --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;
+#   4. stops the cluster (SIGTERM: the learner checkpoints, then the workers stop), writes
+#      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py).
+# Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
+# Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 300: both 1,000-route
+# evaluations, the pictures and shutdown), TRACES (routes with flown paths, default 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+t0=$(date +%s)
+RUN="runs/main-$(date -u +%Y%m%dT%H%M%SZ)"
+if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then RUN="$1"; shift; fi
+SETS=("$@")
+BUDGET_S=${MAIN_JOB_BUDGET_S:-1200}
+RESERVE_S=${EVAL_RESERVE_S:-300}
+TRACES=${TRACES:-8}
+B=build/bin
+
 bash deploy/install-deps.sh
 bash deploy/build.sh
-build/bin/dronerl config --config configs/default.yaml > /dev/null
-echo "main job: config valid"
+built=$(( $(date +%s) - t0 ))
+train_s=$(( BUDGET_S - built - RESERVE_S ))
+[ "$train_s" -ge 60 ] || train_s=60
+echo "main job: built in ${built} s; training for ${train_s} s of wall time; run dir ${RUN}"
+mkdir -p "$RUN"
+
+"$B/dronerl" train --workers 2 --config configs/default.yaml --run-dir "$RUN" \
+  --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
+  >"$RUN/train.log" 2>&1 &
+cluster_pid=$!
+stop_cluster() {
+  if kill -0 "$cluster_pid" 2>/dev/null; then
+    kill -TERM "$cluster_pid" 2>/dev/null || true
+    wait "$cluster_pid" 2>/dev/null || true
+  fi
+}
+trap stop_cluster EXIT
+
+state() {
+  "$B/dronerl" status --run-dir "$RUN" --json 2>/dev/null |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["state"])' 2>/dev/null || echo unreachable
+}
+deadline=$(( $(date +%s) + train_s + 120 ))
+last_print=0
+while [ "$(state)" != serving ]; do
+  if ! kill -0 "$cluster_pid" 2>/dev/null; then
+    echo "main job: the training cluster exited early; see $RUN/train.log" >&2
+    tail -n 20 "$RUN/train.log" >&2
+    exit 1
+  fi
+  if [ "$(date +%s)" -gt "$deadline" ]; then
+    echo "main job: training did not finish within ${train_s} s + 120 s" >&2
+    exit 1
+  fi
+  now=$(date +%s)
+  if [ $(( now - last_print )) -ge 60 ]; then
+    grep "iter " "$RUN/train.log" | tail -n 1 || true
+    last_print=$now
+  fi
+  sleep 2
+done
+echo "main job: training done: $(grep 'training stopped' "$RUN/train.log" | tail -n 1)"
+control=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["control"])' \
+  "$RUN/endpoints.json")
+checkpoint=$("$B/dronerl" status --run-dir "$RUN" --json |
+  python3 -c 'import json,sys; print(json.load(sys.stdin)["last_checkpoint"])')
+
+evaluate() {  # agent, extra flags...
+  local agent=$1
+  shift
+  local start rc=0
+  start=$(date +%s)
+  "$B/dronerl" eval --agent "$agent" "$@" --routes eval --count 1000 --learner "$control" \
+    --timeout-s 600 --json "$RUN/eval_${agent}.json" --csv "$RUN/eval_${agent}_routes.csv" \
+    --traces "$TRACES" >"$RUN/eval_${agent}.log" 2>&1 || rc=$?
+  echo "main job: ${agent} on 1,000 eval routes through the pool: rc ${rc}, $(( $(date +%s) - start )) s wall"
+  return $rc
+}
+evaluate policy --checkpoint "$checkpoint" || {
+  tail -n 5 "$RUN/eval_policy.log" >&2
+  exit 1
+}
+reports=("$RUN/eval_policy.json")
+if evaluate astar; then
+  reports=("$RUN/eval_astar.json" "${reports[@]}")
+else
+  echo "main job: A* evaluation failed (see $RUN/eval_astar.log); the table shows A2C only" >&2
+fi
+stop_cluster
+trap - EXIT
+
+"$B/dronerl" town --config configs/default.yaml "${SETS[@]}" --json >"$RUN/town.json"
+echo
+"$B/dronerl" report "${reports[@]}" --md "$RUN/table.md"
+echo
+if python3 tools/plots.py "$RUN"; then
+  echo "main job: pictures in $RUN/: $(cd "$RUN" && ls *.png 2>/dev/null | tr '\n' ' ')"
+else
+  echo "main job: tools/plots.py failed; the JSON and CSV files are in $RUN" >&2
+fi
+echo "main job: done in $(( $(date +%s) - t0 )) s; run dir $RUN (table: $RUN/table.md)"

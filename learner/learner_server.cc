@@ -76,6 +76,8 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   *envelope.mutable_weights() = session_.weights();
   weights_message_ = EncodeEnvelope(envelope);
   barrier_ = RolloutBarrier(session_.version());
+  pool_eval_ = std::make_unique<PoolEvaluation>(
+      config_, [this](const std::string& id, wire::Envelope& e) { SendTo(id, e); });
 }
 
 LearnerServer::~LearnerServer() = default;
@@ -104,9 +106,22 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
       DropSilentWorkers();
       next_heartbeat_ms_ = NowMs() + c.heartbeat_interval_ms;
     }
-    AdvanceBarrier();
+    const bool training = state_ != "serving";
+    if (training) AdvanceBarrier();
+    if (auto rate = pool_eval_->Tick(registry_, training, WallS())) {
+      session_.NoteEvalSuccess(*rate);
+      session_.MaybeLog(/*force=*/true);
+    }
+    if (!training) continue;
     stop_reason = session_.StopReason();
-    if (!stop_reason.empty()) break;
+    if (stop_reason.empty()) continue;
+    if (!config_.cluster.serve_after_training) break;
+    // Training is over; every worker now takes evaluation jobs until a signal stops us.
+    state_ = "serving";
+    session_.SaveCheckpoint();
+    session_.MaybeLog(/*force=*/true);
+    spdlog::info("training stopped ({}); serving evaluation jobs until SIGTERM, checkpoint {}",
+                 stop_reason, session_.last_checkpoint());
   }
   if (stop_reason.empty()) stop_reason = "signal";
   state_ = "done";
@@ -156,6 +171,10 @@ void LearnerServer::HandleControl() {
       OnHello(routing_id, envelope.hello());
       continue;
     }
+    if (envelope.has_eval_job()) {  // a client (dronerl eval --learner), not a worker
+      pool_eval_->OnJobRequest(routing_id, envelope.eval_job(), session_.weights(), WallS());
+      continue;
+    }
     WorkerRecord* worker = registry_.FindLive(routing_id);
     if (!worker) {
       wire::Envelope reject;
@@ -174,8 +193,11 @@ void LearnerServer::HandleControl() {
       case wire::Envelope::kRollout:
         OnRollout(*worker, envelope.rollout());
         break;
-      case wire::Envelope::kTaskResult:
-        break;  // evaluation jobs are scheduled elsewhere
+      case wire::Envelope::kTaskResult: {
+        const std::string problem = pool_eval_->OnTaskResult(worker->id, envelope.task_result());
+        if (!problem.empty()) CountBadMessage(routing_id, problem);
+        break;
+      }
       default:
         CountBadMessage(routing_id, "a message only the learner sends");
         break;
@@ -260,6 +282,7 @@ void LearnerServer::DropSilentWorkers() {
   const int64_t timeout = int64_t{c.heartbeat_interval_ms} * c.heartbeat_liveness;
   for (uint32_t id : registry_.DropSilent(NowMs(), timeout, c.worker_start_timeout_ms)) {
     barrier_.Drop(id);
+    pool_eval_->OnWorkerLost(id);
     spdlog::warn("worker {} dropped: silent for more than {} ms", id, timeout);
   }
 }
@@ -301,6 +324,7 @@ void LearnerServer::AdvanceBarrier() {
     rate_window_start_s_ = wall;
     rate_window_steps_ = session_.env_steps();
   }
+  pool_eval_->AfterIteration(session_.iterations(), session_.weights(), registry_, wall);
   session_.MaybeLog();
   const auto live = registry_.LiveTrainerIds();
   if (!live.empty()) barrier_.Open(session_.version(), live, now);

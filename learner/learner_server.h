@@ -1,5 +1,5 @@
 // The learner process's event loop: control ROUTER (hello, heartbeats, rollouts, weights
-// requests) -> membership + rollout barrier -> TrainingSession update -> weights PUB; the
+// requests, evaluation jobs and task results: learner/pool_evaluation.h) -> membership + rollout barrier -> TrainingSession update -> weights PUB; the
 // status REP answers "status" with JSON at any time. Everything runs on the caller's thread.
 #pragma once
 
@@ -14,6 +14,7 @@
 
 #include "common/config.h"
 #include "common/wire.h"
+#include "learner/pool_evaluation.h"
 #include "learner/rollout_barrier.h"
 #include "learner/training_session.h"
 #include "learner/worker_registry.h"
@@ -67,6 +68,7 @@ class LearnerServer {
   WireLimits limits_;
   WorkerRegistry registry_;
   RolloutBarrier barrier_;
+  std::unique_ptr<PoolEvaluation> pool_eval_;  // evaluation jobs and periodic evaluation
 
   zmq::context_t context_;
   zmq::socket_t control_;

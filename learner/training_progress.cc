@@ -43,7 +43,16 @@ void MetricsCsv::Append(const MetricsRow& r) {
                 static_cast<long long>(r.env_steps), r.wall_s, r.steps_per_sec, r.mean_return,
                 r.success_rate, r.stats.policy_loss, r.stats.value_loss, r.stats.entropy,
                 r.stats.grad_norm, r.stats.learning_rate);
-  out_ << line << std::flush;
+  std::string text(line);
+  text.pop_back();  // the newline
+  if (r.eval_success_rate >= 0) {
+    char eval[32];
+    std::snprintf(eval, sizeof eval, "%.4f", r.eval_success_rate);
+    text += "," + std::string(eval) + "\n";
+  } else {
+    text += ",\n";
+  }
+  out_ << text << std::flush;
 }
 
 std::string FormatDuration(double seconds) {

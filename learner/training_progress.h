@@ -39,6 +39,7 @@ struct MetricsRow {
   double mean_return = 0.0;
   double success_rate = 0.0;
   A2CStats stats;  // the latest update's
+  double eval_success_rate = -1.0;  // periodic evaluation finished since the last row; < 0: none
 };
 
 // metrics.csv: a header on creation, appended to on resume. Flushed per row so a crash loses
@@ -47,7 +48,7 @@ class MetricsCsv {
  public:
   static constexpr const char* kHeader =
       "env_steps,wall_s,steps_per_sec,mean_return,success_rate,policy_loss,value_loss,entropy,"
-      "grad_norm,learning_rate";
+      "grad_norm,learning_rate,eval_success_rate";
   // Throws std::runtime_error when the file cannot be opened.
   explicit MetricsCsv(const std::filesystem::path& path);
   void Append(const MetricsRow& row);

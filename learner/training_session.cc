@@ -67,7 +67,9 @@ void TrainingSession::MaybeLog(bool force) {
   const double now = wall_s();
   const double since = now - last_log_s_;
   if (!force && since < config_.train.log_every_s) return;
-  if (force && last_log_s_ > 0 && learner_->env_steps() == steps_at_last_log_) return;
+  if (force && last_log_s_ > 0 && learner_->env_steps() == steps_at_last_log_ &&
+      pending_eval_success_ < 0)
+    return;
   if (since > 0)
     steps_per_sec_ = static_cast<double>(learner_->env_steps() - steps_at_last_log_) / since;
   MetricsRow row;
@@ -77,6 +79,8 @@ void TrainingSession::MaybeLog(bool force) {
   row.mean_return = window_.mean_return();
   row.success_rate = window_.success_rate();
   row.stats = last_stats_;
+  row.eval_success_rate = pending_eval_success_;
+  pending_eval_success_ = -1.0;
   metrics_->Append(row);
   spdlog::info(
       "iter {} | steps {} | {:.0f} steps/s | return {:.2f} | success {:.1f}% ({} "

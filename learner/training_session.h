@@ -56,6 +56,9 @@ class TrainingSession {
 
   void SaveCheckpoint();
 
+  // A periodic evaluation's success rate (0..1), written in the next metrics.csv row.
+  void NoteEvalSuccess(double rate) { pending_eval_success_ = rate; }
+
  private:
   void RefreshWeights();
 
@@ -78,6 +81,7 @@ class TrainingSession {
   double last_log_s_ = 0.0;
   int64_t steps_at_last_log_ = 0;
   double steps_per_sec_ = 0.0;
+  double pending_eval_success_ = -1.0;
 };
 
 }  // namespace dronerl

@@ -4,6 +4,10 @@
 // paper's Table 1, with SPL against the known-map shortest path. The world is the
 // checkpoint's own (its saved config), unless --config names another; A* needs no checkpoint
 // (without one or --config it flies the built-in defaults' world).
+// With --learner tcp://HOST:PORT (the learner's control endpoint) the learner's pool flies the
+// routes instead (tools/pool_eval_client.h) in the learner's world, with the checkpoint's
+// weights (or, without --checkpoint, the learner's current ones); the report is the same.
+// --traces K re-flies the first K routes here and writes OUT_traces.csv (tools/route_traces.h).
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -22,7 +26,10 @@
 #include "common/policy_agent.h"
 #include "common/route_eval.h"
 #include "tools/commands.h"
+#include "tools/pool_eval_client.h"
+#include "tools/route_traces.h"
 #include "worker/astar_agent.h"
+#include "worker/task_runner.h"
 
 namespace dronerl {
 
@@ -35,6 +42,9 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     int count = 0;
     int threads = -1;
     bool local = false;
+    std::string learner;
+    double timeout_s = 600;
+    int traces = 0;
   };
   auto f = std::make_shared<Flags>();
   cmd->add_option("--agent", f->agent, "agent to fly: policy or astar")
@@ -49,11 +59,18 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--threads", f->threads, "threads (default eval.threads; 0 = one per core)");
   cmd->add_option("--json", f->json, "write the report as JSON here");
   cmd->add_option("--csv", f->csv, "write one row per route here");
-  cmd->add_flag("--local", f->local, "fly in this process");
+  auto* local = cmd->add_flag("--local", f->local, "fly in this process");
+  cmd->add_option("--learner", f->learner, "fly on this learner's pool (its control endpoint)")
+      ->excludes(local);
+  cmd->add_option("--timeout-s", f->timeout_s, "--learner: give up after this long")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--traces", f->traces, "write the flown path of the first K routes")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([=] {
-    if (!f->local) throw CLI::ValidationError("eval", "only --local evaluation is available");
+    if (!f->local && f->learner.empty())
+      throw CLI::ValidationError("eval", "choose where to fly: --local or --learner ENDPOINT");
     const bool astar = f->agent == "astar";
-    if (f->checkpoint.empty() && !astar)
+    if (f->checkpoint.empty() && !astar && f->learner.empty())
       throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
     proto::Checkpoint checkpoint;
     if (!f->checkpoint.empty()) {
@@ -73,12 +90,12 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
                                config.env.kind);
     auto policy = std::make_shared<PolicySnapshot>();
-    if (!astar) {
+    if (!astar && !f->checkpoint.empty()) {
       const std::string bad = FromProto(checkpoint.weights(), policy.get());
       if (!bad.empty()) throw std::runtime_error("checkpoint " + f->checkpoint + ": " + bad);
     }
-    const auto world = SharedWorld(config.env);
-    const int available = static_cast<int>(world->routes(f->routes).size());
+    const int available =
+        f->routes == "eval" ? config.env.routes.eval_routes : config.env.routes.train_routes;
     const int count = f->count == 0 ? available : f->count;
     if (count > available)
       throw CLI::ValidationError("--count", std::to_string(count) + " routes asked, the " +
@@ -87,15 +104,35 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::vector<int> ids(count);
     std::iota(ids.begin(), ids.end(), 0);
     const int threads = f->threads >= 0 ? f->threads : config.eval.threads;
-    // Refuses a policy that does not fit the drone, before threads.
-    if (!astar) {
-      PolicyAgent probe(policy);
+    wire::Weights weights;
+    if (!astar && !f->checkpoint.empty()) {
+      weights.set_version(policy->version);
+      *weights.mutable_policy() = checkpoint.weights();
     }
     const auto start = std::chrono::steady_clock::now();
-    auto results = FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
-      if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-      return std::make_unique<PolicyAgent>(policy);
-    });
+    std::vector<RouteResult> results;
+    if (!f->learner.empty()) {
+      wire::EvalJob job;
+      job.set_agent(f->agent);
+      job.set_route_set(f->routes);
+      for (int id : ids) job.add_route_ids(id);
+      if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
+      PoolEvalAnswer answer =
+          RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
+      results = std::move(answer.results);
+      config = ParseConfig(answer.config_yaml, "the learner's config");  // the world flown
+      spdlog::info("pool: {} workers, {} tasks reassigned, {} duplicate results ignored",
+                   answer.workers_used, answer.tasks_reassigned, answer.duplicates_ignored);
+    }
+    const auto world = SharedWorld(config.env);
+    if (f->learner.empty()) {
+      // Refuses a policy that does not fit the drone, before threads.
+      if (!astar) PolicyAgent probe(policy);
+      results = FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
+        if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
+        return std::make_unique<PolicyAgent>(policy);
+      });
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     AddReferenceLengths(world, config.eval.astar, f->routes, results);
@@ -108,6 +145,18 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       std::cout << json;
     }
     if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
+    if (f->traces > 0 && !astar && f->checkpoint.empty()) {
+      spdlog::warn("--traces needs --checkpoint for the policy agent: no traces written");
+    } else if (f->traces > 0) {
+      const std::filesystem::path traces = TracesPathFor(f->json.empty() ? "eval" : f->json);
+      const std::span<const int> traced(ids.data(), std::min<size_t>(f->traces, ids.size()));
+      const auto flown = WriteRouteTraces(traces, world, f->routes, traced,
+                                          MakeAgentFactory(f->agent, *world, config, weights));
+      for (size_t i = 0; i < flown.size(); ++i)
+        if (flown[i].outcome != results[i].outcome || flown[i].steps != results[i].steps)
+          spdlog::warn("trace of route {} differs from its evaluated flight", flown[i].route);
+      spdlog::info("traces of {} routes in {}", flown.size(), traces.string());
+    }
     if (astar) {
       spdlog::info("{} routes in {:.1f} s, A* agent", count, wall);
     } else {

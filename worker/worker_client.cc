@@ -80,6 +80,7 @@ bool WorkerClient::Join(const std::atomic<bool>& stop) {
   hello->set_role(options_.role);
   hello->set_envs(options_.envs);
   hello->add_capabilities("policy");
+  hello->add_capabilities("astar");
   Send(envelope);
 
   const int64_t deadline = NowMs() + options_.hello_timeout_ms;
@@ -129,6 +130,8 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
     collector_ = std::make_unique<RolloutCollector>(
         std::move(envs), config_.a2c.n_steps, config_.train.seed ^ kCollectorSeedSalt, env_offset_);
   }
+  // One thread per worker: the pool's parallelism for evaluation is its workers.
+  if (!same_setup || !tasks_) tasks_ = std::make_unique<TaskRunner>(config_, /*threads=*/1);
   policy_.reset();
   last_rolled_version_.reset();
   AdoptWeights(welcome.weights());
@@ -190,6 +193,14 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
       if (message.has_heartbeat())
         learner_version_ = std::max(learner_version_, message.heartbeat().policy_version());
       if (message.has_weights()) AdoptWeights(message.weights());
+      if (message.has_task() && !tasks_->Start(message.task()))
+        spdlog::warn("worker {}: task {} refused, a task is still running", worker_id_,
+                     message.task().task_id());
+    }
+    if (auto result = tasks_->TakeResult()) {
+      wire::Envelope envelope;
+      *envelope.mutable_task_result() = std::move(*result);
+      Send(envelope);
     }
     const int64_t now = NowMs();
     if (now - last_heard_ms > int64_t{heartbeat_interval_ms_} * heartbeat_liveness_)

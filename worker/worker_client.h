@@ -15,6 +15,7 @@
 #include "common/policy_weights.h"
 #include "common/wire.h"
 #include "worker/rollout_collector.h"
+#include "worker/task_runner.h"
 
 namespace dronerl {
 
@@ -69,6 +70,7 @@ class WorkerClient {
   std::string weights_endpoint_;
 
   std::unique_ptr<RolloutCollector> collector_;
+  std::unique_ptr<TaskRunner> tasks_;  // evaluation tasks (worker/task_runner.h)
   std::unique_ptr<PolicySnapshot> policy_;
   std::optional<uint64_t> last_rolled_version_;
   uint64_t learner_version_ = 0;

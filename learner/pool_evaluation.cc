@@ -1,0 +1,176 @@
+// PoolEvaluation: job validation, worker eligibility, replies, and the periodic evaluation
+// (pool job or local thread).
+#include "learner/pool_evaluation.h"
+
+#include <spdlog/spdlog.h>
+
+#include <numeric>
+
+#include "common/env_factory.h"
+#include "common/policy_agent.h"
+#include "common/policy_weights.h"
+#include "common/route_eval.h"
+
+namespace dronerl {
+namespace {
+
+// Routes per task: small enough that a lost worker costs little and the last tasks spread
+// over the pool, large enough that a task's weights and round trip are a small overhead.
+constexpr int kRoutesPerTask = 10;
+constexpr size_t kMaxJobRoutes = 1'000'000;
+
+double SuccessRate(const std::vector<wire::RouteResult>& results) {
+  if (results.empty()) return 0.0;
+  int reached = 0;
+  for (const auto& r : results) reached += r.outcome() == static_cast<int>(Outcome::kReached);
+  return static_cast<double>(reached) / static_cast<double>(results.size());
+}
+
+}  // namespace
+
+PoolEvaluation::PoolEvaluation(const Config& config, SendFn send)
+    : config_(config), send_(std::move(send)), scheduler_(kRoutesPerTask) {}
+
+PoolEvaluation::~PoolEvaluation() {
+  if (local_.joinable()) local_.join();
+}
+
+void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob& job,
+                                  const wire::Weights& current, double now_s) {
+  std::string error;
+  const int set_size = job.route_set() == "eval"    ? config_.env.routes.eval_routes
+                       : job.route_set() == "train" ? config_.env.routes.train_routes
+                                                    : -1;
+  if (job.agent() != "policy" && job.agent() != "astar") {
+    error = "unknown agent '" + job.agent() + "' (policy or astar)";
+  } else if (set_size < 0) {
+    error = "unknown route set '" + job.route_set() + "' (eval or train)";
+  } else if (config_.env.kind != "drone") {
+    error = "this learner trains env '" + config_.env.kind + "': no drone routes to fly";
+  } else if (job.route_ids().empty() || static_cast<size_t>(job.route_ids_size()) > kMaxJobRoutes) {
+    error = "a job needs 1 to 1000000 route ids";
+  } else {
+    for (int id : job.route_ids())
+      if (id < 0 || id >= set_size) {
+        error = "route " + std::to_string(id) + " is not in the " + job.route_set() + " set (" +
+                std::to_string(set_size) + " routes)";
+        break;
+      }
+  }
+  if (!error.empty()) {
+    wire::Envelope reply;
+    reply.mutable_eval_job_result()->set_error(error);
+    send_(client, reply);
+    spdlog::warn("evaluation job refused: {}", error);
+    return;
+  }
+  EvalJobSpec spec;
+  spec.agent = job.agent();
+  spec.route_set = job.route_set();
+  spec.route_ids.assign(job.route_ids().begin(), job.route_ids().end());
+  if (spec.agent == "policy") spec.weights = job.has_weights() ? job.weights() : current;
+  spec.client = client;
+  const size_t routes = spec.route_ids.size();
+  const uint64_t id = scheduler_.Submit(std::move(spec), now_s);
+  spdlog::info("evaluation job {}: {} on {} {} routes", id, job.agent(), routes, job.route_set());
+}
+
+std::string PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
+  return scheduler_.OnResult(worker_id, result);
+}
+
+void PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weights,
+                                    WorkerRegistry& registry, double now_s) {
+  const int every = config_.eval.every_iters;
+  if (every <= 0 || iteration % every != 0 || config_.env.kind != "drone") return;
+  if (periodic_job_ != 0 || local_.joinable()) {
+    spdlog::info("periodic evaluation at iteration {} skipped: the previous one still flies",
+                 iteration);
+    return;
+  }
+  bool eval_workers = false;
+  for (const auto& [id, w] : registry.workers())
+    eval_workers |= w.alive && w.ready && w.role == wire::ROLE_EVAL;
+  if (!eval_workers) {
+    StartLocal(weights);
+    return;
+  }
+  EvalJobSpec spec;
+  spec.agent = "policy";
+  spec.route_ids.resize(
+      std::min(config_.eval.routes_during_training, config_.env.routes.eval_routes));
+  std::iota(spec.route_ids.begin(), spec.route_ids.end(), 0);
+  spec.weights = weights;
+  periodic_job_ = scheduler_.Submit(std::move(spec), now_s);
+}
+
+void PoolEvaluation::StartLocal(const wire::Weights& weights) {
+  auto policy = std::make_shared<PolicySnapshot>();
+  const std::string problem = FromProto(weights.policy(), policy.get());
+  if (!problem.empty()) {
+    spdlog::warn("periodic evaluation skipped: {}", problem);
+    return;
+  }
+  local_done_ = false;
+  const int count = std::min(config_.eval.routes_during_training, config_.env.routes.eval_routes);
+  local_ = std::thread([this, policy, count] {
+    double rate = 0.0;
+    try {
+      std::vector<int> ids(count);
+      std::iota(ids.begin(), ids.end(), 0);
+      const auto results = FlyRoutes(SharedWorld(config_.env), "eval", ids, 1,
+                                     [&] { return std::make_unique<PolicyAgent>(policy); });
+      int reached = 0;
+      for (const auto& r : results) reached += r.outcome == Outcome::kReached;
+      rate = count > 0 ? static_cast<double>(reached) / count : 0.0;
+    } catch (const std::exception& e) {
+      spdlog::warn("periodic evaluation failed: {}", e.what());
+      rate = -1.0;
+    }
+    local_success_ = rate;
+    local_done_ = true;
+  });
+}
+
+std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool training, double now_s) {
+  std::optional<double> periodic;
+  if (local_.joinable() && local_done_.load()) {
+    local_.join();
+    if (local_success_ >= 0) periodic = local_success_;
+  }
+  std::vector<uint32_t> eligible;
+  for (const auto& [id, w] : registry.workers())
+    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL)) eligible.push_back(id);
+  for (auto& [worker_id, task] : scheduler_.Assign(eligible)) {
+    wire::Envelope envelope;
+    *envelope.mutable_task() = std::move(task);
+    send_(registry.Find(worker_id)->routing_id, envelope);
+  }
+  for (FinishedEvalJob& job : scheduler_.TakeFinished()) {
+    const double wall = now_s - job.started_s;
+    if (job.job_id == periodic_job_) {
+      periodic_job_ = 0;
+      if (job.error.empty()) periodic = SuccessRate(job.results);
+      continue;
+    }
+    wire::Envelope reply;
+    auto* r = reply.mutable_eval_job_result();
+    r->set_job_id(job.job_id);
+    r->set_error(job.error);
+    for (auto& route : job.results) *r->add_results() = std::move(route);
+    r->set_config_yaml(ConfigToYaml(config_));
+    r->set_wall_s(wall);
+    r->set_workers_used(static_cast<uint32_t>(job.workers_used.size()));
+    r->set_tasks_reassigned(job.tasks_reassigned);
+    r->set_duplicates_ignored(job.duplicates_ignored);
+    send_(job.spec.client, reply);
+    spdlog::info(
+        "evaluation job {} done: {} routes in {:.1f} s on {} workers ({} tasks reassigned, {} "
+        "duplicate results ignored){}",
+        job.job_id, job.results.size(), wall, job.workers_used.size(), job.tasks_reassigned,
+        job.duplicates_ignored, job.error.empty() ? "" : "; failed: " + job.error);
+  }
+  return periodic;
+}
+
+}  // namespace dronerl

@@ -1,0 +1,61 @@
+// The learner's side of evaluation: client EvalJobs (control socket) and the periodic
+// evaluation during training -> EvalScheduler tasks to eligible workers -> EvalJobResult back
+// to the client, or the periodic success rate to metrics.csv. Eligible: eval-role workers
+// while training; every live worker once training is over (cluster.serve_after_training).
+// With no eval-role worker, the periodic evaluation flies in a background thread of the
+// learner (one core, the policy snapshot of its iteration), so the barrier never waits for it.
+// Single-threaded apart from that thread (the learner's loop calls everything).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "common/config.h"
+#include "learner/eval_scheduler.h"
+#include "learner/worker_registry.h"
+#include "wire.pb.h"
+
+namespace dronerl {
+
+class PoolEvaluation {
+ public:
+  // Sends one envelope to a control-socket peer (the learner's SendTo).
+  using SendFn = std::function<void(const std::string& routing_id, wire::Envelope& envelope)>;
+
+  PoolEvaluation(const Config& config, SendFn send);
+  ~PoolEvaluation();  // waits for a local periodic evaluation still flying
+
+  // A client's job. Refused at once (an EvalJobResult with `error`) when malformed; a policy
+  // job without weights flies `current`.
+  void OnJobRequest(const std::string& client, const wire::EvalJob& job,
+                    const wire::Weights& current, double now_s);
+  // "" or what was wrong with the message.
+  std::string OnTaskResult(uint32_t worker_id, const wire::TaskResult& result);
+  void OnWorkerLost(uint32_t worker_id) { scheduler_.OnWorkerLost(worker_id); }
+
+  // After iteration `iteration`: starts the periodic evaluation (eval.every_iters) with
+  // `weights` when due and none is flying.
+  void AfterIteration(int64_t iteration, const wire::Weights& weights, WorkerRegistry& registry,
+                      double now_s);
+
+  // Hands out tasks and answers finished jobs. Returns the success rate (0..1) of a periodic
+  // evaluation that finished since the last call.
+  std::optional<double> Tick(WorkerRegistry& registry, bool training, double now_s);
+
+ private:
+  void StartLocal(const wire::Weights& weights);
+
+  Config config_;
+  SendFn send_;
+  EvalScheduler scheduler_;
+  uint64_t periodic_job_ = 0;  // the pool job of the periodic evaluation in flight, or 0
+  std::thread local_;          // the local periodic evaluation, when no eval worker
+  std::atomic<bool> local_done_{false};
+  double local_success_ = 0.0;  // written by local_ before local_done_
+};
+
+}  // namespace dronerl

@@ -1,0 +1,29 @@
+// Flown-path traces for the pictures (tools/plots.py): the first K routes of an evaluation
+// flown again in this process with position recording -> OUT_traces.csv with the columns
+// route,t_s,x,y,z (t_s = 0 at the start point, then one row per control step). The flights
+// are the report's own: same agent, same route, same noise seed (common/route_eval.h).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "common/eval_report.h"
+#include "common/route_eval.h"
+#include "common/world.h"
+
+namespace dronerl {
+
+// Flies routes `ids` of `set` one by one with an agent from `make_agent` (a PolicyAgent or an
+// AStarAgent; others throw std::invalid_argument) and writes their positions to `path`
+// atomically. Returns the flights' results, so callers can check them against the report's.
+std::vector<RouteResult> WriteRouteTraces(
+    const std::filesystem::path& path, std::shared_ptr<const World> world, const std::string& set,
+    std::span<const int> ids, const std::function<std::unique_ptr<RouteAgent>()>& make_agent);
+
+// "OUT_traces.csv" for "OUT.json" (the extension replaced).
+std::filesystem::path TracesPathFor(const std::filesystem::path& json_path);
+
+}  // namespace dronerl

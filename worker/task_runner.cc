@@ -1,0 +1,91 @@
+// RunTask: the same FlyRoutes and agents as `dronerl eval --local`, so pool and local
+// evaluation fly identical routes (the noise seed is the route's, not the worker's).
+#include "worker/task_runner.h"
+
+#include <spdlog/spdlog.h>
+
+#include <vector>
+
+#include "common/env_factory.h"
+#include "common/eval_wire.h"
+#include "common/policy_agent.h"
+#include "common/policy_weights.h"
+#include "worker/astar_agent.h"
+
+namespace dronerl {
+
+std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string& agent,
+                                                              const World& world,
+                                                              const Config& config,
+                                                              const wire::Weights& weights) {
+  if (agent == "astar") {
+    const World* w = &world;
+    const AStarOptions options = config.eval.astar;
+    return [w, options] { return std::make_unique<AStarAgent>(*w, options); };
+  }
+  if (agent != "policy")
+    throw std::invalid_argument("unknown agent '" + agent + "' (policy or astar)");
+  auto policy = std::make_shared<PolicySnapshot>();
+  const std::string problem = FromProto(weights.policy(), policy.get());
+  if (!problem.empty()) throw std::invalid_argument("the task's weights: " + problem);
+  policy->version = weights.version();
+  PolicyAgent probe(policy);  // refuses a policy that does not fit the drone
+  return [policy] { return std::make_unique<PolicyAgent>(policy); };
+}
+
+wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> world,
+                         const Config& config, int threads) {
+  wire::TaskResult out;
+  out.set_job_id(task.job_id());
+  out.set_task_id(task.task_id());
+  try {
+    const auto factory = MakeAgentFactory(task.agent(), *world, config, task.weights());
+    const std::vector<int> ids(task.route_ids().begin(), task.route_ids().end());
+    const std::string set = task.route_set().empty() ? "eval" : task.route_set();
+    for (const RouteResult& r : FlyRoutes(world, set, ids, threads, factory))
+      RouteResultToWire(r, out.add_results());
+  } catch (const std::exception& e) {
+    out.clear_results();
+    out.set_error(e.what());
+  }
+  return out;
+}
+
+TaskRunner::TaskRunner(Config config, int threads)
+    : config_(std::move(config)), threads_(threads) {}
+
+TaskRunner::~TaskRunner() {
+  if (thread_.joinable()) thread_.join();
+}
+
+bool TaskRunner::Start(const wire::Task& task) {
+  if (busy_.load()) return false;
+  if (thread_.joinable()) thread_.join();
+  busy_ = true;
+  thread_ = std::thread([this, task] {
+    wire::TaskResult result;
+    try {
+      result = RunTask(task, SharedWorld(config_.env), config_, threads_);
+    } catch (const std::exception& e) {  // the world could not be built
+      result.set_job_id(task.job_id());
+      result.set_task_id(task.task_id());
+      result.set_error(e.what());
+    }
+    if (!result.error().empty())
+      spdlog::warn("evaluation task {} of job {} failed: {}", task.task_id(), task.job_id(),
+                   result.error());
+    std::lock_guard<std::mutex> lock(mutex_);
+    result_ = std::move(result);
+    busy_ = false;
+  });
+  return true;
+}
+
+std::optional<wire::TaskResult> TaskRunner::TakeResult() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::optional<wire::TaskResult> out;
+  out.swap(result_);
+  return out;
+}
+
+}  // namespace dronerl
