@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -98,7 +99,12 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
                              {status_.handle(), 0, ZMQ_POLLIN, 0}};
   std::string stop_reason;
   while (!stop.load()) {
-    zmq::poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
+    try {
+      zmq::poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;
+      continue;  // a signal (SIGTERM while serving): the loop condition decides
+    }
     if (items[0].revents & ZMQ_POLLIN) HandleControl();
     if (items[1].revents & ZMQ_POLLIN) HandleStatus();
     if (NowMs() >= next_heartbeat_ms_) {

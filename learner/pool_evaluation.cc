@@ -136,7 +136,10 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
   std::optional<double> periodic;
   if (local_.joinable() && local_done_.load()) {
     local_.join();
-    if (local_success_ >= 0) periodic = local_success_;
+    if (local_success_ >= 0) {
+      periodic = local_success_;
+      spdlog::info("periodic evaluation (in the learner): success {:.1f}%", 100.0 * *periodic);
+    }
   }
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
@@ -151,6 +154,10 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
     if (job.job_id == periodic_job_) {
       periodic_job_ = 0;
       if (job.error.empty()) periodic = SuccessRate(job.results);
+      spdlog::info("periodic evaluation (pool job {}): {} routes in {:.1f} s on {} workers, {}",
+                   job.job_id, job.results.size(), wall, job.workers_used.size(),
+                   job.error.empty() ? fmt::format("success {:.1f}%", 100.0 * *periodic)
+                                     : "failed: " + job.error);
       continue;
     }
     wire::Envelope reply;

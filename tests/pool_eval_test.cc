@@ -32,12 +32,16 @@ std::string ReadText(const std::string& path) {
   return text.str();
 }
 
-// The report JSON without its wall time (the only field that may differ between runs).
+// The report JSON without its wall-clock fields (the evaluation's and the A* planner's search
+// times), the only ones that may differ between runs.
 std::string WithoutWallTime(std::string json) {
-  const auto at = json.find("\"wall_s\"");
-  if (at == std::string::npos) return json;
-  const auto end = json.find_first_of(",}", at);
-  return json.erase(at, end - at);
+  for (const char* key : {"\"wall_s\"", "\"plan_ms_mean\"", "\"plan_ms_max\""}) {
+    const auto at = json.find(key);
+    if (at == std::string::npos) continue;
+    const auto end = json.find_first_of(",}", at);
+    json.erase(at, end - at);
+  }
+  return json;
 }
 
 std::vector<std::string> ServingSets() {
@@ -139,15 +143,20 @@ TEST(PoolEval, AnEvalWorkerDoesNotStallTrainingAndFeedsMetrics) {
   LocalCluster cluster(dir / "run");
   std::filesystem::create_directories(dir / "run");
   auto sets = testing::FastClusterSets();
-  sets.insert(sets.end(), {"train.total_env_steps=3000", "eval.every_iters=10",
+  sets.insert(sets.end(), {"train.total_env_steps=20000", "eval.every_iters=100",
                            "eval.routes_during_training=20", "train.log_every_s=0.2"});
   cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
+  // The eval worker first, ready (it has heartbeated) before training starts.
   cluster.StartWorker(2, "eval");
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().workers_size() == 1; }, 10000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   cluster.StartWorker(2, "train");
   ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
   const std::string log = cluster.LearnerLog();
   EXPECT_EQ(log.find("lagging"), std::string::npos) << log;
   EXPECT_NE(log.find("role eval"), std::string::npos) << log;
+  // The periodic evaluation flew on the eval worker (a pool job), not in the learner.
+  EXPECT_NE(log.find("periodic evaluation (pool job 1): 20 routes"), std::string::npos) << log;
   // metrics.csv: the header's last column, and at least one row with a value in it.
   std::ifstream metrics(dir / "run/metrics.csv");
   std::string header, line;
