@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench/env_bench.h"
-#include "bench/update_bench.h"
+#include "bench/learner_bench.h"
 #include "common/config.h"
 #include "tools/commands.h"
 
@@ -34,8 +34,8 @@ void AddEnvBench(CLI::App& bench, int* exit_code) {
 }
 
 // `dronerl bench learner [--config F] [--set k=v]... [--seconds S] --json` (the A2C update)
-void AddUpdateBench(CLI::App& bench, int* exit_code) {
-  auto* cmd = bench.add_subcommand("update", "time the A2C update and policy inference");
+void AddLearnerBench(CLI::App& bench, int* exit_code) {
+  auto* cmd = bench.add_subcommand("learner", "time the A2C update and policy inference");
   auto path = std::make_shared<std::string>();
   auto sets = std::make_shared<std::vector<std::string>>();
   auto seconds = std::make_shared<double>(1.0);
@@ -47,7 +47,7 @@ void AddUpdateBench(CLI::App& bench, int* exit_code) {
   cmd->callback([=] {
     const Config config =
         path->empty() ? ParseConfig("", "defaults", *sets) : LoadConfig(*path, *sets);
-    std::cout << UpdateBenchJson(config, RunUpdateBench(config, *seconds)) << "\n";
+    std::cout << LearnerBenchJson(config, RunLearnerBench(config, *seconds)) << "\n";
     *exit_code = 0;
   });
 }
@@ -58,9 +58,9 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   auto* bench = app.add_subcommand("bench", "benchmarks that print JSON figures");
   bench->require_subcommand(1);
   AddEnvBench(*bench, exit_code);
+  AddLearnerBench(*bench, exit_code);
   AddDistBenchCommands(*bench, exit_code);
   AddAStarBench(*bench, exit_code);
-  AddUpdateBench(*bench, exit_code);
 }
 
 }  // namespace dronerl
