@@ -2,8 +2,11 @@
 # The README's main job, on a fresh Debian 12 machine, within 20 minutes on 2 cores:
 #   1. installs what is missing (deploy/install-deps.sh) and builds (deploy/build.sh);
 #   2. trains A2C with a learner and two workers on configs/default.yaml (dronerl train
-#      --workers 2) for the wall time left after the build minus what the evaluations need;
-#      the learner then stays up serving evaluation jobs (cluster.serve_after_training);
+#      --workers 2) for the wall time left after the build minus what the evaluations need,
+#      with the config's periodic greedy evaluation (eval.every_iters on
+#      eval.routes_during_training eval routes -> metrics.csv eval_success_rate, flown in a
+#      learner thread since the two workers train); the learner
+#      then stays up serving evaluation jobs (cluster.serve_after_training);
 #   3. evaluates A2C and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl eval
 #      --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;
 #   4. stops the cluster (SIGTERM: the learner checkpoints, then the workers stop), writes
