@@ -13,7 +13,8 @@
 #      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py).
 # Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
 # Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 300: both 1,000-route
-# evaluations, the pictures and shutdown), TRACES (routes with flown paths, default 8).
+# evaluations, the pictures and shutdown), TRACES (routes with flown paths, default 8),
+# MAIN_JOB_SKIP_BUILD=1 (use the programs already in build/bin).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -26,7 +27,7 @@ TRACES=${TRACES:-8}
 B=build/bin
 
 bash deploy/install-deps.sh
-bash deploy/build.sh
+if [ -z "${MAIN_JOB_SKIP_BUILD:-}" ]; then bash deploy/build.sh; fi
 built=$(( $(date +%s) - t0 ))
 train_s=$(( BUDGET_S - built - RESERVE_S ))
 [ "$train_s" -ge 60 ] || train_s=60
