@@ -109,8 +109,8 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
     const bool training = state_ != "serving";
     if (training) AdvanceBarrier();
     if (auto rate = pool_eval_->Tick(registry_, training, WallS())) {
-      session_.NoteEvalSuccess(*rate);
-      session_.MaybeLog(/*force=*/true);
+      session_.NoteEvalSuccess(*rate);  // in the next metrics.csv row
+      session_.MaybeLog(/*force=*/!training);
     }
     if (!training) continue;
     stop_reason = session_.StopReason();
