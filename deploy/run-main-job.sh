@@ -25,6 +25,9 @@ BUDGET_S=${MAIN_JOB_BUDGET_S:-1200}
 RESERVE_S=${EVAL_RESERVE_S:-300}
 TRACES=${TRACES:-8}
 B=build/bin
+# Debian's python3 has python3-matplotlib; a python3 first on PATH (pyenv, venv) may not.
+PY=${PYTHON:-python3}
+[ -n "${PYTHON:-}" ] || [ ! -x /usr/bin/python3 ] || PY=/usr/bin/python3
 
 bash deploy/install-deps.sh
 if [ -z "${MAIN_JOB_SKIP_BUILD:-}" ]; then bash deploy/build.sh; fi
@@ -103,7 +106,7 @@ trap - EXIT
 echo
 "$B/dronerl" report "${reports[@]}" --md "$RUN/table.md"
 echo
-if python3 tools/plots.py "$RUN"; then
+if "$PY" tools/plots.py "$RUN"; then
   echo "main job: pictures in $RUN/: $(cd "$RUN" && ls *.png 2>/dev/null | tr '\n' ' ')"
 else
   echo "main job: tools/plots.py failed; the JSON and CSV files are in $RUN" >&2
