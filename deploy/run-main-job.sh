@@ -37,8 +37,10 @@ train_s=$(( BUDGET_S - built - RESERVE_S ))
 echo "main job: built in ${built} s; training for ${train_s} s of wall time; run dir ${RUN}"
 mkdir -p "$RUN"
 
+# 16 envs per worker: 32 in all, the batch configs/default.yaml was tuned with in serial mode
+# (the distributed learner then computes exactly serial mode's updates).
 "$B/dronerl" train --workers 2 --config configs/default.yaml --run-dir "$RUN" \
-  --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
+  --set train.num_envs=16 --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
   >"$RUN/train.log" 2>&1 &
 cluster_pid=$!
 stop_cluster() {
