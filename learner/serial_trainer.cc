@@ -21,9 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The collector's seed stream is kept apart from the network initialisation's.
-constexpr uint64_t kCollectorSeedSalt = 0x9E3779B97F4A7C15ull;
-
 }  // namespace
 
 TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& options) {
@@ -32,7 +29,7 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
   for (int e = 0; e < train.num_envs; ++e) envs.push_back(MakeEnv(config));
   const NetworkShape shape =
       ShapeFor(config.network, envs[0]->observation_size(), envs[0]->action_count());
-  RolloutCollector collector(std::move(envs), config.a2c.n_steps, train.seed ^ kCollectorSeedSalt);
+  RolloutCollector collector(std::move(envs), config.a2c.n_steps, CollectorSeed(train.seed));
   A2CLearner learner(config.network, config.a2c, shape, train.seed, train.total_env_steps);
 
   RunDirectory run(options.run_dir, config, options.resume);

@@ -17,6 +17,13 @@
 
 namespace dronerl {
 
+// The collector seed of a run with this train.seed, kept apart from the network
+// initialisation's stream. Serial mode and every worker use it, so that global env i sees the
+// same episodes and actions in both modes.
+constexpr uint64_t CollectorSeed(uint64_t train_seed) {
+  return train_seed ^ 0x9E3779B97F4A7C15ull;
+}
+
 class RolloutCollector {
  public:
   // Takes ownership of the envs (all of the same observation and action sizes; throws

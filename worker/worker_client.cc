@@ -124,11 +124,8 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
   if (!same_setup) {
     std::vector<std::unique_ptr<Env>> envs;
     for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_));
-    // Serial mode's collector seed (learner/serial_trainer.cc), so that the same global env
-    // sees the same episodes and actions in both modes.
-    constexpr uint64_t kCollectorSeedSalt = 0x9E3779B97F4A7C15ull;
-    collector_ = std::make_unique<RolloutCollector>(
-        std::move(envs), config_.a2c.n_steps, config_.train.seed ^ kCollectorSeedSalt, env_offset_);
+    collector_ = std::make_unique<RolloutCollector>(std::move(envs), config_.a2c.n_steps,
+                                                    CollectorSeed(config_.train.seed), env_offset_);
   }
   // One thread per worker: the pool's parallelism for evaluation is its workers.
   if (!same_setup || !tasks_) tasks_ = std::make_unique<TaskRunner>(config_, /*threads=*/1);
