@@ -33,7 +33,6 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-
 // Replays prepared rollouts to a learner: P DEALER peers and one SUB; every new weights
 // version gets one rollout from each peer, tagged with it.
 class ReplayPeers {

@@ -22,7 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-
 std::vector<std::string> LongRunSets(const std::vector<std::string>& sets, double wall_s) {
   std::vector<std::string> all = sets;
   all.insert(all.end(),

@@ -16,12 +16,12 @@
 namespace dronerl {
 
 struct Config {
-  EnvOptions env;          // which environment and, for the drone, its world
-  NetworkOptions network;  // actor and critic architecture
-  A2COptions a2c;          // the algorithm's hyperparameters (Stable-Baselines3 names)
-  TrainOptions train;      // how long, how many envs, checkpoints and logging
-  EvalOptions eval;        // evaluation and the A* agent
-  ClusterOptions cluster;  // learner sockets, barrier, heartbeats
+  EnvOptions env;            // which environment and, for the drone, its world
+  NetworkOptions network;    // actor and critic architecture
+  A2COptions a2c;            // the algorithm's hyperparameters (Stable-Baselines3 names)
+  TrainOptions train;        // how long, how many envs, checkpoints and logging
+  EvalOptions eval;          // evaluation and the A* agent
+  ClusterOptions cluster;    // learner sockets, barrier, heartbeats
   SecurityOptions security;  // CURVE keys and the allow-list of worker keys
 
   template <class V>

@@ -233,8 +233,8 @@ void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& he
   welcome->set_heartbeat_interval_ms(config_.cluster.heartbeat_interval_ms);
   welcome->set_heartbeat_liveness(config_.cluster.heartbeat_liveness);
   SendTo(routing_id, envelope);
-  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} at version {}{}{}",
-               w.id, w.host, w.pid, RoleName(w.role), envs, w.env_offset, session_.version(),
+  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} at version {}{}{}", w.id,
+               w.host, w.pid, RoleName(w.role), envs, w.env_offset, session_.version(),
                key.empty() ? "" : " key ", key);
 }
 

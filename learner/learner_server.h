@@ -1,6 +1,7 @@
 // The learner process's event loop: control ROUTER (hello, heartbeats, rollouts, weights
-// requests, evaluation jobs and task results: learner/pool_evaluation.h) -> membership + rollout barrier -> TrainingSession update -> weights PUB; the
-// status REP answers "status" with JSON at any time. Everything runs on the caller's thread.
+// requests, evaluation jobs and task results: learner/pool_evaluation.h) -> membership + rollout
+// barrier -> TrainingSession update -> weights PUB; the status REP answers "status" with JSON at
+// any time. Everything runs on the caller's thread.
 #pragma once
 
 #include <atomic>

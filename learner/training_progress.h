@@ -38,7 +38,7 @@ struct MetricsRow {
   double steps_per_sec = 0.0;
   double mean_return = 0.0;
   double success_rate = 0.0;
-  A2CStats stats;  // the latest update's
+  A2CStats stats;                   // the latest update's
   double eval_success_rate = -1.0;  // periodic evaluation finished since the last row; < 0: none
 };
 

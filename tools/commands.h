@@ -17,7 +17,7 @@ void AddTownCommand(CLI::App& app, int* exit_code);
 void AddPlanCommand(CLI::App& app, int* exit_code);
 void AddBenchCommand(CLI::App& app, int* exit_code);
 void AddDistBenchCommands(CLI::App& bench, int* exit_code);  // tools/dist_bench_command.cc
-void AddAStarBench(CLI::App& bench, int* exit_code);  // tools/astar_bench_command.cc
+void AddAStarBench(CLI::App& bench, int* exit_code);         // tools/astar_bench_command.cc
 void AddKeygenCommand(CLI::App& app, int* exit_code);
 void AddConfigCommand(CLI::App& app, int* exit_code);
 

@@ -27,7 +27,8 @@ RolloutCollector::RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n
 
 void RolloutCollector::StartEpisodes() {
   for (size_t e = 0; e < envs_.size(); ++e)
-    envs_[e]->Reset(rngs_[e](), {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
+    envs_[e]->Reset(rngs_[e](),
+                    {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
   started_ = true;
 }
 
