@@ -13,6 +13,14 @@ endif()
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# -DDRONERL_MARCH=native runs the network maths (Eigen) 2.5x faster with the machine's AVX2/FMA
+# (`dronerl bench learner`: 126k -> 321k env steps/s at 32x8), but then Eigen's kernels round
+# differently for different batch sizes, so serial and distributed training are no longer
+# bit-identical (tests/dist_equivalence_test.cc fails). The default stays portable SSE2.
+set(DRONERL_MARCH "" CACHE STRING "-march= target: empty (portable), native, x86-64-v3, ...")
+if(DRONERL_MARCH)
+  add_compile_options(-march=${DRONERL_MARCH})
+endif()
 
 # Every dependency is a Debian 12 package (deploy/install-deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
