@@ -3,17 +3,10 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 
 #include "common/config.h"
+#include "common/stop_signal.h"
 #include "learner/learner_server.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) {
-  g_stop.store(true);
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dronerl-learner: the synchronous A2C learner that workers connect to"};
@@ -26,13 +19,11 @@ int main(int argc, char** argv) {
   app.add_option("--run-dir", run_dir, "run directory (metrics, checkpoints, endpoints.json)");
   app.add_flag("--resume", resume, "continue from the newest good checkpoint in --run-dir");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  std::signal(SIGPIPE, SIG_IGN);
+  const std::atomic<bool>& stop = dronerl::InstallStopSignals();
   try {
     const dronerl::Config config = dronerl::LoadConfig(config_path, sets);
     dronerl::LearnerServer server(config, run_dir, resume);
-    return server.Run(g_stop);
+    return server.Run(stop);
   } catch (const dronerl::ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return 2;

@@ -15,15 +15,9 @@ namespace {
 using testing::BinPath;
 using testing::ConfigPath;
 using testing::LocalCluster;
+using testing::ReadFile;
 using testing::TempDir;
 using testing::WaitFor;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Runs `dronerl args...` to completion; returns the exit code, output in *out.
 int RunDronerl(const std::vector<std::string>& args, const TempDir& dir, std::string* out,

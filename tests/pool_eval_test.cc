@@ -22,15 +22,9 @@ namespace {
 using testing::BinPath;
 using testing::ConfigPath;
 using testing::LocalCluster;
+using testing::ReadFile;
 using testing::TempDir;
 using testing::WaitFor;
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The report JSON without its wall-clock fields (the evaluation's and the A* planner's search
 // times), the only ones that may differ between runs.
@@ -86,13 +80,13 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
                              "--csv", dir / (agent + "_pool.csv"), "--timeout-s", "60"});
     local.insert(local.end(), {"--local", "--json", dir / (agent + "_local.json"), "--csv",
                                dir / (agent + "_local.csv")});
-    ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadText(dir / "pool.out");
-    ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadText(dir / "local.out");
-    const std::string pool_csv = ReadText(dir / (agent + "_pool.csv"));
+    ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
+    ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadFile(dir / "local.out");
+    const std::string pool_csv = ReadFile(dir / (agent + "_pool.csv"));
     EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), std::stoi(count)) << agent;
-    EXPECT_EQ(pool_csv, ReadText(dir / (agent + "_local.csv"))) << agent;
-    EXPECT_EQ(WithoutWallTime(ReadText(dir / (agent + "_pool.json"))),
-              WithoutWallTime(ReadText(dir / (agent + "_local.json"))))
+    EXPECT_EQ(pool_csv, ReadFile(dir / (agent + "_local.csv"))) << agent;
+    EXPECT_EQ(WithoutWallTime(ReadFile(dir / (agent + "_pool.json"))),
+              WithoutWallTime(ReadFile(dir / (agent + "_local.json"))))
         << agent;
   }
   EXPECT_NE(cluster.LearnerLog().find("evaluation job 2 done"), std::string::npos);
@@ -167,7 +161,7 @@ TEST(PoolEval, AnEvalWorkerDoesNotStallTrainingAndFeedsMetrics) {
     ++rows;
     with_eval += line.back() != ',';
   }
-  EXPECT_GE(with_eval, 1) << ReadText(dir / "run/metrics.csv");
+  EXPECT_GE(with_eval, 1) << ReadFile(dir / "run/metrics.csv");
   EXPECT_GT(rows, with_eval);
 }
 

@@ -3,18 +3,11 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 
 #include "common/socket_security.h"
+#include "common/stop_signal.h"
 #include "common/zmq_sockets.h"
 #include "worker/worker_client.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) {
-  g_stop.store(true);
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dronerl-worker: steps environments for a dronerl learner"};
@@ -35,9 +28,7 @@ int main(int argc, char** argv) {
   options.role = role == "train"  ? dronerl::wire::ROLE_TRAIN
                  : role == "eval" ? dronerl::wire::ROLE_EVAL
                                   : dronerl::wire::ROLE_ANY;
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  std::signal(SIGPIPE, SIG_IGN);
+  const std::atomic<bool>& stop = dronerl::InstallStopSignals();
   try {
     if (keys.enabled()) {
       zmq::context_t probe;  // read and check the key files once, at start-up
@@ -47,7 +38,7 @@ int main(int argc, char** argv) {
           [keys](zmq::socket_t& s, dronerl::SocketSide) { dronerl::SecureClientSocket(s, keys); });
     }
     dronerl::WorkerClient worker(options);
-    return worker.Run(g_stop);
+    return worker.Run(stop);
   } catch (const std::exception& e) {
     spdlog::error("worker failed: {}", e.what());
     return 1;
