@@ -10,9 +10,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# std::sqrt and friends need not set errno (nothing reads it), which lets loops over them
+# vectorise (the optimizer step is one).
+add_compile_options(-fno-math-errno)
 # -DDRONERL_MARCH=native runs the network maths (Eigen) 2.5x faster with the machine's AVX2/FMA
 # (`dronerl bench learner`: 126k -> 321k env steps/s at 32x8), but then Eigen's kernels round
 # differently for different batch sizes, so serial and distributed training are no longer

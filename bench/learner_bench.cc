@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/actor_critic.h"
+#include "common/thread_team.h"
 #include "learner/a2c_learner.h"
 
 namespace dronerl {
@@ -37,36 +38,43 @@ Rollout SyntheticRollout(int num_envs, int n_steps, int obs_size, int actions, u
 
 std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double seconds_per_shape) {
   const int obs_size = 12, actions = 6;
-  const std::vector<std::pair<int, int>> shapes = {
-      {config.train.num_envs, config.a2c.n_steps}, {16, 5}, {32, 8}, {64, 8}, {64, 16}};
+  std::vector<std::pair<int, int>> shapes = {{config.train.num_envs, config.a2c.n_steps}};
+  for (auto shape : std::vector<std::pair<int, int>>{{16, 5}, {32, 8}, {64, 8}, {64, 16}})
+    if (shape != shapes[0]) shapes.push_back(shape);
+  const int team = std::min(ThreadTeam::Resolve(config.cluster.learner_threads), 2);
   std::vector<LearnerBenchRow> rows;
-  for (auto [num_envs, n_steps] : shapes) {
-    A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, actions), 1,
-                       1'000'000'000);
-    const Rollout rollout = SyntheticRollout(num_envs, n_steps, obs_size, actions, 3);
-    std::vector<double> times;
-    const auto end = Clock::now() + std::chrono::duration<double>(seconds_per_shape);
-    while (Clock::now() < end || times.size() < 5) {
+  for (auto [num_envs, n_steps] : shapes)
+    for (int threads : {1, team}) {
+      if (threads == team && team == 1 && !rows.empty() && rows.back().threads == 1 &&
+          rows.back().num_envs == num_envs && rows.back().n_steps == n_steps)
+        continue;
+      A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, actions), 1,
+                         1'000'000'000, threads);
+      const Rollout rollout = SyntheticRollout(num_envs, n_steps, obs_size, actions, 3);
+      std::vector<double> times;
+      const auto end = Clock::now() + std::chrono::duration<double>(seconds_per_shape);
+      while (Clock::now() < end || times.size() < 5) {
+        const auto t0 = Clock::now();
+        learner.Update({&rollout, 1});
+        times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      }
+      std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+      LearnerBenchRow row;
+      row.num_envs = num_envs;
+      row.n_steps = n_steps;
+      row.threads = threads;
+      row.update_us = times[times.size() / 2];
+      row.update_env_steps_per_s = static_cast<double>(num_envs) * n_steps / (row.update_us * 1e-6);
+      // Collector-style inference: one actor forward over the E current observations.
+      MatrixRM obs = Eigen::Map<const MatrixRM>(rollout.obs.data(), num_envs, obs_size);
+      MatrixRM logits;
+      const int reps = 2000;
       const auto t0 = Clock::now();
-      learner.Update({&rollout, 1});
-      times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      for (int i = 0; i < reps; ++i) learner.net().Logits(obs, &logits);
+      row.inference_us_per_env_step =
+          std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps / num_envs;
+      rows.push_back(row);
     }
-    std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
-    LearnerBenchRow row;
-    row.num_envs = num_envs;
-    row.n_steps = n_steps;
-    row.update_us = times[times.size() / 2];
-    row.update_env_steps_per_s = static_cast<double>(num_envs) * n_steps / (row.update_us * 1e-6);
-    // Collector-style inference: one actor forward over the E current observations.
-    MatrixRM obs = Eigen::Map<const MatrixRM>(rollout.obs.data(), num_envs, obs_size);
-    MatrixRM logits;
-    const int reps = 2000;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < reps; ++i) learner.net().Logits(obs, &logits);
-    row.inference_us_per_env_step =
-        std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps / num_envs;
-    rows.push_back(row);
-  }
   return rows;
 }
 
@@ -79,7 +87,7 @@ std::string LearnerBenchJson(const Config& config, const std::vector<LearnerBenc
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     out << (i ? ", " : "") << "{\"num_envs\": " << r.num_envs << ", \"n_steps\": " << r.n_steps
-        << ", \"update_us\": " << r.update_us
+        << ", \"threads\": " << r.threads << ", \"update_us\": " << r.update_us
         << ", \"update_env_steps_per_s\": " << static_cast<long>(r.update_env_steps_per_s)
         << ", \"inference_us_per_env_step\": " << r.inference_us_per_env_step << "}";
   }

@@ -34,7 +34,11 @@ bool ActorCritic::AllFinite() const {
 }
 
 void ActorCritic::Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits) const {
-  actor_.Forward(params_, obs, logits);
+  if (obs.cols() != shape_.obs_size)
+    throw std::invalid_argument("ActorCritic::Logits: observation width mismatch");
+  logits->resize(obs.rows(), shape_.action_count);
+  actor_.InferRows(params_, obs.data(), obs.outerStride(), static_cast<int>(obs.rows()),
+                   logits->data());
 }
 
 void ActorCritic::Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf* values) const {

@@ -40,7 +40,8 @@ class ActorCritic {
   std::span<const float> params() const { return params_; }
   bool AllFinite() const;
 
-  // Inference on a batch of normalised observations [B][obs_size].
+  // Inference on a batch of normalised observations [B][obs_size]. Logits are row-exact
+  // (Mlp::InferRows): a row's logits do not depend on the batch it came in.
   void Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits) const;
   void Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf* values) const;
 

@@ -21,6 +21,10 @@ struct ClusterOptions {
   // After the stop criteria: keep serving evaluation jobs on every worker (state "serving")
   // until SIGTERM/SIGINT, instead of exiting.
   bool serve_after_training = false;
+  // Threads of the learner's A2C update (0: one per hardware thread). The workers wait for
+  // weights while it runs, so on a shared machine the update may use every core. Any count
+  // gives the same weights; serial mode always updates on its one thread.
+  int learner_threads = 0;
 
   template <class V>
   void Visit(V& v) {
@@ -35,6 +39,7 @@ struct ClusterOptions {
     v.Field("max_message_mb", max_message_mb, InRange(1, 1024));
     v.Field("min_workers", min_workers, InRange(1, 4096));
     v.Field("serve_after_training", serve_after_training);
+    v.Field("learner_threads", learner_threads, InRange(0, 256));
   }
 };
 

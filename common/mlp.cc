@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "common/affine_rows.h"
+
 namespace dronerl {
 namespace {
 
@@ -104,6 +106,31 @@ void Mlp::Forward(std::span<const float> params, const Eigen::Ref<const MatrixRM
   }
 }
 
+void Mlp::InferRows(std::span<const float> params, const float* x, size_t ldx, int rows,
+                    float* y) const {
+  thread_local std::vector<float> ping, pong;  // hidden activations, reused across calls
+  const float* input = x;
+  size_t input_stride = ldx;
+  for (size_t l = 0; l < layers_.size(); ++l) {
+    const Layer& layer = layers_[l];
+    const bool last = l + 1 == layers_.size();
+    std::vector<float>& hidden = (l % 2 == 0) ? ping : pong;
+    if (!last) hidden.resize(static_cast<size_t>(rows) * layer.out);
+    float* target = last ? y : hidden.data();
+    AffineRows(input, input_stride, rows, layer.in, params.data() + layer.weight_offset,
+               params.data() + layer.bias_offset, layer.out, target, layer.out);
+    if (last) break;
+    const size_t n = static_cast<size_t>(rows) * layer.out;
+    if (activation_ == Activation::kTanh) {
+      TanhInPlace(target, n);
+    } else {
+      ReluInPlace(target, n);
+    }
+    input = target;
+    input_stride = layer.out;
+  }
+}
+
 void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, Cache& cache,
                    const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad) const {
   cache.delta.resize(layers_.size());
@@ -113,7 +140,9 @@ void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixR
     const MatrixRM& d = cache.delta[l];
     MatMap gw(grad.data() + layer.weight_offset, layer.in, layer.out);
     RowMap gb(grad.data() + layer.bias_offset, layer.out);
-    gb += d.colwise().sum();
+    // Row by row in plain order: Eigen's colwise().sum() into an unaligned Map peels by the
+    // destination's address, so its rounding would differ between processes.
+    for (Eigen::Index r = 0; r < d.rows(); ++r) gb += d.row(r);
     if (l == 0) {
       gw.noalias() += x.transpose() * d;
       break;

@@ -58,8 +58,13 @@ class Mlp {
   void Forward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, MatrixRM* y,
                Cache* cache = nullptr) const;
 
-  // Given dL/dy for the forward pass that filled `cache` from `x`, ADDS dL/dparams into `grad`
-  // (same layout as params). Does not compute dL/dx.
+  // Inference: y = f(x) row by row, each row's result independent of the others bit for bit
+  // (common/affine_rows.h). x [rows][in] with row stride ldx; y [rows][out] contiguous.
+  void InferRows(std::span<const float> params, const float* x, size_t ldx, int rows,
+                 float* y) const;
+
+  // Given dL/dy for the forward pass that filled `cache` from `x`, ADDS dL/dparams into this
+  // network's part of `grad` (same layout as params). Does not compute dL/dx.
   void Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, Cache& cache,
                 const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad) const;
 

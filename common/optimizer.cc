@@ -19,15 +19,20 @@ Optimizer::Optimizer(const OptimizerOptions& options, size_t param_count) : opti
 }
 
 void Optimizer::Step(std::span<float> params, std::span<const float> grad, double learning_rate) {
-  if (params.size() != second_.size() || grad.size() != params.size())
+  BeginStep();
+  StepSlice(params, grad, learning_rate, 0, params.size());
+}
+
+void Optimizer::StepSlice(std::span<float> params, std::span<const float> grad,
+                          double learning_rate, size_t begin, size_t end) {
+  if (params.size() != second_.size() || grad.size() != params.size() || begin > end ||
+      end > params.size())
     throw std::invalid_argument("Optimizer::Step: size mismatch");
-  ++step_;
-  const size_t n = params.size();
   if (options_.kind == "rmsprop") {
     const float alpha = static_cast<float>(options_.rms_alpha);
     const float eps = static_cast<float>(options_.rms_eps);
     const float lr = static_cast<float>(learning_rate);
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = begin; i < end; ++i) {
       second_[i] = alpha * second_[i] + (1.0f - alpha) * grad[i] * grad[i];
       params[i] -= lr * grad[i] / std::sqrt(second_[i] + eps);
     }
@@ -39,7 +44,7 @@ void Optimizer::Step(std::span<float> params, std::span<const float> grad, doubl
   const float step_size = static_cast<float>(learning_rate / correction1);
   const float sqrt_c2 = static_cast<float>(std::sqrt(correction2));
   const float eps = static_cast<float>(options_.adam_eps);
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = begin; i < end; ++i) {
     first_[i] = static_cast<float>(b1) * first_[i] + static_cast<float>(1.0 - b1) * grad[i];
     second_[i] =
         static_cast<float>(b2) * second_[i] + static_cast<float>(1.0 - b2) * grad[i] * grad[i];

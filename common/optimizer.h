@@ -27,6 +27,13 @@ class Optimizer {
   // p -= lr m_hat / (sqrt(v_hat) + eps). Not thread-safe.
   void Step(std::span<float> params, std::span<const float> grad, double learning_rate);
 
+  // The same step in pieces, for several threads: BeginStep once, then StepSlice over
+  // disjoint [begin, end) ranges that cover the parameters (elementwise, so any split gives
+  // the same bits). Step = BeginStep + StepSlice(0, size).
+  void BeginStep() { ++step_; }
+  void StepSlice(std::span<float> params, std::span<const float> grad, double learning_rate,
+                 size_t begin, size_t end);
+
   const std::string& kind() const { return options_.kind; }
   int64_t step_count() const { return step_; }
   const std::vector<float>& first_moment() const { return first_; }    // Adam's m

@@ -1,6 +1,7 @@
 // PolicyWeights <-> ActorCritic/RunningNorm: every field checked before anything is replaced.
 #include "common/policy_weights.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,17 +16,28 @@ proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape) {
   return a;
 }
 
-proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version) {
-  proto::PolicyWeights m;
-  *m.mutable_architecture() = ArchitectureToProto(net.shape());
-  m.mutable_params()->Add(net.params().begin(), net.params().end());
-  auto* n = m.mutable_normalizer();
+void ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version, bool actor_only,
+             proto::PolicyWeights* m) {
+  if (!m->has_architecture()) *m->mutable_architecture() = ArchitectureToProto(net.shape());
+  const auto params =
+      net.params().first(actor_only ? net.actor().param_count() : net.param_count());
+  auto* out = m->mutable_params();
+  out->Resize(static_cast<int>(params.size()), 0.0f);
+  std::copy(params.begin(), params.end(), out->mutable_data());
+  auto* n = m->mutable_normalizer();
   n->set_enabled(norm.enabled());
-  n->mutable_mean()->Add(norm.mean().begin(), norm.mean().end());
-  n->mutable_var()->Add(norm.var().begin(), norm.var().end());
+  n->mutable_mean()->Assign(norm.mean().begin(), norm.mean().end());
+  n->mutable_var()->Assign(norm.var().begin(), norm.var().end());
   n->set_count(norm.count());
   n->set_clip(norm.clip());
-  m.set_version(version);
+  m->set_version(version);
+  m->set_actor_only(actor_only);
+}
+
+proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+                             bool actor_only) {
+  proto::PolicyWeights m;
+  ToProto(net, norm, version, actor_only, &m);
   return m;
 }
 
@@ -59,14 +71,16 @@ std::string FromProto(const proto::PolicyWeights& m, PolicySnapshot* out,
   if (expected && !(shape == *expected))
     return "architecture " + shape.ToString() + " differs from the configured " +
            expected->ToString();
-  ActorCritic net(shape);
-  if (static_cast<size_t>(m.params_size()) != net.param_count())
+  const size_t actor =
+      Mlp(shape.obs_size, shape.hidden, shape.action_count, shape.activation).param_count();
+  const size_t critic = Mlp(shape.obs_size, shape.hidden, 1, shape.activation).param_count();
+  const size_t needed = m.actor_only() ? actor : actor + critic;
+  if (static_cast<size_t>(m.params_size()) != needed)
     return "weights: " + std::to_string(m.params_size()) + " parameters, the architecture needs " +
-           std::to_string(net.param_count());
-  for (int i = 0; i < m.params_size(); ++i) {
-    if (!std::isfinite(m.params(i))) return "weights: non-finite parameter";
-    net.params()[i] = m.params(i);
-  }
+           std::to_string(needed) + (m.actor_only() ? " (actor only)" : "");
+  bool finite = true;
+  for (float p : m.params()) finite &= std::isfinite(p);
+  if (!finite) return "weights: non-finite parameter";
   const auto& n = m.normalizer();
   if (!std::isfinite(n.clip()) || n.clip() <= 0) return "normaliser: clip must be > 0";
   RunningNorm norm(shape.obs_size, n.enabled(), n.clip());
@@ -75,9 +89,13 @@ std::string FromProto(const proto::PolicyWeights& m, PolicySnapshot* out,
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
-  out->net = std::move(net);
+  if (!(out->net.shape() == shape)) out->net = ActorCritic(shape);
+  const auto params = out->net.params();
+  std::copy(m.params().begin(), m.params().end(), params.begin());
+  std::fill(params.begin() + static_cast<long>(needed), params.end(), 0.0f);
   out->norm = std::move(norm);
   out->version = m.version();
+  out->has_critic = !m.actor_only();
   return "";
 }
 

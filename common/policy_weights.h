@@ -16,16 +16,23 @@ struct PolicySnapshot {
   ActorCritic net;
   RunningNorm norm;
   uint64_t version = 0;
+  bool has_critic = true;  // false when it came from actor-only weights (its critic is zero)
 };
 
-proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version);
+// `actor_only`: the actor's parameters alone, for broadcasts (see policy.proto).
+proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+                             bool actor_only = false);
+// The same, written into an existing message (reuses its storage: no allocation once warm).
+void ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version, bool actor_only,
+             proto::PolicyWeights* out);
 proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape);
 
 // The shape a message declares; throws std::invalid_argument when it is not a valid shape.
 NetworkShape ShapeFromProto(const proto::PolicyArchitecture& architecture);
 
-// Decodes and checks a message: a valid architecture, exactly as many parameters as it needs,
-// all finite, a normaliser of obs_size finite entries. Returns "" and fills `out`, or a
+// Decodes and checks a message: a valid architecture, exactly as many parameters as it needs
+// (both networks, or the actor's with actor_only), all finite, a normaliser of obs_size finite
+// entries. Returns "" and fills `out` (reusing its storage when the shape is the same), or a
 // one-line reason and leaves `out` untouched. When `expected` is given, a different
 // architecture is refused too.
 std::string FromProto(const proto::PolicyWeights& message, PolicySnapshot* out,

@@ -25,6 +25,10 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type, SocketS
   socket.set(zmq::sockopt::rcvhwm, settings.receive_hwm);
   socket.set(zmq::sockopt::sndtimeo, settings.send_timeout_ms);
   socket.set(zmq::sockopt::maxmsgsize, settings.max_message_bytes);
+  if (settings.kernel_buffer_bytes > 0) {
+    socket.set(zmq::sockopt::sndbuf, settings.kernel_buffer_bytes);
+    socket.set(zmq::sockopt::rcvbuf, settings.kernel_buffer_bytes);
+  }
   if (settings.heartbeat_interval_ms > 0) {
     socket.set(zmq::sockopt::heartbeat_ivl, settings.heartbeat_interval_ms);
     socket.set(zmq::sockopt::heartbeat_timeout, settings.heartbeat_interval_ms * 4);
@@ -32,6 +36,14 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type, SocketS
   }
   if (Hook()) Hook()(socket, side);
   return socket;
+}
+
+zmq::message_t SharedMessage(std::shared_ptr<const std::string> bytes) {
+  auto* owner = new std::shared_ptr<const std::string>(std::move(bytes));
+  return zmq::message_t(
+      const_cast<char*>((*owner)->data()), (*owner)->size(),
+      [](void*, void* hint) { delete static_cast<std::shared_ptr<const std::string>*>(hint); },
+      owner);
 }
 
 std::string BindTcp(zmq::socket_t& socket, const std::string& host, int port) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 #include <zmq.hpp>
@@ -22,6 +23,9 @@ struct SocketSettings {
   int send_timeout_ms = 1000;      // a blocking send gives up after this (EAGAIN, not a hang)
   int64_t max_message_bytes = -1;  // ZMQ_MAXMSGSIZE: larger frames drop the connection
   int heartbeat_interval_ms = 0;   // ZMTP heartbeats (0 = off): detects dead TCP peers
+  // SO_SNDBUF / SO_RCVBUF (0 = the OS default). A weights broadcast is ~150 KB; with Linux's
+  // 128 KB default receive buffer it arrives in two turns of the receiver's I/O thread.
+  int kernel_buffer_bytes = 0;
 };
 
 // Called on every new socket before bind/connect, so a security layer can set CURVE keys and
@@ -33,6 +37,10 @@ void SetSocketSecurityHook(SocketSecurityHook hook);
 // programming errors (an invalid option).
 zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type, SocketSide side,
                          const SocketSettings& settings);
+
+// A message that sends `bytes` without copying them: libzmq holds a reference until the last
+// peer's copy has gone out (the learner's weights broadcast, ~75 KB every iteration).
+zmq::message_t SharedMessage(std::shared_ptr<const std::string> bytes);
 
 // Binds tcp://host:port (port 0 = a free port the system picks) and returns the endpoint
 // actually bound, read back from the socket. Throws zmq::error_t when the bind fails.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "common/optimizer.h"
 #include "common/rollout.h"
 #include "common/running_norm.h"
+#include "common/thread_team.h"
 #include "learner/a2c_loss.h"
 
 namespace dronerl {
@@ -31,14 +33,20 @@ struct A2CStats {
 NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count);
 
 // Owns the policy (networks + normaliser), the optimizer and the update counters.
-// Single-threaded: one caller at a time. Deterministic: the same construction and the same
-// batches give bit-identical weights.
+// One caller at a time. The update runs the actor and the critic on two threads when it has
+// them (they share no parameters, so nothing is summed across threads), each over the batch
+// in fixed row chunks added in order. Deterministic: the same construction and the same
+// batches give bit-identical weights, on one thread or two.
 class A2CLearner {
  public:
   // `total_env_steps` drives the linear learning-rate schedule. The networks are initialised
   // from `seed`.
+  // `update_threads`: 1 runs the update on the caller's thread, 2 or more (0: one per hardware
+  // thread) run the two networks side by side; more than two gain nothing yet.
   A2CLearner(const NetworkOptions& network, const A2COptions& a2c, const NetworkShape& shape,
-             uint64_t seed, int64_t total_env_steps);
+             uint64_t seed, int64_t total_env_steps, int update_threads = 1);
+  ~A2CLearner();
+  A2CLearner(A2CLearner&&) noexcept;
 
   // One update from `batch`. Throws std::invalid_argument when a rollout does not fit the
   // network (obs size, action range, array lengths); the distributed learner validates
@@ -51,6 +59,7 @@ class A2CLearner {
   uint64_t version() const { return version_; }
   int64_t env_steps() const { return env_steps_; }
   int64_t skipped_updates() const { return skipped_; }
+  int update_threads() const { return team_->size(); }
   const Optimizer& optimizer() const { return optimizer_; }
 
   // Restores a checkpoint's state (already validated against shape()): weights, normaliser,
@@ -59,6 +68,11 @@ class A2CLearner {
                const Optimizer& optimizer, int64_t env_steps, int64_t skipped_updates);
 
  private:
+  const Mlp& Half(int half) const;  // 0: the actor, 1: the critic
+  // Scales the gradient and steps the optimizer, one network per thread; false (and every
+  // change undone) if the weights went non-finite.
+  bool Step(double learning_rate, float grad_scale);
+
   A2COptions options_;
   int64_t total_env_steps_;
   ActorCritic net_;
@@ -67,11 +81,13 @@ class A2CLearner {
   uint64_t version_ = 0;
   int64_t env_steps_ = 0;
   int64_t skipped_ = 0;
+  std::unique_ptr<ThreadTeam> team_;
   // Reused buffers (the update allocates nothing in steady state).
-  A2CLossWorkspace workspace_;
-  MatrixRM obs_, bootstrap_obs_, all_values_;
-  Mlp::Cache value_cache_;
-  std::vector<float> values_, bootstrap_values_, advantages_, returns_, grad_, backup_;
+  std::vector<A2CLossWorkspace> workspaces_;  // one per row chunk
+  MatrixRM obs_, bootstrap_obs_, bootstrap_values_;
+  Mlp::Cache bootstrap_cache_;
+  std::vector<float> values_, advantages_, returns_, grad_;
+  std::vector<float> backup_params_, backup_first_, backup_second_;
   std::vector<int32_t> actions_;
 };
 

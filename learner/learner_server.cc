@@ -59,9 +59,11 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   // counted and dropped; beyond it libzmq drops the sender's connection before buffering.
   settings.max_message_bytes = 2 * static_cast<int64_t>(limits_.max_message_bytes);
   settings.receive_hwm = 100;
+  settings.kernel_buffer_bytes = 4 << 20;  // a weights broadcast in one go (zmq_sockets.h)
   control_ = MakeSocket(context_, zmq::socket_type::router, SocketSide::kServer, settings);
   weights_ = MakeSocket(context_, zmq::socket_type::pub, SocketSide::kServer, settings);
   settings.max_message_bytes = 4096;  // status requests are one word
+  settings.kernel_buffer_bytes = 0;
   status_ = MakeSocket(context_, zmq::socket_type::rep, SocketSide::kServer, settings);
   security_.Secure(control_, LearnerSocket::kControl);
   security_.Secure(weights_, LearnerSocket::kWeights);
@@ -76,9 +78,8 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   std::cout << "learner control " << endpoints_.control << " weights " << endpoints_.weights
             << " status " << endpoints_.status << std::endl;
 
-  wire::Envelope envelope;
-  *envelope.mutable_weights() = session_.weights();
-  weights_message_ = EncodeEnvelope(envelope);
+  weights_message_ =
+      std::make_shared<const std::string>(EncodeEnvelope(session_.weights_envelope()));
   barrier_ = RolloutBarrier(session_.version());
   pool_eval_ = std::make_unique<PoolEvaluation>(
       config_, [this](const std::string& id, wire::Envelope& e) { SendTo(id, e); });
@@ -270,14 +271,13 @@ void LearnerServer::SendTo(const std::string& routing_id, wire::Envelope& envelo
 
 void LearnerServer::SendWeightsTo(const std::string& routing_id) {
   control_.send(zmq::buffer(routing_id), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-  control_.send(zmq::buffer(weights_message_), zmq::send_flags::dontwait);
+  control_.send(SharedMessage(weights_message_), zmq::send_flags::dontwait);
 }
 
 void LearnerServer::PublishWeights() {
-  wire::Envelope envelope;
-  *envelope.mutable_weights() = session_.weights();
-  weights_message_ = EncodeEnvelope(envelope);
-  weights_.send(zmq::buffer(weights_message_), zmq::send_flags::dontwait);
+  weights_message_ =
+      std::make_shared<const std::string>(EncodeEnvelope(session_.weights_envelope()));
+  weights_.send(SharedMessage(weights_message_), zmq::send_flags::dontwait);
 }
 
 void LearnerServer::SendHeartbeats() {

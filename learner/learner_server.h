@@ -78,7 +78,8 @@ class LearnerServer {
   zmq::socket_t weights_;
   zmq::socket_t status_;
   LearnerEndpoints endpoints_;
-  std::string weights_message_;  // the encoded Weights envelope of the current version
+  // The encoded Weights envelope of the current version, shared with libzmq while it sends.
+  std::shared_ptr<const std::string> weights_message_;
 
   std::chrono::steady_clock::time_point start_;
   int64_t next_heartbeat_ms_ = 0;

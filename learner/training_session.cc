@@ -22,9 +22,9 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
     obs_size_ = probe->observation_size();
     action_count_ = probe->action_count();
   }
-  learner_ = std::make_unique<A2CLearner>(config_.network, config_.a2c,
-                                          ShapeFor(config_.network, obs_size_, action_count_),
-                                          config_.train.seed, config_.train.total_env_steps);
+  learner_ = std::make_unique<A2CLearner>(
+      config_.network, config_.a2c, ShapeFor(config_.network, obs_size_, action_count_),
+      config_.train.seed, config_.train.total_env_steps, config_.cluster.learner_threads);
   if (resume) {
     proto::Checkpoint checkpoint;
     const auto path = store_.LoadNewest(
@@ -48,9 +48,10 @@ double TrainingSession::wall_s() const {
 }
 
 void TrainingSession::RefreshWeights() {
-  weights_.set_version(learner_->version());
-  *weights_.mutable_policy() =
-      ToProto(learner_->net(), learner_->normalizer(), learner_->version());
+  wire::Weights* weights = weights_envelope_.mutable_weights();
+  weights->set_version(learner_->version());
+  ToProto(learner_->net(), learner_->normalizer(), learner_->version(), /*actor_only=*/true,
+          weights->mutable_policy());
 }
 
 void TrainingSession::Update(std::span<const Rollout> batch) {

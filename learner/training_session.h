@@ -37,7 +37,10 @@ class TrainingSession {
   int64_t episodes() const { return counters_.episodes; }
   const EpisodeWindow& window() const { return window_; }
   const std::string& last_checkpoint() const { return last_checkpoint_; }
-  const wire::Weights& weights() const { return weights_; }  // of version()
+  // The policy of version() for acting (actor-only: policy.proto), and the envelope that
+  // carries it, ready to encode.
+  const wire::Weights& weights() const { return weights_envelope_.weights(); }
+  wire::Envelope& weights_envelope() { return weights_envelope_; }
 
   // One A2C update from a barrier's rollouts (ordered by worker id), merged into one block
   // so that the update sees exactly serial mode's batch; checkpoints every
@@ -73,7 +76,7 @@ class TrainingSession {
   std::unique_ptr<MetricsCsv> metrics_;
   std::string config_yaml_;
   std::string last_checkpoint_;
-  wire::Weights weights_;
+  wire::Envelope weights_envelope_;
   Rollout merged_;
   A2CStats last_stats_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

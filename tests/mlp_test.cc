@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/actor_critic.h"
+#include "common/affine_rows.h"
 #include "learner/a2c_loss.h"
 
 namespace dronerl {
@@ -131,18 +132,42 @@ TEST(MlpInit, OrthogonalWithSb3Gains) {
   EXPECT_TRUE(std::equal(net.params().begin(), net.params().end(), again.params().begin()));
 }
 
-TEST(MlpForward, BatchedRowsEqualSingleRows) {
-  NetworkShape shape{4, 3, {16}, Activation::kRelu};
-  ActorCritic net(shape);
-  net.Initialize(5);
-  MatrixRM obs = MatrixRM::Random(7, 4);
-  MatrixRM all;
-  net.Logits(obs, &all);
-  for (int r = 0; r < 7; ++r) {
-    MatrixRM one;
-    net.Logits(obs.row(r), &one);
-    EXPECT_TRUE(one.isApprox(all.row(r), 1e-6f));
+// Inference is row-exact: a row's logits are the same bits whatever batch it comes in and
+// wherever it sits, which is what lets workers with E/2 envs act exactly as serial mode.
+TEST(MlpForward, LogitsOfARowDoNotDependOnItsBatch) {
+  for (const Activation activation : {Activation::kTanh, Activation::kRelu}) {
+    NetworkShape shape{12, 7, {40, 33}, activation};  // widths off the 16-lane blocks
+    ActorCritic net(shape);
+    net.Initialize(5);
+    const MatrixRM obs = MatrixRM::Random(37, 12) * 3.0f;
+    MatrixRM all;
+    net.Logits(obs, &all);
+    for (int start : {0, 1, 5, 30}) {
+      for (int rows : {1, 2, 3, 4, 7}) {
+        if (start + rows > obs.rows()) continue;
+        MatrixRM part;
+        net.Logits(obs.middleRows(start, rows), &part);
+        for (int r = 0; r < rows; ++r)
+          for (int a = 0; a < 7; ++a)
+            ASSERT_EQ(part(r, a), all(start + r, a)) << "start " << start << " rows " << rows;
+      }
+    }
+    // And inference agrees with the learner's batched forward pass to float round-off.
+    MatrixRM batched;
+    net.actor().Forward(net.params(), obs, &batched);
+    EXPECT_TRUE(batched.isApprox(all, 1e-5f)) << ActivationName(activation);
   }
+}
+
+TEST(MlpForward, FastTanhIsCloseToStdTanh) {
+  std::vector<float> xs;
+  for (float x = -12.0f; x <= 12.0f; x += 0.001f) xs.push_back(x);
+  xs.push_back(0.0f);
+  xs.push_back(-1e-6f);
+  std::vector<float> ys = xs;
+  TanhInPlace(ys.data(), ys.size());
+  for (size_t i = 0; i < xs.size(); ++i) ASSERT_NEAR(ys[i], std::tanh(xs[i]), 2e-6f) << xs[i];
+  EXPECT_EQ(ys[xs.size() - 1], -1e-6f);
 }
 
 }  // namespace

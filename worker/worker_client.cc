@@ -68,6 +68,7 @@ bool WorkerClient::Join(const std::atomic<bool>& stop) {
   SocketSettings settings;
   settings.linger_ms = 0;
   settings.send_timeout_ms = 1000;
+  settings.kernel_buffer_bytes = 4 << 20;  // a weights broadcast in one go (zmq_sockets.h)
   settings.max_message_bytes = 2 * static_cast<int64_t>(limits_.max_message_bytes);
   control_.reset();
   weights_.reset();
@@ -139,16 +140,17 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
 void WorkerClient::AdoptWeights(const wire::Weights& weights) {
   learner_version_ = std::max(learner_version_, weights.version());
   if (policy_ && weights.version() <= policy_->version) return;
-  auto snapshot = std::make_unique<PolicySnapshot>();
+  // Decode into the spare snapshot (its buffers are reused) and swap it in.
+  if (!spare_policy_) spare_policy_ = std::make_unique<PolicySnapshot>();
   const NetworkShape* expected = policy_ ? &policy_->net.shape() : nullptr;
-  const std::string problem = FromProto(weights.policy(), snapshot.get(), expected);
+  const std::string problem = FromProto(weights.policy(), spare_policy_.get(), expected);
   if (!problem.empty()) {
     spdlog::warn("worker {}: weights version {} refused: {}", worker_id_, weights.version(),
                  problem);
     return;
   }
-  snapshot->version = weights.version();
-  policy_ = std::move(snapshot);
+  spare_policy_->version = weights.version();
+  std::swap(policy_, spare_policy_);
 }
 
 WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {

@@ -72,6 +72,7 @@ class WorkerClient {
   std::unique_ptr<RolloutCollector> collector_;
   std::unique_ptr<TaskRunner> tasks_;  // evaluation tasks (worker/task_runner.h)
   std::unique_ptr<PolicySnapshot> policy_;
+  std::unique_ptr<PolicySnapshot> spare_policy_;  // the previous version, reused for the next
   std::optional<uint64_t> last_rolled_version_;
   uint64_t learner_version_ = 0;
   Rollout rollout_;

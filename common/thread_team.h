@@ -1,0 +1,65 @@
+// A fixed team of threads that runs a batch of independent tasks and returns when all are done
+// (the learner's update spreads over it while its workers wait for weights). The caller is
+// the team's first member. Between batches the helpers sleep on a condition variable, so an
+// idle team costs no CPU; inside a burst (several batches in quick succession, like one A2C
+// update) they spin instead, because waking a sleeping thread costs ~20 us here.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace dronerl {
+
+class ThreadTeam {
+ public:
+  // `threads` >= 1 members in all; 0 means one per hardware thread.
+  explicit ThreadTeam(int threads);
+  ~ThreadTeam();
+  ThreadTeam(const ThreadTeam&) = delete;
+  ThreadTeam& operator=(const ThreadTeam&) = delete;
+
+  int size() const { return static_cast<int>(helpers_.size()) + 1; }
+  static int Resolve(int threads);  // 0 -> hardware threads (at least 1); else `threads`
+
+  // Runs task(i) for every i in [0, count) and returns when all have finished. Which member
+  // runs which i is unspecified, so a task writes only outputs of its own index (that keeps
+  // results independent of the team's size). The first exception a task throws is rethrown
+  // here after the batch.
+  void ForEach(int count, const std::function<void(int)>& task);
+
+  // While a Burst lives, idle helpers spin rather than sleep.
+  class Burst {
+   public:
+    explicit Burst(ThreadTeam& team);
+    ~Burst();
+    Burst(const Burst&) = delete;
+    Burst& operator=(const Burst&) = delete;
+
+   private:
+    ThreadTeam& team_;
+  };
+
+ private:
+  void SetSpinning(bool spinning);
+  void HelperLoop();
+  void RunTasks();
+
+  std::mutex mu_;
+  std::condition_variable wake_;  // sleeping helpers: a new batch, a burst, or stop
+  const std::function<void(int)>* task_ = nullptr;
+  int count_ = 0;
+  std::atomic<int> next_{0};
+  std::atomic<int> busy_helpers_{0};
+  std::atomic<unsigned> generation_{0};
+  std::atomic<bool> spinning_{false};
+  std::atomic<bool> stop_{false};
+  std::exception_ptr error_;  // guarded by mu_
+  std::vector<std::thread> helpers_;
+};
+
+}  // namespace dronerl
