@@ -16,13 +16,15 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # std::sqrt and friends need not set errno (nothing reads it), which lets loops over them
 # vectorise (the optimizer step is one).
 add_compile_options(-fno-math-errno)
-# -DDRONERL_MARCH=native runs the network maths (Eigen) 2.5x faster with the machine's AVX2/FMA
-# (`dronerl bench learner`: 126k -> 321k env steps/s at 32x8), but then Eigen's kernels round
-# differently for different batch sizes, so serial and distributed training are no longer
-# bit-identical (tests/dist_equivalence_test.cc fails). The default stays portable SSE2.
+# -DDRONERL_MARCH=native lets Eigen use the machine's AVX2/AVX-512 (the A2C update ~2.5x faster
+# than the SSE2 baseline); deploy/build.sh builds native, the container image x86-64-v3.
+# Results stay bit-identical between serial and distributed training either way: inference is
+# row-exact on every CPU (common/affine_rows.h) and the learner sees one batch layout.
 set(DRONERL_MARCH "" CACHE STRING "-march= target: empty (portable), native, x86-64-v3, ...")
 if(DRONERL_MARCH)
   add_compile_options(-march=${DRONERL_MARCH})
+  # GCC 12 warns inside Eigen's AVX-512 intrinsics (a false positive of its own headers).
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 # Every dependency is a Debian 12 package (deploy/install-deps.sh installs them).

@@ -155,7 +155,9 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
   const int action_count = envs[0]->action_count();
   RolloutCollector collector(std::move(envs), config.a2c.n_steps, config.train.seed, 0);
   A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, action_count),
-                     config.train.seed, config.train.total_env_steps);
+                     config.train.seed, config.train.total_env_steps,
+                     config.cluster.learner_threads);
+  r.update_threads = learner.update_threads();
   Rollout rollout;
   collector.Collect(learner.net(), learner.normalizer(), 0, &rollout);  // warm-up
   int64_t collected = 0;
@@ -178,7 +180,8 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
   {
     wire::Envelope weights;
     weights.mutable_weights()->set_version(1);
-    *weights.mutable_weights()->mutable_policy() = ToProto(learner.net(), learner.normalizer(), 1);
+    *weights.mutable_weights()->mutable_policy() =
+        ToProto(learner.net(), learner.normalizer(), 1, /*actor_only=*/true);
     r.weights_broadcast_bytes = static_cast<double>(EncodeEnvelope(weights).size());
     r.weights_bytes_per_env_step =
         r.weights_broadcast_bytes / static_cast<double>(rollout.env_steps() * o.peers);
@@ -215,7 +218,7 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
       t = Clock::now();
       wire::Envelope weights;
       *weights.mutable_weights()->mutable_policy() =
-          ToProto(learner.net(), learner.normalizer(), learner.version());
+          ToProto(learner.net(), learner.normalizer(), learner.version(), /*actor_only=*/true);
       const std::string bytes = EncodeEnvelope(weights);
       encode += Since(t);
       ++iterations;
@@ -226,6 +229,17 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
     r.weights_encode_us = 1e6 * encode / iterations;
     r.profile_steps_per_sec =
         static_cast<double>(merged.env_steps()) * iterations / (decode + merge + update + encode);
+    // Forward: every layer's in x out multiply-adds; backward: as many for the weight
+    // gradients, and again for the input gradients of every layer but the first.
+    double macs = 0.0;
+    for (const Mlp* mlp : {&learner.net().actor(), &learner.net().critic()})
+      for (size_t l = 0; l < mlp->layers().size(); ++l) {
+        const double layer = static_cast<double>(mlp->layers()[l].in) * mlp->layers()[l].out;
+        macs += (l == 0 ? 2.0 : 3.0) * layer;
+      }
+    r.update_flops_per_env_step = 2.0 * macs;
+    r.update_gflop_per_sec = r.update_flops_per_env_step * static_cast<double>(merged.env_steps()) /
+                             (r.update_us * 1e-6) * 1e-9;
   }
 
   // 4. End to end: a real learner process fed by replaying peers.
@@ -268,7 +282,7 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
 }
 
 std::string ToJson(const CapacityBenchResult& r) {
-  char buf[1024];
+  char buf[1536];
   std::snprintf(
       buf, sizeof buf,
       "{\"bench\": \"learner-capacity\", \"learner_steps_per_sec\": %.0f, "
@@ -277,11 +291,15 @@ std::string ToJson(const CapacityBenchResult& r) {
       "%.1f, \"merge\": %.1f, \"a2c_update\": %.1f, \"weights_encode\": %.1f}, "
       "\"profile_steps_per_sec\": %.0f, \"rollout_message_bytes\": %.0f, "
       "\"rollout_bytes_per_env_step\": %.1f, \"weights_broadcast_bytes\": %.0f, "
-      "\"weights_bytes_per_env_step\": %.2f}",
+      "\"weights_bytes_per_env_step\": %.2f, \"update_threads\": %d, "
+      "\"update_flops_per_env_step\": %.0f, \"update_gflop_per_sec\": %.1f, "
+      "\"gflop_per_sec_for_8x\": %.1f}",
       r.learner_steps_per_sec, r.worker_core_steps_per_sec, r.ratio, r.peers, r.envs_per_peer,
       r.n_steps, r.decode_us, r.merge_us, r.update_us, r.weights_encode_us, r.profile_steps_per_sec,
       r.rollout_message_bytes, r.rollout_bytes_per_env_step, r.weights_broadcast_bytes,
-      r.weights_bytes_per_env_step);
+      r.weights_bytes_per_env_step, r.update_threads, r.update_flops_per_env_step,
+      r.update_gflop_per_sec,
+      8.0 * r.worker_core_steps_per_sec * r.update_flops_per_env_step * 1e-9);
   return buf;
 }
 

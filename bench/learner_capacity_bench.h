@@ -33,6 +33,12 @@ struct CapacityBenchResult {
   double update_us = 0;  // A2CLearner::Update
   double weights_encode_us = 0;
   double profile_steps_per_sec = 0;  // env steps / (sum of the above)
+  int update_threads = 1;            // the learner's (cluster.learner_threads, at most 2)
+  // The update's arithmetic: multiply-adds of the forward and backward passes of both
+  // networks, as flops per env step, and the rate the profile reached. 8x a worker core's
+  // step rate needs 8 * worker_core_steps_per_sec * update_flops_per_env_step flop/s.
+  double update_flops_per_env_step = 0;
+  double update_gflop_per_sec = 0;
   // Bytes on the wire.
   double rollout_bytes_per_env_step = 0;
   double rollout_message_bytes = 0;

@@ -9,7 +9,7 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRONERL_MARCH=x86-64-v3 \
     && cmake --build build -j"$(nproc)" --target dronerl dronerl-learner dronerl-worker \
     && strip --strip-debug build/bin/dronerl build/bin/dronerl-learner build/bin/dronerl-worker
 

@@ -93,6 +93,12 @@ int64_t LearnerServer::NowMs() const {
       .count();
 }
 
+int64_t LearnerServer::NowUs() const {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() -
+                                                               start_)
+      .count();
+}
+
 double LearnerServer::WallS() const {
   return static_cast<double>(NowMs()) / 1000.0;
 }
@@ -250,6 +256,8 @@ void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout
     CountBadMessage(worker.routing_id, status.message());
     return;
   }
+  split_sums_.collect += 1e6 * rollout.collect_seconds();
+  ++split_sums_.rollouts;
   RolloutFromWire(rollout, &decoded_);
   const int64_t steps = decoded_.env_steps();
   const auto result = barrier_.Offer(worker.id, std::move(decoded_));
@@ -311,6 +319,7 @@ void LearnerServer::AdvanceBarrier() {
     const size_t needed = updated_ ? 1 : static_cast<size_t>(config_.cluster.min_workers);
     if (live.size() >= needed) {
       barrier_.Open(version, live, now);
+      barrier_opened_us_ = NowUs();
       state_ = "training";
     } else {
       state_ = "waiting_for_workers";
@@ -327,21 +336,39 @@ void LearnerServer::AdvanceBarrier() {
     spdlog::warn("worker {} lagging: no rollout of version {} within {} ms", id, version,
                  config_.cluster.barrier_timeout_ms);
   }
+  const int64_t complete_us = NowUs();
   const std::vector<Rollout> batch = barrier_.Take();
   session_.Update(batch);
   updated_ = true;
+  const int64_t updated_us = NowUs();
   PublishWeights();
+  const int64_t published_us = NowUs();
+  split_sums_.waiting += static_cast<double>(complete_us - barrier_opened_us_);
+  split_sums_.update += static_cast<double>(updated_us - complete_us);
+  split_sums_.publish += static_cast<double>(published_us - updated_us);
+  ++split_sums_.iterations;
   const double wall = WallS();
   if (wall - rate_window_start_s_ >= 1.0) {
     steps_per_sec_ = static_cast<double>(session_.env_steps() - rate_window_steps_) /
                      (wall - rate_window_start_s_);
     rate_window_start_s_ = wall;
     rate_window_steps_ = session_.env_steps();
+    const double n = static_cast<double>(split_sums_.iterations);
+    split_means_.set_waiting(split_sums_.waiting / n);
+    split_means_.set_update(split_sums_.update / n);
+    split_means_.set_publish(split_sums_.publish / n);
+    split_means_.set_collect(split_sums_.rollouts > 0
+                                 ? split_sums_.collect / static_cast<double>(split_sums_.rollouts)
+                                 : 0.0);
+    split_sums_ = {};
   }
   pool_eval_->AfterIteration(session_.iterations(), session_.weights(), registry_, wall);
   session_.MaybeLog();
   const auto live = registry_.LiveTrainerIds();
-  if (!live.empty()) barrier_.Open(session_.version(), live, now);
+  if (!live.empty()) {
+    barrier_.Open(session_.version(), live, now);
+    barrier_opened_us_ = published_us;  // the wait starts when the weights have gone out
+  }
 }
 
 void LearnerServer::HandleStatus() {
@@ -372,6 +399,7 @@ std::string LearnerServer::StatusJson() const {
   report.set_bad_messages(bad_messages_);
   report.set_run_dir(run_dir_);
   report.set_uptime_s(WallS());
+  *report.mutable_iteration_us() = split_means_;
   const int64_t now = NowMs();
   uint32_t alive = 0;
   for (const auto& [id, w] : registry_.workers()) {

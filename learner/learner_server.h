@@ -89,6 +89,16 @@ class LearnerServer {
   std::set<std::string> logged_peers_;  // peers whose bad message was logged already
   Rollout decoded_;                     // reused decode buffer
   std::vector<zmq::message_t> frames_;
+  // Iteration time split (status iteration_us): sums over the current window, the last
+  // window's means.
+  struct TimeSplit {
+    double waiting = 0, collect = 0, update = 0, publish = 0;
+    int64_t iterations = 0, rollouts = 0;
+  };
+  TimeSplit split_sums_;
+  wire::IterationTimes split_means_;
+  int64_t barrier_opened_us_ = 0;
+  int64_t NowUs() const;
   // steps/s over a sliding window of about two seconds
   double rate_window_start_s_ = 0.0;
   int64_t rate_window_steps_ = 0;

@@ -31,6 +31,12 @@ void PrintSummary(const std::string& endpoint, const wire::StatusReport& s) {
   std::printf("workers alive %u of %d  bad_messages %u  last checkpoint %s\n", s.workers_alive(),
               s.workers_size(), s.bad_messages(),
               s.last_checkpoint().empty() ? "(none yet)" : s.last_checkpoint().c_str());
+  const auto& t = s.iteration_us();
+  if (t.update() > 0)
+    std::printf(
+        "per iteration: waiting %.0f us (workers stepping %.0f us), update %.0f us, "
+        "publish %.0f us\n",
+        t.waiting(), t.collect(), t.update(), t.publish());
   if (s.workers_size() == 0) return;
   std::printf("%5s  %-20s %-5s %-5s %10s %12s %8s %5s %8s\n", "id", "host", "role", "alive",
               "heard_ms", "env_steps", "dropped", "envs", "pid");
