@@ -15,6 +15,10 @@ inline void CpuRelax() {
 #endif
 }
 
+// Spinning is bounded: with more runnable threads than cores a spinner can hold the core a
+// busy member needs, so after this many pauses (some tens of microseconds) it backs off.
+constexpr int kSpinPauses = 4000;
+
 }  // namespace
 
 int ThreadTeam::Resolve(int threads) {
@@ -49,6 +53,7 @@ void ThreadTeam::SetSpinning(bool spinning) {
   {
     std::lock_guard lock(mu_);
     spinning_.store(spinning);
+    if (spinning) ++burst_starts_;
   }
   if (spinning) wake_.notify_all();  // sleeping helpers get up now, before the first batch
 }
@@ -78,9 +83,15 @@ void ThreadTeam::ForEach(int count, const std::function<void(int)>& task) {
     std::lock_guard lock(mu_);  // a helper about to sleep sees the new generation
     generation_.fetch_add(1, std::memory_order_release);
   }
-  if (!spinning_.load()) wake_.notify_all();
+  wake_.notify_all();  // cheap when nobody sleeps
   RunTasks();
-  while (busy_helpers_.load(std::memory_order_acquire) != 0) CpuRelax();
+  for (int spins = 0; busy_helpers_.load(std::memory_order_acquire) != 0; ++spins) {
+    if (spins < kSpinPauses) {
+      CpuRelax();
+    } else {
+      std::this_thread::yield();
+    }
+  }
   std::exception_ptr error;
   {
     std::lock_guard lock(mu_);
@@ -91,15 +102,21 @@ void ThreadTeam::ForEach(int count, const std::function<void(int)>& task) {
 
 void ThreadTeam::HelperLoop() {
   unsigned seen = 0;
+  unsigned seen_burst = 0;
   for (;;) {
+    int spins = 0;
     while (generation_.load(std::memory_order_acquire) == seen && !stop_.load()) {
-      if (spinning_.load(std::memory_order_relaxed)) {
+      if (spinning_.load(std::memory_order_relaxed) && spins++ < kSpinPauses) {
         CpuRelax();
         continue;
       }
       std::unique_lock lock(mu_);
-      wake_.wait(lock,
-                 [&] { return stop_.load() || spinning_.load() || generation_.load() != seen; });
+      wake_.wait(lock, [&] {
+        return stop_.load() || generation_.load() != seen ||
+               (spinning_.load() && burst_starts_ != seen_burst);
+      });
+      seen_burst = burst_starts_;
+      spins = 0;
     }
     if (stop_.load()) return;
     seen = generation_.load(std::memory_order_acquire);

@@ -2,7 +2,8 @@
 // (the learner's update spreads over it while its workers wait for weights). The caller is
 // the team's first member. Between batches the helpers sleep on a condition variable, so an
 // idle team costs no CPU; inside a burst (several batches in quick succession, like one A2C
-// update) they spin instead, because waking a sleeping thread costs ~20 us here.
+// update) they spin for a bounded while instead, because waking a sleeping thread costs ~20 us
+// here.
 #pragma once
 
 #include <atomic>
@@ -57,6 +58,7 @@ class ThreadTeam {
   std::atomic<int> busy_helpers_{0};
   std::atomic<unsigned> generation_{0};
   std::atomic<bool> spinning_{false};
+  unsigned burst_starts_ = 0;  // guarded by mu_; wakes sleeping helpers into a burst
   std::atomic<bool> stop_{false};
   std::exception_ptr error_;  // guarded by mu_
   std::vector<std::thread> helpers_;

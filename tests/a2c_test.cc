@@ -165,6 +165,65 @@ TEST(A2CLearnerTest, DeterministicAndImproves) {
   EXPECT_EQ(a.env_steps(), 100);
 }
 
+// The update runs in 64-row chunks on one thread or the two networks on two: the same bits
+// either way, over batches of several chunks with terminations and truncations.
+TEST(A2CLearnerTest, OneThreadAndTwoThreadsGiveTheSameBits) {
+  NetworkOptions net;
+  net.hidden = {48, 40};
+  A2COptions a2c;
+  const NetworkShape shape = ShapeFor(net, 5, 4);
+  A2CLearner one(net, a2c, shape, 3, 100000, 1), two(net, a2c, shape, 3, 100000, 2);
+  EXPECT_EQ(one.update_threads(), 1);
+  EXPECT_EQ(two.update_threads(), 2);
+  for (int i = 0; i < 6; ++i) {
+    const Rollout r = RandomRollout(9, 17, 5, 4, 20 + i);  // 153 rows: chunks of 64, 64, 25
+    const A2CStats a = one.Update({&r, 1}), b = two.Update({&r, 1});
+    ASSERT_FALSE(a.skipped);
+    EXPECT_EQ(a.policy_loss, b.policy_loss);
+    EXPECT_EQ(a.value_loss, b.value_loss);
+    EXPECT_EQ(a.entropy, b.entropy);
+    EXPECT_EQ(a.grad_norm, b.grad_norm);
+  }
+  EXPECT_TRUE(
+      std::equal(one.net().params().begin(), one.net().params().end(), two.net().params().begin()));
+  EXPECT_EQ(one.optimizer().second_moment(), two.optimizer().second_moment());
+}
+
+// The chunked, two-thread update computes the whole-batch loss and gradient of
+// A2CLossAndGradient (to float round-off: the chunks add in another order).
+TEST(A2CLearnerTest, ChunkedUpdateFollowsTheWholeBatchGradient) {
+  NetworkOptions net;
+  net.hidden = {32, 32};
+  net.normalize_observations = false;
+  A2COptions a2c;
+  a2c.normalize_advantage = false;
+  const NetworkShape shape = ShapeFor(net, 5, 4);
+  A2CLearner learner(net, a2c, shape, 3, 100000, 2);
+  const ActorCritic before = learner.net();
+  Rollout r = RandomRollout(10, 15, 5, 4, 4);
+  r.truncated.assign(r.truncated.size(), 0);
+  r.truncated_index.clear();
+  r.truncated_obs.clear();
+  const A2CStats stats = learner.Update({&r, 1});
+  // The same loss by hand: advantages from the critic's values, then one gradient.
+  Eigen::Map<const MatrixRM> obs(r.obs.data(), 150, 5);
+  Eigen::VectorXf values, last;
+  before.Values(obs, &values);
+  before.Values(Eigen::Map<const MatrixRM>(r.last_obs.data(), 10, 5), &last);
+  std::vector<float> adv(150), ret(150);
+  ComputeAdvantages(r, {values.data(), 150}, {last.data(), 10}, {}, a2c.gamma, a2c.gae_lambda, adv,
+                    ret);
+  std::vector<float> grad(before.param_count());
+  A2CLossWorkspace ws;
+  const A2CLossTerms terms =
+      A2CLossAndGradient(before, obs, r.actions, adv, ret, a2c.vf_coef, a2c.ent_coef, grad, &ws);
+  EXPECT_NEAR(stats.policy_loss, terms.policy_loss, 1e-5);
+  EXPECT_NEAR(stats.value_loss, terms.value_loss, 1e-4 * std::abs(terms.value_loss));
+  double sq = 0.0;
+  for (float g : grad) sq += static_cast<double>(g) * g;
+  EXPECT_NEAR(stats.grad_norm, std::sqrt(sq), 1e-4 * std::sqrt(sq));
+}
+
 TEST(A2CLearnerTest, FitsTheValuesOfAFixedBatch) {
   // Complete episodes (each env terminates at its last step): returns do not depend on V, so
   // repeated updates must shrink the value loss.

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "common/config.h"
+#include "common/policy_weights.h"
 #include "learner/a2c_learner.h"
 #include "learner/training_state.h"
 
@@ -124,6 +125,42 @@ TEST(CheckpointTest, NotACheckpointIsRefused) {
   CheckpointStore store(dir, 3);
   proto::Checkpoint out;
   EXPECT_FALSE(store.LoadNewest(nullptr, &out).has_value());
+}
+
+}  // namespace
+}  // namespace dronerl
+
+namespace dronerl {
+namespace {
+
+// Broadcasts carry the actor only: a snapshot from them acts exactly as one from the full
+// weights, knows it has no critic, and a count that fits neither form is refused.
+TEST(PolicyWeightsTest, ActorOnlyWeightsActAsTheFullOnes) {
+  const A2CLearner learner = MakeLearner();
+  const proto::PolicyWeights full = ToProto(learner.net(), learner.normalizer(), learner.version());
+  const proto::PolicyWeights actor =
+      ToProto(learner.net(), learner.normalizer(), learner.version(), /*actor_only=*/true);
+  EXPECT_EQ(static_cast<size_t>(actor.params_size()), learner.net().actor().param_count());
+  EXPECT_LT(actor.ByteSizeLong() * 19, full.ByteSizeLong() * 10);  // about half the bytes
+  PolicySnapshot from_full, from_actor;
+  ASSERT_EQ(FromProto(full, &from_full), "");
+  ASSERT_EQ(FromProto(actor, &from_actor), "");
+  EXPECT_TRUE(from_full.has_critic);
+  EXPECT_FALSE(from_actor.has_critic);
+  const MatrixRM obs = MatrixRM::Random(5, 12);
+  MatrixRM a, b;
+  from_full.net.Logits(obs, &a);
+  from_actor.net.Logits(obs, &b);
+  EXPECT_EQ(a, b);
+  // Decoding again into a used snapshot reuses it and gives the same result.
+  ASSERT_EQ(FromProto(actor, &from_full), "");
+  from_full.net.Logits(obs, &a);
+  EXPECT_EQ(a, b);
+  proto::PolicyWeights broken = actor;
+  broken.set_actor_only(false);  // an actor's count claimed as both networks
+  PolicySnapshot untouched;
+  EXPECT_NE(FromProto(broken, &untouched).find("parameters"), std::string::npos);
+  EXPECT_EQ(untouched.net.param_count(), 0u);
 }
 
 }  // namespace

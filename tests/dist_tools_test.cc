@@ -57,12 +57,19 @@ TEST(DistStatus, ShowsTheWorkersTableAndTheRawJson) {
   cluster.StartWorker(2);
   cluster.StartWorker(1);
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() > 3; }, 20000));
+  // The iteration time split fills after the first rate window (about a second).
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration_us().update() > 0; }, 20000));
+  const wire::IterationTimes split = cluster.Status().iteration_us();
+  EXPECT_GT(split.waiting(), 0.0);
+  EXPECT_GT(split.collect(), 0.0);
+  EXPECT_GT(split.publish(), 0.0);
   std::string out;
   // By the control endpoint (what workers use) and by the run directory.
   ASSERT_EQ(RunDronerl({"status", "--learner", cluster.control()}, dir, &out), 0) << out;
   EXPECT_NE(out.find("state training"), std::string::npos) << out;
   EXPECT_NE(out.find("workers alive 2 of 2"), std::string::npos) << out;
   EXPECT_NE(out.find("heard_ms"), std::string::npos) << out;  // the workers table
+  EXPECT_NE(out.find("per iteration: waiting"), std::string::npos) << out;
   ASSERT_EQ(RunDronerl({"status", "--run-dir", dir / "run", "--json"}, dir, &out), 0) << out;
   wire::StatusReport report;
   std::string error;
