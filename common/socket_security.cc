@@ -6,6 +6,8 @@
 
 #include <stdexcept>
 
+#include "common/zmq_sockets.h"
+
 namespace dronerl {
 namespace {
 
@@ -122,6 +124,15 @@ void SecureClientSocket(zmq::socket_t& socket, const CurveClientOptions& options
   socket.set(zmq::sockopt::curve_serverkey, server_key);
   socket.set(zmq::sockopt::curve_publickey, keys.public_key);
   socket.set(zmq::sockopt::curve_secretkey, keys.secret_key);
+}
+
+void UseClientKeys(const CurveClientOptions& options) {
+  if (!options.enabled()) return;
+  zmq::context_t probe;  // read and check the key files now, not at the first connect
+  zmq::socket_t socket(probe, zmq::socket_type::dealer);
+  SecureClientSocket(socket, options);
+  SetSocketSecurityHook(
+      [options](zmq::socket_t& s, SocketSide) { SecureClientSocket(s, options); });
 }
 
 }  // namespace dronerl

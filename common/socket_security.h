@@ -70,4 +70,9 @@ class LearnerSecurity {
 // connect().
 void SecureClientSocket(zmq::socket_t& socket, const CurveClientOptions& options);
 
+// For a client program (worker, dronerl status, dronerl eval --learner): checks the key files
+// once (throws std::runtime_error on a bad one) and makes every socket MakeSocket creates from
+// now on a CURVE client with them. A no-op when `options` names no files.
+void UseClientKeys(const CurveClientOptions& options);
+
 }  // namespace dronerl

@@ -25,6 +25,7 @@
 #include "common/known_town_grid.h"
 #include "common/policy_agent.h"
 #include "common/route_eval.h"
+#include "common/socket_security.h"
 #include "tools/commands.h"
 #include "tools/pool_eval_client.h"
 #include "tools/route_traces.h"
@@ -45,6 +46,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::string learner;
     double timeout_s = 600;
     int traces = 0;
+    CurveClientOptions keys;
   };
   auto f = std::make_shared<Flags>();
   cmd->add_option("--agent", f->agent, "agent to fly: policy or astar")
@@ -66,6 +68,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--traces", f->traces, "write the flown path of the first K routes")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--server-public-key", f->keys.server_public_key_file,
+                  "--learner: the learner's CURVE public key file (a learner with security on)");
+  cmd->add_option(
+      "--secret-key", f->keys.secret_key_file,
+      "--learner: your CURVE secret key file; its public key must be on the allow-list");
   cmd->callback([=] {
     if (!f->local && f->learner.empty())
       throw CLI::ValidationError("eval", "choose where to fly: --local or --learner ENDPOINT");
@@ -111,7 +118,10 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     }
     const auto start = std::chrono::steady_clock::now();
     std::vector<RouteResult> results;
+    if (f->keys.enabled() && f->learner.empty())
+      throw CLI::ValidationError("eval", "--server-public-key/--secret-key go with --learner");
     if (!f->learner.empty()) {
+      UseClientKeys(f->keys);
       wire::EvalJob job;
       job.set_agent(f->agent);
       job.set_route_set(f->routes);

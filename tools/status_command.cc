@@ -91,10 +91,7 @@ void AddStatusCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--secret-key", keys->secret_key_file,
                   "your CURVE secret key file; its public key must be on the allow-list");
   cmd->callback([=] {
-    if (keys->enabled()) {
-      const CurveClientOptions k = *keys;
-      SetSocketSecurityHook([k](zmq::socket_t& s, SocketSide) { SecureClientSocket(s, k); });
-    }
+    UseClientKeys(*keys);
     std::string endpoint = *learner;
     if (endpoint.empty()) {
       if (run_dir->empty()) {

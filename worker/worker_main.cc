@@ -30,13 +30,7 @@ int main(int argc, char** argv) {
                                   : dronerl::wire::ROLE_ANY;
   const std::atomic<bool>& stop = dronerl::InstallStopSignals();
   try {
-    if (keys.enabled()) {
-      zmq::context_t probe;  // read and check the key files once, at start-up
-      zmq::socket_t socket(probe, zmq::socket_type::dealer);
-      dronerl::SecureClientSocket(socket, keys);
-      dronerl::SetSocketSecurityHook(
-          [keys](zmq::socket_t& s, dronerl::SocketSide) { dronerl::SecureClientSocket(s, keys); });
-    }
+    dronerl::UseClientKeys(keys);
     dronerl::WorkerClient worker(options);
     return worker.Run(stop);
   } catch (const std::exception& e) {

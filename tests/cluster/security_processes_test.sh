@@ -51,6 +51,7 @@ worker() {  # name, then worker flags
   PIDS+=($!)
 }
 worker allowed --server-public-key "$K/learner.public" --secret-key "$K/worker.secret"
+worker allowed_eval --role eval --server-public-key "$K/learner.public" --secret-key "$K/worker.secret"
 worker unknown_key --server-public-key "$K/learner.public" --secret-key "$K/intruder.secret"
 worker no_key
 worker wrong_server_key --server-public-key "$K/impostor.public" --secret-key "$K/worker.secret"
@@ -71,9 +72,9 @@ if "$BIN_DIR/dronerl" status --run-dir "$TMP/run" --json --timeout-ms 300 > /dev
   fail "status answered a client without a key"
 fi
 python3_json "$status" 'd["iteration"] >= 5' || fail "the allowed worker did not train"
-python3_json "$status" "[w['key'] for w in d['workers']] == ['$WORKER_KEY']" ||
+python3_json "$status" "sorted(w['key'] for w in d['workers']) == ['$WORKER_KEY'] * 2" ||
   fail "the workers in status are not exactly the allowed key"
-python3_json "$status" "all(w['env_steps'] > 0 for w in d['workers'])" ||
+python3_json "$status" "all(w['env_steps'] > 0 for w in d['workers'] if w['role'] != 'eval')" ||
   fail "the allowed worker's rollouts were not counted"
 python3_json "$status" 'd["security"]["refused_key"] >= 1' || fail "the unknown key's refusal was not counted"
 python3_json "$status" 'd["security"]["refused_handshake"] >= 2' ||
@@ -83,4 +84,15 @@ for name in unknown_key no_key wrong_server_key; do
   if grep -q "joined" "$TMP/$name.log"; then fail "intruder $name joined the learner"; fi
 done
 grep -q "joined" "$TMP/allowed.log" || fail "the allowed worker never joined"
-echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key and wrong learner key refused and counted; keyed status answers only an allowed key"
+
+# An evaluation job through the secured pool: with the operator's key it is flown; without a
+# key the learner never hears the job.
+"$BIN_DIR/dronerl" eval --agent astar --routes eval --count 3 --learner "$CONTROL" --timeout-s 60 \
+  --json "$TMP/eval.json" --server-public-key "$K/learner.public" --secret-key "$K/operator.secret" \
+  > "$TMP/eval.log" 2>&1 || { cat "$TMP/eval.log"; fail "eval --learner with an allowed key failed"; }
+python3_json "$(cat "$TMP/eval.json")" 'd["routes"] == 3' || fail "the keyed evaluation did not fly 3 routes"
+if "$BIN_DIR/dronerl" eval --agent astar --routes eval --count 3 --learner "$CONTROL" --timeout-s 2 \
+  --json "$TMP/eval_nokey.json" > /dev/null 2>&1; then
+  fail "eval --learner without a key was answered"
+fi
+echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key and wrong learner key refused and counted; keyed status answers only an allowed key; eval --learner flies with a key, not without"
