@@ -4,11 +4,11 @@
 #   2. trains A2C with a learner and two workers on configs/default.yaml (dronerl train
 #      --workers 2) for the wall time left after the build minus what the evaluations need,
 #      with the config's periodic greedy evaluation (eval.every_iters on
-#      eval.routes_during_training eval routes -> metrics.csv eval_success_rate, flown in a
-#      learner thread since the two workers train); the learner
-#      then stays up serving evaluation jobs (cluster.serve_after_training);
-#   3. evaluates A2C and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl eval
-#      --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;
+#      eval.routes_during_training training routes -> metrics.csv eval_success_rate and
+#      checkpoints/best.pb, flown in a learner thread since the two workers train); the
+#      learner then stays up serving evaluation jobs (cluster.serve_after_training);
+#   3. evaluates A2C (best.pb) and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl
+#      eval --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;
 #   4. stops the cluster (SIGTERM: the learner checkpoints, then the workers stop), writes
 #      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py).
 # Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
@@ -79,6 +79,10 @@ control=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["contr
   "$RUN/endpoints.json")
 checkpoint=$("$B/dronerl" status --run-dir "$RUN" --json |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["last_checkpoint"])')
+# The policy that did best on the periodic greedy check (training routes, never the
+# evaluation routes), else the last one.
+if [ -f "$RUN/checkpoints/best.pb" ]; then checkpoint="$RUN/checkpoints/best.pb"; fi
+echo "main job: evaluating $checkpoint"
 
 evaluate() {  # agent, extra flags...
   local agent=$1

@@ -362,7 +362,8 @@ void LearnerServer::AdvanceBarrier() {
                                  : 0.0);
     split_sums_ = {};
   }
-  pool_eval_->AfterIteration(session_.iterations(), session_.weights(), registry_, wall);
+  if (pool_eval_->AfterIteration(session_.iterations(), session_.weights(), registry_, wall))
+    session_.HoldBestCandidate();
   session_.MaybeLog();
   const auto live = registry_.LiveTrainerIds();
   if (!live.empty()) {

@@ -79,46 +79,48 @@ std::string PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskRes
   return scheduler_.OnResult(worker_id, result);
 }
 
-void PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weights,
+bool PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weights,
                                     WorkerRegistry& registry, double now_s) {
   const int every = config_.eval.every_iters;
-  if (every <= 0 || iteration % every != 0 || config_.env.kind != "drone") return;
+  if (every <= 0 || iteration % every != 0 || config_.env.kind != "drone") return false;
   if (periodic_job_ != 0 || local_.joinable()) {
     spdlog::info("periodic evaluation at iteration {} skipped: the previous one still flies",
                  iteration);
-    return;
+    return false;
   }
   bool eval_workers = false;
   for (const auto& [id, w] : registry.workers())
     eval_workers |= w.alive && w.ready && w.role == wire::ROLE_EVAL;
-  if (!eval_workers) {
-    StartLocal(weights);
-    return;
-  }
+  if (!eval_workers) return StartLocal(weights);
   EvalJobSpec spec;
   spec.agent = "policy";
-  spec.route_ids.resize(
-      std::min(config_.eval.routes_during_training, config_.env.routes.eval_routes));
+  spec.route_set = "train";
+  spec.route_ids.resize(PeriodicRouteCount());
   std::iota(spec.route_ids.begin(), spec.route_ids.end(), 0);
   spec.weights = weights;
   periodic_job_ = scheduler_.Submit(std::move(spec), now_s);
+  return true;
 }
 
-void PoolEvaluation::StartLocal(const wire::Weights& weights) {
+int PoolEvaluation::PeriodicRouteCount() const {
+  return std::min(config_.eval.routes_during_training, config_.env.routes.train_routes);
+}
+
+bool PoolEvaluation::StartLocal(const wire::Weights& weights) {
   auto policy = std::make_shared<PolicySnapshot>();
   const std::string problem = FromProto(weights.policy(), policy.get());
   if (!problem.empty()) {
     spdlog::warn("periodic evaluation skipped: {}", problem);
-    return;
+    return false;
   }
   local_done_ = false;
-  const int count = std::min(config_.eval.routes_during_training, config_.env.routes.eval_routes);
+  const int count = PeriodicRouteCount();
   local_ = std::thread([this, policy, count] {
     double rate = 0.0;
     try {
       std::vector<int> ids(count);
       std::iota(ids.begin(), ids.end(), 0);
-      const auto results = FlyRoutes(SharedWorld(config_.env), "eval", ids, 1,
+      const auto results = FlyRoutes(SharedWorld(config_.env), "train", ids, 1,
                                      [&] { return std::make_unique<PolicyAgent>(policy); });
       int reached = 0;
       for (const auto& r : results) reached += r.outcome == Outcome::kReached;
@@ -130,6 +132,7 @@ void PoolEvaluation::StartLocal(const wire::Weights& weights) {
     local_success_ = rate;
     local_done_ = true;
   });
+  return true;
 }
 
 std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool training, double now_s) {

@@ -38,8 +38,10 @@ class PoolEvaluation {
   void OnWorkerLost(uint32_t worker_id) { scheduler_.OnWorkerLost(worker_id); }
 
   // After iteration `iteration`: starts the periodic evaluation (eval.every_iters) with
-  // `weights` when due and none is flying.
-  void AfterIteration(int64_t iteration, const wire::Weights& weights, WorkerRegistry& registry,
+  // `weights` when due and none is flying; true when it started one. It flies the first
+  // eval.routes_during_training *training* routes, as serial mode's greedy check does, so that
+  // its figure may choose best.pb without looking at the evaluation routes.
+  bool AfterIteration(int64_t iteration, const wire::Weights& weights, WorkerRegistry& registry,
                       double now_s);
 
   // Hands out tasks and answers finished jobs. Returns the success rate (0..1) of a periodic
@@ -47,7 +49,8 @@ class PoolEvaluation {
   std::optional<double> Tick(WorkerRegistry& registry, bool training, double now_s);
 
  private:
-  void StartLocal(const wire::Weights& weights);
+  bool StartLocal(const wire::Weights& weights);
+  int PeriodicRouteCount() const;
 
   Config config_;
   SendFn send_;

@@ -101,6 +101,22 @@ std::string TrainingSession::StopReason() const {
   return "";
 }
 
+void TrainingSession::HoldBestCandidate() {
+  counters_.wall_s = wall_s();
+  best_candidate_ = MakeCheckpoint(*learner_, counters_, window_, "", config_yaml_);
+}
+
+void TrainingSession::NoteEvalSuccess(double rate) {
+  pending_eval_success_ = rate;
+  std::optional<proto::Checkpoint> candidate = std::move(best_candidate_);
+  best_candidate_.reset();
+  if (!candidate || rate <= best_rate_) return;
+  best_rate_ = rate;
+  best_checkpoint_ = store_.WriteAs(*candidate, "best.pb").string();
+  spdlog::info("best so far: {:.1f}% on the training routes at iteration {} -> {}", 100.0 * rate,
+               candidate->counters().iterations(), best_checkpoint_);
+}
+
 void TrainingSession::SaveCheckpoint() {
   counters_.wall_s = wall_s();
   // Workers own their collectors' RNGs; a resumed run's workers start fresh episodes.

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <optional>
 #include <string>
 
 #include "common/checkpoint.h"
@@ -59,8 +60,12 @@ class TrainingSession {
 
   void SaveCheckpoint();
 
-  // A periodic evaluation's success rate (0..1), written in the next metrics.csv row.
-  void NoteEvalSuccess(double rate) { pending_eval_success_ = rate; }
+  // A periodic evaluation starts on this version: keep its checkpoint until the result.
+  void HoldBestCandidate();
+  // That evaluation's success rate (0..1): written in the next metrics.csv row, and the held
+  // checkpoint becomes checkpoints/best.pb when the rate beats every earlier one of this run.
+  void NoteEvalSuccess(double rate);
+  const std::string& best_checkpoint() const { return best_checkpoint_; }
 
  private:
   void RefreshWeights();
@@ -85,6 +90,9 @@ class TrainingSession {
   int64_t steps_at_last_log_ = 0;
   double steps_per_sec_ = 0.0;
   double pending_eval_success_ = -1.0;
+  std::optional<proto::Checkpoint> best_candidate_;
+  double best_rate_ = -1.0;
+  std::string best_checkpoint_;
 };
 
 }  // namespace dronerl

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/checkpoint.h"
 #include "common/config.h"
 #include "common/env_factory.h"
 #include "common/eval_wire.h"
@@ -163,6 +164,13 @@ TEST(PoolEval, AnEvalWorkerDoesNotStallTrainingAndFeedsMetrics) {
   }
   EXPECT_GE(with_eval, 1) << ReadFile(dir / "run/metrics.csv");
   EXPECT_GT(rows, with_eval);
+  // The periodic check flies training routes and keeps the best policy as best.pb: a whole
+  // checkpoint of an iteration it evaluated.
+  EXPECT_NE(log.find("on the training routes at iteration"), std::string::npos) << log;
+  proto::Checkpoint best;
+  ASSERT_EQ(ReadCheckpointFile(dir / "run/checkpoints/best.pb", &best), "");
+  EXPECT_EQ(best.counters().iterations() % 100, 0);
+  EXPECT_GT(best.weights().params_size(), 0);
 }
 
 wire::TaskResult ResultFor(const wire::Task& task, int outcome) {

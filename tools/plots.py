@@ -115,7 +115,7 @@ def draw_learning_curve(run_dir):
             pts = [(x, 100 * float(r["eval_success_rate"])) for x, r in zip(xs, rows)
                    if r["eval_success_rate"] not in ("", "nan")]
             if pts:
-                axes[0][col].plot(*zip(*pts), "o-", color="tab:blue", label="evaluation")
+                axes[0][col].plot(*zip(*pts), "o-", color="tab:blue", label="greedy, training routes")
         axes[0][col].set_ylabel("success rate (%)")
         axes[0][col].axhline(62.5, ls="--", color="gray", lw=0.8, label="paper's A2C (62.5 %)")
         axes[0][col].legend(fontsize=8)
