@@ -7,8 +7,8 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
-#include <span>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "common/checkpoint.h"
