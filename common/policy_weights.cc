@@ -18,7 +18,7 @@ proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape) {
 
 void ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version, bool actor_only,
              proto::PolicyWeights* m) {
-  if (!m->has_architecture()) *m->mutable_architecture() = ArchitectureToProto(net.shape());
+  *m->mutable_architecture() = ArchitectureToProto(net.shape());
   const auto params =
       net.params().first(actor_only ? net.actor().param_count() : net.param_count());
   auto* out = m->mutable_params();

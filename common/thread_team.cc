@@ -85,8 +85,9 @@ void ThreadTeam::ForEach(int count, const std::function<void(int)>& task) {
   }
   wake_.notify_all();  // cheap when nobody sleeps
   RunTasks();
-  for (int spins = 0; busy_helpers_.load(std::memory_order_acquire) != 0; ++spins) {
+  for (int spins = 0; busy_helpers_.load(std::memory_order_acquire) != 0;) {
     if (spins < kSpinPauses) {
+      ++spins;
       CpuRelax();
     } else {
       std::this_thread::yield();

@@ -39,11 +39,13 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type, SocketS
 }
 
 zmq::message_t SharedMessage(std::shared_ptr<const std::string> bytes) {
-  auto* owner = new std::shared_ptr<const std::string>(std::move(bytes));
-  return zmq::message_t(
+  auto owner = std::make_unique<std::shared_ptr<const std::string>>(std::move(bytes));
+  zmq::message_t message(
       const_cast<char*>((*owner)->data()), (*owner)->size(),
       [](void*, void* hint) { delete static_cast<std::shared_ptr<const std::string>*>(hint); },
-      owner);
+      owner.get());
+  (void)owner.release();  // libzmq frees it once the last copy has gone out
+  return message;
 }
 
 std::string BindTcp(zmq::socket_t& socket, const std::string& host, int port) {

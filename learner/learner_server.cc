@@ -127,7 +127,9 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
     stop_reason = session_.StopReason();
     if (stop_reason.empty()) continue;
     if (!config_.cluster.serve_after_training) break;
-    // Training is over; every worker now takes evaluation jobs until a signal stops us.
+    // Training is over; every worker now takes evaluation jobs until a signal stops us. A
+    // periodic check still flying in this process lands first, so best.pb is final here.
+    if (auto rate = pool_eval_->TakeLocalResult(/*wait=*/true)) session_.NoteEvalSuccess(*rate);
     state_ = "serving";
     session_.SaveCheckpoint();
     session_.MaybeLog(/*force=*/true);
@@ -256,13 +258,14 @@ void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout
     CountBadMessage(worker.routing_id, status.message());
     return;
   }
-  split_sums_.collect += 1e6 * rollout.collect_seconds();
-  ++split_sums_.rollouts;
+  const double collect_us = 1e6 * rollout.collect_seconds();
   RolloutFromWire(rollout, &decoded_);
   const int64_t steps = decoded_.env_steps();
   const auto result = barrier_.Offer(worker.id, std::move(decoded_));
   if (result == RolloutBarrier::OfferResult::kAccepted) {
     worker.env_steps += steps;
+    split_sums_.collect += collect_us;
+    ++split_sums_.rollouts;
   } else {
     ++worker.rollouts_dropped;
     spdlog::debug("worker {}: rollout of version {} dropped (barrier waits for {})", worker.id,
@@ -368,7 +371,7 @@ void LearnerServer::AdvanceBarrier() {
   const auto live = registry_.LiveTrainerIds();
   if (!live.empty()) {
     barrier_.Open(session_.version(), live, now);
-    barrier_opened_us_ = published_us;  // the wait starts when the weights have gone out
+    barrier_opened_us_ = NowUs();
   }
 }
 

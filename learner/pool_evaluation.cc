@@ -135,15 +135,16 @@ bool PoolEvaluation::StartLocal(const wire::Weights& weights) {
   return true;
 }
 
+std::optional<double> PoolEvaluation::TakeLocalResult(bool wait) {
+  if (!local_.joinable() || (!wait && !local_done_.load())) return std::nullopt;
+  local_.join();
+  if (local_success_ < 0) return std::nullopt;
+  spdlog::info("periodic evaluation (in the learner): success {:.1f}%", 100.0 * local_success_);
+  return local_success_;
+}
+
 std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool training, double now_s) {
-  std::optional<double> periodic;
-  if (local_.joinable() && local_done_.load()) {
-    local_.join();
-    if (local_success_ >= 0) {
-      periodic = local_success_;
-      spdlog::info("periodic evaluation (in the learner): success {:.1f}%", 100.0 * *periodic);
-    }
-  }
+  std::optional<double> periodic = TakeLocalResult(/*wait=*/false);
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
     if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL)) eligible.push_back(id);

@@ -48,6 +48,10 @@ class PoolEvaluation {
   // evaluation that finished since the last call.
   std::optional<double> Tick(WorkerRegistry& registry, bool training, double now_s);
 
+  // The success rate of the periodic evaluation flying in the learner's own thread, once it
+  // has finished; with `wait`, waits for it (training is over: its best.pb must not come late).
+  std::optional<double> TakeLocalResult(bool wait);
+
  private:
   bool StartLocal(const wire::Weights& weights);
   int PeriodicRouteCount() const;

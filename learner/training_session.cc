@@ -110,9 +110,16 @@ void TrainingSession::NoteEvalSuccess(double rate) {
   pending_eval_success_ = rate;
   std::optional<proto::Checkpoint> candidate = std::move(best_candidate_);
   best_candidate_.reset();
-  if (!candidate || rate <= best_rate_) return;
-  best_rate_ = rate;
-  best_checkpoint_ = store_.WriteAs(*candidate, "best.pb").string();
+  // The best rate is checkpointed (counters), so a resumed run keeps a better earlier best.pb.
+  if (!candidate || rate <= counters_.best_eval_rate) return;
+  counters_.best_eval_rate = rate;
+  candidate->mutable_counters()->set_best_eval_rate(rate);
+  try {
+    best_checkpoint_ = store_.WriteAs(*candidate, "best.pb").string();
+  } catch (const std::exception& e) {  // best.pb is a convenience: training goes on
+    spdlog::warn("best.pb not written: {}", e.what());
+    return;
+  }
   spdlog::info("best so far: {:.1f}% on the training routes at iteration {} -> {}", 100.0 * rate,
                candidate->counters().iterations(), best_checkpoint_);
 }

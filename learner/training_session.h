@@ -91,7 +91,6 @@ class TrainingSession {
   double steps_per_sec_ = 0.0;
   double pending_eval_success_ = -1.0;
   std::optional<proto::Checkpoint> best_candidate_;
-  double best_rate_ = -1.0;
   std::string best_checkpoint_;
 };
 

@@ -25,6 +25,7 @@ proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounte
   k->set_episodes(counters.episodes);
   k->set_skipped_updates(learner.skipped_updates());
   k->set_wall_s(counters.wall_s);
+  k->set_best_eval_rate(counters.best_eval_rate);
   c.set_config_yaml(config_yaml);
   c.set_collector_rng(collector_rng);
   for (double r : window.returns()) c.mutable_recent()->add_returns(r);
@@ -35,6 +36,7 @@ proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounte
 std::string CheckCheckpointFits(const proto::Checkpoint& c, const A2CLearner& learner) {
   PolicySnapshot snapshot;
   const NetworkShape& shape = learner.net().shape();
+  if (c.weights().actor_only()) return "weights: actor only (a broadcast, not a checkpoint)";
   const std::string problem = FromProto(c.weights(), &snapshot, &shape);
   if (!problem.empty()) return problem;
   const auto& o = c.optimizer();
@@ -67,6 +69,9 @@ void RestoreCheckpoint(const proto::Checkpoint& c, A2CLearner* learner, Training
   counters->iterations = c.counters().iterations();
   counters->episodes = c.counters().episodes();
   counters->wall_s = c.counters().wall_s();
+  // Checkpoints written before the field existed read 0: no rate then.
+  counters->best_eval_rate =
+      c.counters().has_best_eval_rate() ? c.counters().best_eval_rate() : -1.0;
   for (int i = 0; i < c.recent().returns_size(); ++i) {
     const int o = c.recent().outcomes(i);
     window->Add(c.recent().returns(i),

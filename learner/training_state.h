@@ -13,7 +13,8 @@ namespace dronerl {
 struct TrainingCounters {
   int64_t iterations = 0;
   int64_t episodes = 0;
-  double wall_s = 0.0;  // training wall time so far (continues across --resume)
+  double wall_s = 0.0;           // training wall time so far (continues across --resume)
+  double best_eval_rate = -1.0;  // the periodic check's best so far (best.pb), -1 before any
 };
 
 proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounters& counters,

@@ -27,7 +27,7 @@ proto::Checkpoint SampleCheckpoint(const A2CLearner& learner, int64_t iterations
   EpisodeWindow window(4);
   window.Add(12.5, Outcome::kReached);
   window.Add(-3.0, Outcome::kCrashObstacle);
-  TrainingCounters counters{iterations, 2, 1.5};
+  TrainingCounters counters{iterations, 2, 1.5, 0.625};
   return MakeCheckpoint(learner, counters, window, "rng-state", "config: yaml");
 }
 
@@ -59,6 +59,7 @@ TEST(CheckpointTest, RoundTripKeepsLastKAndLeavesNoTemporaryFiles) {
   EpisodeWindow window(4);
   RestoreCheckpoint(loaded, &restored, &counters, &window);
   EXPECT_EQ(counters.iterations, 40);
+  EXPECT_EQ(counters.best_eval_rate, 0.625);  // a resumed run keeps its best.pb's rate
   EXPECT_EQ(window.size(), 2);
   EXPECT_DOUBLE_EQ(window.success_rate(), 0.5);
   EXPECT_TRUE(std::equal(restored.net().params().begin(), restored.net().params().end(),
@@ -158,6 +159,9 @@ TEST(PolicyWeightsTest, ActorOnlyWeightsActAsTheFullOnes) {
   EXPECT_EQ(a, b);
   proto::PolicyWeights broken = actor;
   broken.set_actor_only(false);  // an actor's count claimed as both networks
+  proto::Checkpoint from_broadcast = SampleCheckpoint(learner, 10);
+  *from_broadcast.mutable_weights() = actor;  // never a resumable checkpoint
+  EXPECT_NE(CheckCheckpointFits(from_broadcast, learner).find("actor only"), std::string::npos);
   PolicySnapshot untouched;
   EXPECT_NE(FromProto(broken, &untouched).find("parameters"), std::string::npos);
   EXPECT_EQ(untouched.net.param_count(), 0u);

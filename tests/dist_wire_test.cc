@@ -73,9 +73,9 @@ TEST(DistWire, RejectsGarbageVersionAndEmptyEnvelopes) {
   EXPECT_FALSE(Decode("\xff\xff\xff\xff not protobuf", &out).ok());
   wire::Envelope heartbeat;
   heartbeat.mutable_heartbeat();
-  heartbeat.set_protocol_version(static_cast<wire::ProtocolVersion>(2));
+  heartbeat.set_protocol_version(static_cast<wire::ProtocolVersion>(1));  // before actor_only
   const WireStatus version = Decode(heartbeat.SerializeAsString(), &out);
-  EXPECT_NE(version.message().find("protocol version 2"), std::string::npos) << version.message();
+  EXPECT_NE(version.message().find("protocol version 1"), std::string::npos) << version.message();
   wire::Envelope empty;
   EXPECT_FALSE(Decode(EncodeEnvelope(empty), &out).ok());
   EXPECT_TRUE(Decode(EncodeEnvelope(heartbeat), &out).ok());  // Encode stamps the version
