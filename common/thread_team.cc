@@ -1,8 +1,9 @@
-// ThreadTeam: a generation counter announces a batch; tasks are handed out by an atomic index;
-// the caller spins until the helpers have left the batch (they are running, so that is short).
+// ThreadTeam: one atomic ticket announces a batch and hands out its tasks; the caller runs
+// tasks too and then waits until every task is done (a helper still asleep has claimed none).
 #include "common/thread_team.h"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <utility>
 
@@ -15,9 +16,34 @@ inline void CpuRelax() {
 #endif
 }
 
-// Spinning is bounded: with more runnable threads than cores a spinner can hold the core a
-// busy member needs, so after this many pauses (some tens of microseconds) it backs off.
-constexpr int kSpinPauses = 4000;
+// Spinning is bounded in time (a PAUSE costs 10 to 140 cycles, depending on the CPU): with
+// more runnable threads than cores a spinner can hold the core a busy member needs, so after
+// this long it backs off. Inside an update the gaps between batches are a few microseconds.
+constexpr auto kSpinBudget = std::chrono::microseconds(200);
+
+// Spins (a PAUSE at a time) while `busy()` holds and the budget lasts; true if busy() ended.
+template <class Busy>
+bool SpinWhile(Busy busy) {
+  const auto deadline = std::chrono::steady_clock::now() + kSpinBudget;
+  for (int i = 0; busy(); ++i) {
+    CpuRelax();
+    if ((i & 63) == 63 && std::chrono::steady_clock::now() > deadline) return false;
+  }
+  return true;
+}
+
+constexpr uint64_t MakeTicket(uint32_t generation, uint32_t count) {
+  return (uint64_t{generation} << 32) | (uint64_t{count} << 16);
+}
+constexpr uint32_t TicketGeneration(uint64_t t) {
+  return static_cast<uint32_t>(t >> 32);
+}
+constexpr uint32_t TicketCount(uint64_t t) {
+  return static_cast<uint32_t>(t >> 16) & 0xffff;
+}
+constexpr uint32_t TicketNext(uint64_t t) {
+  return static_cast<uint32_t>(t) & 0xffff;
+}
 
 }  // namespace
 
@@ -58,41 +84,41 @@ void ThreadTeam::SetSpinning(bool spinning) {
   if (spinning) wake_.notify_all();  // sleeping helpers get up now, before the first batch
 }
 
-void ThreadTeam::RunTasks() {
-  for (int i = next_.fetch_add(1); i < count_; i = next_.fetch_add(1)) {
+void ThreadTeam::RunTasks(uint32_t generation) {
+  uint64_t t = ticket_.load(std::memory_order_acquire);
+  while (TicketGeneration(t) == generation && TicketNext(t) < TicketCount(t)) {
+    if (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel)) continue;
     try {
-      (*task_)(i);
+      (*task_)(static_cast<int>(TicketNext(t)));
     } catch (...) {
       std::lock_guard lock(mu_);
       if (!error_) error_ = std::current_exception();
     }
+    done_.fetch_add(1, std::memory_order_acq_rel);
+    t = ticket_.load(std::memory_order_acquire);
   }
 }
 
 void ThreadTeam::ForEach(int count, const std::function<void(int)>& task) {
   if (count <= 0) return;
+  if (count > 0xffff) throw std::invalid_argument("ThreadTeam::ForEach: at most 65535 tasks");
   if (helpers_.empty() || count == 1) {
     for (int i = 0; i < count; ++i) task(i);
     return;
   }
   task_ = &task;
-  count_ = count;
-  next_.store(0);
-  busy_helpers_.store(static_cast<int>(helpers_.size()));
+  done_.store(0, std::memory_order_relaxed);
+  uint32_t generation;
   {
-    std::lock_guard lock(mu_);  // a helper about to sleep sees the new generation
-    generation_.fetch_add(1, std::memory_order_release);
+    std::lock_guard lock(mu_);  // a helper about to sleep sees the new batch
+    generation = ++generation_;
+    ticket_.store(MakeTicket(generation, static_cast<uint32_t>(count)), std::memory_order_release);
   }
   wake_.notify_all();  // cheap when nobody sleeps
-  RunTasks();
-  for (int spins = 0; busy_helpers_.load(std::memory_order_acquire) != 0;) {
-    if (spins < kSpinPauses) {
-      ++spins;
-      CpuRelax();
-    } else {
-      std::this_thread::yield();
-    }
-  }
+  RunTasks(generation);
+  auto unfinished = [&] { return done_.load(std::memory_order_acquire) != count; };
+  if (!SpinWhile(unfinished))  // a helper is finishing its task, descheduled perhaps
+    while (unfinished()) std::this_thread::yield();
   std::exception_ptr error;
   {
     std::lock_guard lock(mu_);
@@ -102,27 +128,31 @@ void ThreadTeam::ForEach(int count, const std::function<void(int)>& task) {
 }
 
 void ThreadTeam::HelperLoop() {
-  unsigned seen = 0;
+  uint32_t seen = 0;
   unsigned seen_burst = 0;
+  auto current = [this] { return TicketGeneration(ticket_.load(std::memory_order_acquire)); };
   for (;;) {
-    int spins = 0;
-    while (generation_.load(std::memory_order_acquire) == seen && !stop_.load()) {
-      if (spinning_.load(std::memory_order_relaxed) && spins++ < kSpinPauses) {
-        CpuRelax();
-        continue;
+    bool may_spin = true;  // once per wake-up: spin for the budget, then sleep
+    while (current() == seen && !stop_.load()) {
+      if (may_spin && spinning_.load(std::memory_order_relaxed)) {
+        may_spin = false;
+        if (SpinWhile([&] {
+              return current() == seen && !stop_.load() &&
+                     spinning_.load(std::memory_order_relaxed);
+            }))
+          continue;
       }
       std::unique_lock lock(mu_);
       wake_.wait(lock, [&] {
-        return stop_.load() || generation_.load() != seen ||
+        return stop_.load() || current() != seen ||
                (spinning_.load() && burst_starts_ != seen_burst);
       });
       seen_burst = burst_starts_;
-      spins = 0;
+      may_spin = true;
     }
     if (stop_.load()) return;
-    seen = generation_.load(std::memory_order_acquire);
-    RunTasks();
-    busy_helpers_.fetch_sub(1, std::memory_order_acq_rel);
+    seen = current();
+    RunTasks(seen);
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -48,15 +49,17 @@ class ThreadTeam {
  private:
   void SetSpinning(bool spinning);
   void HelperLoop();
-  void RunTasks();
+  void RunTasks(uint32_t generation);
 
   std::mutex mu_;
   std::condition_variable wake_;  // sleeping helpers: a new batch, a burst, or stop
-  const std::function<void(int)>* task_ = nullptr;
-  int count_ = 0;
-  std::atomic<int> next_{0};
-  std::atomic<int> busy_helpers_{0};
-  std::atomic<unsigned> generation_{0};
+  const std::function<void(int)>* task_ = nullptr;  // stable until the batch's tasks are done
+  // The batch in one word: generation (32 bits), task count (16), next task (16). A task is
+  // claimed by advancing it, so a helper that wakes late claims nothing of a finished batch,
+  // and the caller waits for tasks, never for helpers that got none.
+  std::atomic<uint64_t> ticket_{0};
+  std::atomic<int> done_{0};  // tasks of the current batch finished
+  uint32_t generation_ = 0;   // guarded by mu_
   std::atomic<bool> spinning_{false};
   unsigned burst_starts_ = 0;  // guarded by mu_; wakes sleeping helpers into a burst
   std::atomic<bool> stop_{false};
