@@ -2,9 +2,9 @@
 // output element is one fixed sequence of IEEE float multiplies and adds (no fused multiply-add,
 // no reassociation). So a row's result depends only on that row, bit for bit: on how many rows
 // share the call, on where the row sits, and on whether the CPU runs SSE2, AVX2 or AVX-512.
-// That is what makes a worker with E/2 envs act exactly as serial mode with E envs does, and a
-// mixed cluster act as one machine. The learner's batched maths (Eigen) need no such promise:
-// it always sees one batch layout.
+// That is what makes a worker with E/2 envs act exactly as serial mode with E envs does, and
+// one binary (the container image, say) act the same on every CPU it lands on. The learner's
+// batched maths (Eigen) need no such promise: it always sees one batch layout.
 #pragma once
 
 #include <cstddef>
