@@ -1,7 +1,7 @@
 // Policy inference's arithmetic, row by row: y[r] = x[r] W + b and the activations, where every
 // output element is one fixed sequence of IEEE float multiplies and adds (no fused multiply-add,
-// no reassociation). So a row's result depends only on that row, bit for bit: on how many rows
-// share the call, on where the row sits, and on whether the CPU runs SSE2, AVX2 or AVX-512.
+// no reassociation). So a row's result depends only on that row, bit for bit: not on how many
+// rows share the call, nor where the row sits, nor whether the CPU runs SSE2, AVX2 or AVX-512.
 // That is what makes a worker with E/2 envs act exactly as serial mode with E envs does, and
 // one binary (the container image, say) act the same on every CPU it lands on. The learner's
 // batched maths (Eigen) need no such promise: it always sees one batch layout.
