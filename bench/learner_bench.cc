@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "common/actor_critic.h"
-#include "common/thread_team.h"
 #include "learner/a2c_learner.h"
 
 namespace dronerl {
@@ -41,13 +40,12 @@ std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double second
   std::vector<std::pair<int, int>> shapes = {{config.train.num_envs, config.a2c.n_steps}};
   for (auto shape : std::vector<std::pair<int, int>>{{16, 5}, {32, 8}, {64, 8}, {64, 16}})
     if (shape != shapes[0]) shapes.push_back(shape);
-  const int team = std::min(ThreadTeam::Resolve(config.cluster.learner_threads), 2);
+  std::vector<int> thread_counts = {1};
+  const int team = A2CLearner::UpdateThreadsFor(config.cluster.learner_threads);
+  if (team > 1) thread_counts.push_back(team);
   std::vector<LearnerBenchRow> rows;
   for (auto [num_envs, n_steps] : shapes)
-    for (int threads : {1, team}) {
-      if (threads == team && team == 1 && !rows.empty() && rows.back().threads == 1 &&
-          rows.back().num_envs == num_envs && rows.back().n_steps == n_steps)
-        continue;
+    for (int threads : thread_counts) {
       A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, actions), 1,
                          1'000'000'000, threads);
       const Rollout rollout = SyntheticRollout(num_envs, n_steps, obs_size, actions, 3);

@@ -77,9 +77,12 @@ A2CLearner::A2CLearner(const NetworkOptions& network, const A2COptions& a2c,
       net_(shape),
       norm_(shape.obs_size, network.normalize_observations, network.obs_clip),
       optimizer_(OptimizerOptionsOf(a2c), net_.param_count()),
-      // Two networks, so at most two threads do work (0 resolves to the machine's count).
-      team_(std::make_unique<ThreadTeam>(std::min(ThreadTeam::Resolve(update_threads), 2))) {
+      team_(std::make_unique<ThreadTeam>(UpdateThreadsFor(update_threads))) {
   net_.Initialize(seed);
+}
+
+int A2CLearner::UpdateThreadsFor(int requested) {
+  return std::min(ThreadTeam::Resolve(requested), 2);  // two networks: two threads do work
 }
 
 A2CLearner::~A2CLearner() = default;

@@ -60,6 +60,8 @@ class A2CLearner {
   int64_t env_steps() const { return env_steps_; }
   int64_t skipped_updates() const { return skipped_; }
   int update_threads() const { return team_->size(); }
+  // The threads an update really uses when `requested` (0: the machine's) are asked for.
+  static int UpdateThreadsFor(int requested);
   const Optimizer& optimizer() const { return optimizer_; }
 
   // Restores a checkpoint's state (already validated against shape()): weights, normaliser,
