@@ -21,6 +21,15 @@ ActorCritic::ActorCritic(const NetworkShape& shape)
       critic_(shape.obs_size, shape.hidden, 1, shape.activation, actor_.param_count()),
       params_(actor_.param_count() + critic_.param_count(), 0.0f) {}
 
+size_t ActorCritic::ActorParamCount(const NetworkShape& shape) {
+  return Mlp(shape.obs_size, shape.hidden, shape.action_count, shape.activation).param_count();
+}
+
+size_t ActorCritic::ParamCount(const NetworkShape& shape) {
+  return ActorParamCount(shape) +
+         Mlp(shape.obs_size, shape.hidden, 1, shape.activation).param_count();
+}
+
 void ActorCritic::Initialize(uint64_t seed) {
   std::mt19937_64 rng(seed);
   actor_.InitOrthogonal(params_, std::sqrt(2.0), 0.01, rng);

@@ -32,6 +32,10 @@ class ActorCritic {
   // 1 on the value head; zero biases. Same seed, same parameters.
   void Initialize(uint64_t seed);
 
+  // Parameter counts of a shape without building its networks: the actor's, and both.
+  static size_t ActorParamCount(const NetworkShape& shape);
+  static size_t ParamCount(const NetworkShape& shape);
+
   const NetworkShape& shape() const { return shape_; }
   const Mlp& actor() const { return actor_; }
   const Mlp& critic() const { return critic_; }

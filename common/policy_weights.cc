@@ -71,10 +71,8 @@ std::string FromProto(const proto::PolicyWeights& m, PolicySnapshot* out,
   if (expected && !(shape == *expected))
     return "architecture " + shape.ToString() + " differs from the configured " +
            expected->ToString();
-  const size_t actor =
-      Mlp(shape.obs_size, shape.hidden, shape.action_count, shape.activation).param_count();
-  const size_t critic = Mlp(shape.obs_size, shape.hidden, 1, shape.activation).param_count();
-  const size_t needed = m.actor_only() ? actor : actor + critic;
+  const size_t needed =
+      m.actor_only() ? ActorCritic::ActorParamCount(shape) : ActorCritic::ParamCount(shape);
   if (static_cast<size_t>(m.params_size()) != needed)
     return "weights: " + std::to_string(m.params_size()) + " parameters, the architecture needs " +
            std::to_string(needed) + (m.actor_only() ? " (actor only)" : "");

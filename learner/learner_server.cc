@@ -78,8 +78,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   std::cout << "learner control " << endpoints_.control << " weights " << endpoints_.weights
             << " status " << endpoints_.status << std::endl;
 
-  weights_message_ =
-      std::make_shared<const std::string>(EncodeEnvelope(session_.weights_envelope()));
+  EncodeWeights();
   barrier_ = RolloutBarrier(session_.version());
   pool_eval_ = std::make_unique<PoolEvaluation>(
       config_, [this](const std::string& id, wire::Envelope& e) { SendTo(id, e); });
@@ -87,16 +86,14 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
 
 LearnerServer::~LearnerServer() = default;
 
-int64_t LearnerServer::NowMs() const {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
-                                                               start_)
-      .count();
-}
-
 int64_t LearnerServer::NowUs() const {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() -
                                                                start_)
       .count();
+}
+
+int64_t LearnerServer::NowMs() const {
+  return NowUs() / 1000;
 }
 
 double LearnerServer::WallS() const {
@@ -285,9 +282,13 @@ void LearnerServer::SendWeightsTo(const std::string& routing_id) {
   control_.send(SharedMessage(weights_message_), zmq::send_flags::dontwait);
 }
 
-void LearnerServer::PublishWeights() {
+void LearnerServer::EncodeWeights() {
   weights_message_ =
       std::make_shared<const std::string>(EncodeEnvelope(session_.weights_envelope()));
+}
+
+void LearnerServer::PublishWeights() {
+  EncodeWeights();
   weights_.send(SharedMessage(weights_message_), zmq::send_flags::dontwait);
 }
 

@@ -57,6 +57,7 @@ class LearnerServer {
   void OnRollout(WorkerRecord& worker, const wire::Rollout& rollout);
   void SendTo(const std::string& routing_id, wire::Envelope& envelope);
   void SendWeightsTo(const std::string& routing_id);
+  void EncodeWeights();  // weights_message_ from the session's current version
   void PublishWeights();
   void SendHeartbeats();
   void DropSilentWorkers();
