@@ -19,7 +19,7 @@ add_compile_options(-fno-math-errno)
 # -DDRONERL_MARCH=native lets Eigen use the machine's AVX2/AVX-512 (the A2C update ~2.5x faster
 # than the SSE2 baseline); deploy/build.sh builds native, the container image x86-64-v3.
 # Results stay bit-identical between serial and distributed training either way: inference is
-# row-exact on every CPU (common/affine_rows.h) and the learner sees one batch layout.
+# row-exact on every CPU (common/nn/affine_rows.h) and the learner sees one batch layout.
 set(DRONERL_MARCH "" CACHE STRING "-march= target: empty (portable), native, x86-64-v3, ...")
 if(DRONERL_MARCH)
   add_compile_options(-march=${DRONERL_MARCH})
@@ -44,16 +44,20 @@ target_include_directories(dronerl_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${
 target_link_libraries(dronerl_bullet INTERFACE BulletDynamics BulletCollision LinearMath)
 
 # A folder's library: every .cc of the folder except a program's main (*_main.cc), linked
-# against `deps`. A folder with no sources yet is an interface library of the same name.
+# against `deps`; includes are rooted at the project ("common/sim/world.h"). A folder with no
+# sources is an interface library of the same name. The dependency rule between the folders is
+# written in deploy/check-layout.sh, which checks every #include against it.
 function(dronerl_folder_library name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
   list(FILTER srcs EXCLUDE REGEX "_main\\.cc$")
   if(srcs)
     add_library(${name} STATIC ${srcs})
     target_link_libraries(${name} PUBLIC ${ARGN})
+    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   else()
     add_library(${name} INTERFACE)
     target_link_libraries(${name} INTERFACE ${ARGN})
+    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
   endif()
 endfunction()
 

@@ -1,2 +1,3 @@
-#Benchmarks that print JSON figures(run through `dronerl bench...`), not tests.
-dronerl_folder_library(bench learner worker common)
+# bench: the benchmarks behind `dronerl bench ...`, each printing JSON figures; not tests.
+# May depend on: everything but tools/.
+dronerl_folder_library(bench learner worker)

@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "common/collision_world.h"
-#include "common/drone_dynamics.h"
-#include "common/drone_env.h"
-#include "common/lidar.h"
-#include "common/range_sensor.h"
-#include "common/world.h"
+#include "common/sim/collision_world.h"
+#include "common/sim/drone_dynamics.h"
+#include "common/sim/drone_env.h"
+#include "common/sim/lidar.h"
+#include "common/sim/range_sensor.h"
+#include "common/sim/world.h"
 
 namespace dronerl {
 namespace {

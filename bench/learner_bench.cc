@@ -6,8 +6,9 @@
 #include <random>
 #include <sstream>
 
-#include "common/actor_critic.h"
-#include "learner/a2c_learner.h"
+#include "common/base/uniform_unit.h"
+#include "common/nn/actor_critic.h"
+#include "common/rl/a2c_learner.h"
 
 namespace dronerl {
 namespace {

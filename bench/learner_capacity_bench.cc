@@ -13,16 +13,16 @@
 #include <zmq.hpp>
 
 #include "bench/bench_scratch.h"
-#include "common/child_process.h"
-#include "common/config.h"
-#include "common/env_factory.h"
-#include "common/policy_weights.h"
-#include "common/status_client.h"
-#include "common/wire.h"
-#include "common/zmq_sockets.h"
-#include "learner/a2c_learner.h"
+#include "common/base/child_process.h"
+#include "common/config/config.h"
+#include "common/net/status_client.h"
+#include "common/net/wire.h"
+#include "common/net/zmq_sockets.h"
+#include "common/rl/a2c_learner.h"
+#include "common/rl/policy_weights.h"
+#include "common/rl/rollout_collector.h"
+#include "common/sim/env_factory.h"
 #include "learner/rollout_merge.h"
-#include "worker/rollout_collector.h"
 
 namespace dronerl {
 namespace {

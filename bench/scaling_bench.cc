@@ -12,9 +12,9 @@
 #include <thread>
 
 #include "bench/bench_scratch.h"
-#include "common/child_process.h"
-#include "common/config.h"
-#include "common/status_client.h"
+#include "common/base/child_process.h"
+#include "common/config/config.h"
+#include "common/net/status_client.h"
 #include "learner/serial_trainer.h"
 
 namespace dronerl {

@@ -1,6 +1,12 @@
-# What both sides use: config, networks, the drone world and sensors, the planner, wire helpers.
-dronerl_folder_library(common proto cppzmq Eigen3::Eigen dronerl_bullet spdlog::spdlog yaml-cpp
-                       Threads::Threads)
-target_include_directories(common PUBLIC ${PROJECT_SOURCE_DIR})
-# Inference's arithmetic must be the same on every path and CPU (see the file's header).
-set_source_files_properties(affine_rows.cc PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
+# The libraries both processes are built from, one folder and one target each. Dependencies
+# point one way (deploy/check-layout.sh checks every #include):
+#   base -> config -> sim, nn, plan -> rl -> agents -> net
+# (each may use those to its left; sim, nn and plan do not use each other).
+add_subdirectory(base)
+add_subdirectory(config)
+add_subdirectory(sim)
+add_subdirectory(nn)
+add_subdirectory(plan)
+add_subdirectory(rl)
+add_subdirectory(agents)
+add_subdirectory(net)

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Configures and builds dronerl into build/ (programs in build/bin/). JOBS sets parallelism;
 # DRONERL_MARCH the CPU to build for (default native: this machine, where the build runs).
+# ccache, where installed, caches compiles across build trees.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRONERL_MARCH="${DRONERL_MARCH-native}" \
-  >/dev/null
+  "${launcher[@]}" >/dev/null
 cmake --build build -j "${JOBS:-$(nproc)}"

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "common/eval_wire.h"
+#include "common/net/eval_wire.h"
 
 namespace dronerl {
 
@@ -71,34 +71,35 @@ std::vector<std::pair<uint32_t, wire::Task>> EvalScheduler::Assign(
   return out;
 }
 
-std::string EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& result) {
+Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& result) {
   auto flight = in_flight_.find(worker_id);
   if (flight != in_flight_.end() && flight->second.job_id == result.job_id() &&
       flight->second.task_id == result.task_id())
     in_flight_.erase(flight);
   auto it = jobs_.find(result.job_id());
-  if (it == jobs_.end()) return "";
+  if (it == jobs_.end()) return Status::Ok();
   Job& job = it->second;
   if (result.task_id() >= job.tasks.size())
-    return "task result for task " + std::to_string(result.task_id()) + " of job " +
-           std::to_string(result.job_id()) + ", which has " + std::to_string(job.tasks.size());
+    return Status::InvalidArgument("task result for task " + std::to_string(result.task_id()) +
+                                   " of job " + std::to_string(result.job_id()) + ", which has " +
+                                   std::to_string(job.tasks.size()));
   if (!result.error().empty()) {
     job.out.error = "task " + std::to_string(result.task_id()) + " failed on worker " +
                     std::to_string(worker_id) + ": " + result.error();
     Finish(result.job_id());
-    return "";
+    return Status::Ok();
   }
   const auto& positions = job.tasks[result.task_id()];
   if (result.results_size() != static_cast<int>(positions.size()))
-    return "task result with " + std::to_string(result.results_size()) + " routes, the task has " +
-           std::to_string(positions.size());
+    return Status::InvalidArgument("task result with " + std::to_string(result.results_size()) +
+                                   " routes, the task has " + std::to_string(positions.size()));
   for (int i = 0; i < result.results_size(); ++i) {
     const auto& r = result.results(i);
     if (r.route_id() != job.out.spec.route_ids[positions[i]])
-      return "task result for route " + std::to_string(r.route_id()) + ", the task's route " +
-             std::to_string(i) + " is " + std::to_string(job.out.spec.route_ids[positions[i]]);
-    const std::string problem = CheckWireRouteResult(r);
-    if (!problem.empty()) return "task result: " + problem;
+      return Status::InvalidArgument("task result for route " + std::to_string(r.route_id()) +
+                                     ", the task's route " + std::to_string(i) + " is " +
+                                     std::to_string(job.out.spec.route_ids[positions[i]]));
+    if (const Status s = CheckWireRouteResult(r); !s.ok()) return s.WithContext("task result");
   }
   for (int i = 0; i < result.results_size(); ++i) {
     auto& slot = job.results[positions[i]];
@@ -110,7 +111,7 @@ std::string EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& 
     --job.missing;
   }
   if (job.missing == 0) Finish(result.job_id());
-  return "";
+  return Status::Ok();
 }
 
 void EvalScheduler::OnWorkerLost(uint32_t worker_id) {

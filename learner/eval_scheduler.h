@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base/status.h"
 #include "wire.pb.h"
 
 namespace dronerl {
@@ -48,10 +49,10 @@ class EvalScheduler {
   // (worker id, task) pairs for the caller to send.
   std::vector<std::pair<uint32_t, wire::Task>> Assign(const std::vector<uint32_t>& eligible);
 
-  // A task result from `worker_id`. Returns "" or what was wrong with the message (the caller
+  // A task result from `worker_id`. Returns Ok or what was wrong with the message (the caller
   // counts it as a bad message); results of unknown jobs (finished or never existed) are
   // ignored silently, since a reassigned task's first worker may still answer.
-  std::string OnResult(uint32_t worker_id, const wire::TaskResult& result);
+  Status OnResult(uint32_t worker_id, const wire::TaskResult& result);
 
   // `worker_id` is gone: its task in flight goes back to the front of the queue.
   void OnWorkerLost(uint32_t worker_id);

@@ -3,12 +3,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <numeric>
 #include <string>
 
-#include "common/env_factory.h"
-#include "common/policy_agent.h"
-#include "common/route_eval.h"
+#include "common/agents/policy_agent.h"
+#include "common/agents/route_eval.h"
+#include "common/sim/env_factory.h"
 
 namespace dronerl {
 
@@ -20,16 +21,6 @@ GreedyValidation::GreedyValidation(const Config& config, const std::filesystem::
                           static_cast<int>(world_->train_routes().size()));
   threads_ = config.eval.threads;
   const bool fresh = !std::filesystem::exists(csv_path);
-  if (!fresh) {  // a resumed run: its best so far is in the rows already written
-    std::ifstream in(csv_path);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      double steps, wall, version, reached;
-      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &steps, &wall, &version, &reached) == 4)
-        best_reached_pct_ = std::max(best_reached_pct_, reached);
-    }
-  }
   csv_.open(csv_path, std::ios::app);
   if (fresh)
     csv_ << "env_steps,wall_s,version,reached_pct,crash_obstacle_pct,crash_floor_pct,failed_pct\n";

@@ -1,18 +1,18 @@
 // Periodic greedy evaluation during drone training (eval.every_iters): the current policy
 // flies the first eval.routes_during_training TRAINING routes (never the evaluation set, so
 // choosing the best checkpoint does not peek at the test routes) -> greedy_eval.csv and the
-// run's best.pb checkpoint.
+// run's best.pb checkpoint (kept by TrainingSession).
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
-#include "common/actor_critic.h"
-#include "common/config.h"
-#include "common/eval_report.h"
-#include "common/running_norm.h"
-#include "common/world.h"
+#include "common/agents/eval_report.h"
+#include "common/config/config.h"
+#include "common/nn/actor_critic.h"
+#include "common/nn/running_norm.h"
+#include "common/sim/world.h"
 
 namespace dronerl {
 
@@ -25,10 +25,6 @@ class GreedyValidation {
   bool enabled() const { return world_ != nullptr; }
   bool due(int64_t iteration) const { return enabled() && iteration % every_iters_ == 0; }
 
-  // The best reached_pct of this run so far (-1 before the first Run), across --resume.
-  double best_reached_pct() const { return best_reached_pct_; }
-  void set_best_reached_pct(double pct) { best_reached_pct_ = pct; }
-
   // Flies the routes (eval.threads threads) and appends a row. Returns the report.
   EvalReport Run(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
                  int64_t env_steps, double wall_s);
@@ -38,7 +34,6 @@ class GreedyValidation {
   int every_iters_ = 0;
   int routes_ = 0;
   int threads_ = 0;
-  double best_reached_pct_ = -1.0;
   std::ofstream csv_;
 };
 

@@ -10,10 +10,24 @@
 #include <fstream>
 #include <iostream>
 
-#include "common/checkpoint.h"
-#include "common/zmq_sockets.h"
+#include "common/net/zmq_sockets.h"
+#include "common/rl/checkpoint.h"
 
 namespace dronerl {
+
+const char* LearnerStateName(LearnerState state) {
+  switch (state) {
+    case LearnerState::kWaitingForWorkers:
+      return "waiting_for_workers";
+    case LearnerState::kTraining:
+      return "training";
+    case LearnerState::kServing:
+      return "serving";
+    case LearnerState::kDone:
+      return "done";
+  }
+  return "unknown";
+}
 namespace {
 
 const char* RoleName(wire::Role role) {
@@ -114,7 +128,7 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
       DropSilentWorkers();
       next_heartbeat_ms_ = NowMs() + c.heartbeat_interval_ms;
     }
-    const bool training = state_ != "serving";
+    const bool training = state_ != LearnerState::kServing;
     if (training) AdvanceBarrier();
     if (auto rate = pool_eval_->Tick(registry_, training, WallS())) {
       session_.NoteEvalSuccess(*rate);  // in the next metrics.csv row
@@ -127,14 +141,14 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
     // Training is over; every worker now takes evaluation jobs until a signal stops us. A
     // periodic check still flying in this process lands first, so best.pb is final here.
     if (auto rate = pool_eval_->TakeLocalResult(/*wait=*/true)) session_.NoteEvalSuccess(*rate);
-    state_ = "serving";
+    state_ = LearnerState::kServing;
     session_.SaveCheckpoint();
     session_.MaybeLog(/*force=*/true);
     spdlog::info("training stopped ({}); serving evaluation jobs until SIGTERM, checkpoint {}",
                  stop_reason, session_.last_checkpoint());
   }
   if (stop_reason.empty()) stop_reason = "signal";
-  state_ = "done";
+  state_ = LearnerState::kDone;
   session_.SaveCheckpoint();
   session_.MaybeLog(/*force=*/true);
   spdlog::info(
@@ -170,8 +184,7 @@ void LearnerServer::HandleControl() {
       continue;
     }
     wire::Envelope envelope;
-    const WireStatus status =
-        DecodeEnvelope(frames_[1].data(), frames_[1].size(), limits_, &envelope);
+    const Status status = DecodeEnvelope(frames_[1].data(), frames_[1].size(), limits_, &envelope);
     if (!status.ok()) {
       if (WorkerRecord* w = registry_.FindLive(routing_id)) registry_.Heard(*w, NowMs());
       CountBadMessage(routing_id, status.message());
@@ -211,8 +224,8 @@ void LearnerServer::HandleControl() {
         OnRollout(*worker, envelope.rollout());
         break;
       case wire::Envelope::kTaskResult: {
-        const std::string problem = pool_eval_->OnTaskResult(worker->id, envelope.task_result());
-        if (!problem.empty()) CountBadMessage(routing_id, problem);
+        const Status s = pool_eval_->OnTaskResult(worker->id, envelope.task_result());
+        if (!s.ok()) CountBadMessage(routing_id, s.message());
         break;
       }
       default:
@@ -250,7 +263,7 @@ void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout
   shape.n_steps = config_.a2c.n_steps;
   shape.obs_size = session_.obs_size();
   shape.action_count = session_.action_count();
-  const WireStatus status = CheckRollout(rollout, limits_, shape);
+  const Status status = CheckRollout(rollout, limits_, shape);
   if (!status.ok()) {
     CountBadMessage(worker.routing_id, status.message());
     return;
@@ -324,9 +337,9 @@ void LearnerServer::AdvanceBarrier() {
     if (live.size() >= needed) {
       barrier_.Open(version, live, now);
       barrier_opened_us_ = NowUs();
-      state_ = "training";
+      state_ = LearnerState::kTraining;
     } else {
-      state_ = "waiting_for_workers";
+      state_ = LearnerState::kWaitingForWorkers;
     }
     return;
   }
@@ -392,7 +405,7 @@ std::string LearnerServer::StatusReply(std::string_view request) const {
 
 std::string LearnerServer::StatusJson() const {
   wire::StatusReport report;
-  report.set_state(state_);
+  report.set_state(LearnerStateName(state_));
   report.set_iteration(static_cast<uint32_t>(session_.iterations()));
   report.set_policy_version(static_cast<uint32_t>(session_.version()));
   report.set_env_steps(static_cast<double>(session_.env_steps()));

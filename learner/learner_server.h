@@ -13,9 +13,9 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "common/config.h"
-#include "common/socket_security.h"
-#include "common/wire.h"
+#include "common/config/config.h"
+#include "common/net/socket_security.h"
+#include "common/net/wire.h"
 #include "learner/pool_evaluation.h"
 #include "learner/rollout_barrier.h"
 #include "learner/training_session.h"
@@ -28,6 +28,15 @@ struct LearnerEndpoints {
   std::string weights;
   std::string status;
 };
+
+// Where the learner is, as status reports it.
+enum class LearnerState {
+  kWaitingForWorkers,  // before the first barrier has enough live training workers
+  kTraining,
+  kServing,  // training is over; evaluation jobs only (cluster.serve_after_training)
+  kDone,
+};
+const char* LearnerStateName(LearnerState state);  // "waiting_for_workers", "training", ...
 
 class LearnerServer {
  public:
@@ -85,7 +94,7 @@ class LearnerServer {
   std::chrono::steady_clock::time_point start_;
   int64_t next_heartbeat_ms_ = 0;
   bool updated_ = false;  // this process has done an update (min_workers applies before)
-  std::string state_ = "waiting_for_workers";
+  LearnerState state_ = LearnerState::kWaitingForWorkers;
   uint32_t bad_messages_ = 0;
   std::set<std::string> logged_peers_;  // peers whose bad message was logged already
   Rollout decoded_;                     // reused decode buffer

@@ -6,10 +6,10 @@
 
 #include <numeric>
 
-#include "common/env_factory.h"
-#include "common/policy_agent.h"
-#include "common/policy_weights.h"
-#include "common/route_eval.h"
+#include "common/agents/policy_agent.h"
+#include "common/agents/route_eval.h"
+#include "common/rl/policy_weights.h"
+#include "common/sim/env_factory.h"
 
 namespace dronerl {
 namespace {
@@ -22,7 +22,7 @@ constexpr size_t kMaxJobRoutes = 1'000'000;
 double SuccessRate(const std::vector<wire::RouteResult>& results) {
   if (results.empty()) return 0.0;
   int reached = 0;
-  for (const auto& r : results) reached += r.outcome() == static_cast<int>(Outcome::kReached);
+  for (const auto& r : results) reached += r.outcome() == static_cast<int>(Outcome::kSuccess);
   return static_cast<double>(reached) / static_cast<double>(results.size());
 }
 
@@ -75,7 +75,7 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
   spdlog::info("evaluation job {}: {} on {} {} routes", id, job.agent(), routes, job.route_set());
 }
 
-std::string PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
+Status PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
   return scheduler_.OnResult(worker_id, result);
 }
 
@@ -108,9 +108,8 @@ int PoolEvaluation::PeriodicRouteCount() const {
 
 bool PoolEvaluation::StartLocal(const wire::Weights& weights) {
   auto policy = std::make_shared<PolicySnapshot>();
-  const std::string problem = FromProto(weights.policy(), policy.get());
-  if (!problem.empty()) {
-    spdlog::warn("periodic evaluation skipped: {}", problem);
+  if (const Status s = FromProto(weights.policy(), policy.get()); !s.ok()) {
+    spdlog::warn("periodic evaluation skipped: {}", s.message());
     return false;
   }
   local_done_ = false;
@@ -123,7 +122,7 @@ bool PoolEvaluation::StartLocal(const wire::Weights& weights) {
       const auto results = FlyRoutes(SharedWorld(config_.env), "train", ids, 1,
                                      [&] { return std::make_unique<PolicyAgent>(policy); });
       int reached = 0;
-      for (const auto& r : results) reached += r.outcome == Outcome::kReached;
+      for (const auto& r : results) reached += r.outcome == Outcome::kSuccess;
       rate = count > 0 ? static_cast<double>(reached) / count : 0.0;
     } catch (const std::exception& e) {
       spdlog::warn("periodic evaluation failed: {}", e.what());

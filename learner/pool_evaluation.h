@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "common/config.h"
+#include "common/config/config.h"
 #include "learner/eval_scheduler.h"
 #include "learner/worker_registry.h"
 #include "wire.pb.h"
@@ -33,8 +33,8 @@ class PoolEvaluation {
   // job without weights flies `current`.
   void OnJobRequest(const std::string& client, const wire::EvalJob& job,
                     const wire::Weights& current, double now_s);
-  // "" or what was wrong with the message.
-  std::string OnTaskResult(uint32_t worker_id, const wire::TaskResult& result);
+  // Ok or what was wrong with the message.
+  Status OnTaskResult(uint32_t worker_id, const wire::TaskResult& result);
   void OnWorkerLost(uint32_t worker_id) { scheduler_.OnWorkerLost(worker_id); }
 
   // After iteration `iteration`: starts the periodic evaluation (eval.every_iters) with

@@ -11,7 +11,7 @@
 #include <set>
 #include <vector>
 
-#include "common/rollout.h"
+#include "common/rl/rollout.h"
 
 namespace dronerl {
 

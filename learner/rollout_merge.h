@@ -5,7 +5,7 @@
 
 #include <span>
 
-#include "common/rollout.h"
+#include "common/rl/rollout.h"
 
 namespace dronerl {
 

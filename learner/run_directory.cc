@@ -10,7 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "common/checkpoint.h"
+#include "common/rl/checkpoint.h"
 
 namespace dronerl {
 namespace fs = std::filesystem;

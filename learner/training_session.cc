@@ -3,15 +3,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <stdexcept>
 
-#include "common/env_factory.h"
-#include "common/policy_weights.h"
+#include "common/rl/policy_weights.h"
+#include "common/sim/env_factory.h"
 #include "learner/rollout_merge.h"
 
 namespace dronerl {
 
-TrainingSession::TrainingSession(const Config& config, const std::string& run_dir, bool resume)
+TrainingSession::TrainingSession(const Config& config, const std::string& run_dir, bool resume,
+                                 int learner_threads)
     : config_(config),
       run_(run_dir, config, resume),
       store_(run_.checkpoints(), config.train.keep_checkpoints),
@@ -24,7 +26,8 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
   }
   learner_ = std::make_unique<A2CLearner>(
       config_.network, config_.a2c, ShapeFor(config_.network, obs_size_, action_count_),
-      config_.train.seed, config_.train.total_env_steps, config_.cluster.learner_threads);
+      config_.train.seed, config_.train.total_env_steps,
+      learner_threads > 0 ? learner_threads : config_.cluster.learner_threads);
   if (resume) {
     proto::Checkpoint checkpoint;
     const auto path = store_.LoadNewest(
@@ -33,12 +36,14 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
       throw std::runtime_error("--resume: no loadable checkpoint in " + store_.dir().string());
     RestoreCheckpoint(checkpoint, learner_.get(), &counters_, &window_);
     wall_before_s_ = counters_.wall_s;
+    resumed_collector_rng_ = checkpoint.collector_rng();
     last_checkpoint_ = path->string();
     spdlog::info("resumed from {}: {} env steps, iteration {}", path->string(),
                  learner_->env_steps(), counters_.iterations);
   }
   metrics_ = std::make_unique<MetricsCsv>(run_.metrics_csv());
   steps_at_last_log_ = learner_->env_steps();
+  last_log_s_ = wall_before_s_;  // a resumed run's first rate counts from the resume
   RefreshWeights();
 }
 
@@ -55,11 +60,15 @@ void TrainingSession::RefreshWeights() {
 }
 
 void TrainingSession::Update(std::span<const Rollout> batch) {
-  MergeRollouts(batch, &merged_);
-  last_stats_ = learner_->Update({&merged_, 1});
+  const Rollout* block = batch.data();
+  if (batch.size() != 1) {  // serial mode's one rollout is already the block
+    MergeRollouts(batch, &merged_);
+    block = &merged_;
+  }
+  last_stats_ = learner_->Update({block, 1});
   ++counters_.iterations;
-  for (const EpisodeSummary& e : merged_.episodes) window_.Add(e.episode_return, e.outcome);
-  counters_.episodes += static_cast<int64_t>(merged_.episodes.size());
+  for (const EpisodeSummary& e : block->episodes) window_.Add(e.episode_return, e.outcome);
+  counters_.episodes += static_cast<int64_t>(block->episodes.size());
   RefreshWeights();
   if (counters_.iterations % config_.train.checkpoint_every_iters == 0) SaveCheckpoint();
 }
@@ -83,11 +92,15 @@ void TrainingSession::MaybeLog(bool force) {
   row.eval_success_rate = pending_eval_success_;
   pending_eval_success_ = -1.0;
   metrics_->Append(row);
+  const TrainOptions& train = config_.train;
+  const double eta = std::min(static_cast<double>(train.total_env_steps - learner_->env_steps()) /
+                                  std::max(steps_per_sec_, 1e-9),
+                              train.max_wall_s - now);
   spdlog::info(
       "iter {} | steps {} | {:.0f} steps/s | return {:.2f} | success {:.1f}% ({} "
-      "episodes) | entropy {:.3f}",
+      "episodes) | entropy {:.3f} | ETA {}",
       counters_.iterations, learner_->env_steps(), steps_per_sec_, row.mean_return,
-      100.0 * row.success_rate, window_.size(), last_stats_.entropy);
+      100.0 * row.success_rate, window_.size(), last_stats_.entropy, FormatDuration(eta));
   last_log_s_ = now;
   steps_at_last_log_ = learner_->env_steps();
 }
@@ -101,9 +114,16 @@ std::string TrainingSession::StopReason() const {
   return "";
 }
 
-void TrainingSession::HoldBestCandidate() {
+proto::Checkpoint TrainingSession::MakeCheckpointNow() {
   counters_.wall_s = wall_s();
-  best_candidate_ = MakeCheckpoint(*learner_, counters_, window_, "", config_yaml_);
+  // Workers own their collectors' RNGs (a resumed run's workers start fresh episodes); serial
+  // mode's collector state comes from its source.
+  return MakeCheckpoint(*learner_, counters_, window_, collector_rng_ ? collector_rng_() : "",
+                        config_yaml_);
+}
+
+void TrainingSession::HoldBestCandidate() {
+  best_candidate_ = MakeCheckpointNow();
 }
 
 void TrainingSession::NoteEvalSuccess(double rate) {
@@ -125,10 +145,7 @@ void TrainingSession::NoteEvalSuccess(double rate) {
 }
 
 void TrainingSession::SaveCheckpoint() {
-  counters_.wall_s = wall_s();
-  // Workers own their collectors' RNGs; a resumed run's workers start fresh episodes.
-  const auto path = store_.Write(MakeCheckpoint(*learner_, counters_, window_, "", config_yaml_),
-                                 counters_.iterations);
+  const auto path = store_.Write(MakeCheckpointNow(), counters_.iterations);
   last_checkpoint_ = path.string();
 }
 

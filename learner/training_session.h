@@ -1,23 +1,24 @@
-// The distributed learner's training state, built from serial mode's parts: the A2C learner
-// (the same update), the run directory, the recent-episode window, metrics.csv, checkpoints
-// and --resume. A barrier batch goes in, the next weights version comes out.
-// Single-threaded (the learner's loop).
+// One training run's loop state, shared by serial mode and the distributed learner: the A2C
+// learner, the run directory, the recent-episode window, metrics.csv, checkpoints, --resume,
+// the stop criteria and best.pb. A batch of rollouts goes in, the next weights version comes
+// out. Single-threaded (the caller's loop).
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
 
-#include "common/checkpoint.h"
-#include "common/config.h"
-#include "common/rollout.h"
-#include "learner/a2c_learner.h"
+#include "common/config/config.h"
+#include "common/rl/a2c_learner.h"
+#include "common/rl/checkpoint.h"
+#include "common/rl/rollout.h"
+#include "common/rl/training_progress.h"
+#include "common/rl/training_state.h"
 #include "learner/run_directory.h"
-#include "learner/training_progress.h"
-#include "learner/training_state.h"
 #include "wire.pb.h"
 
 namespace dronerl {
@@ -25,9 +26,19 @@ namespace dronerl {
 class TrainingSession {
  public:
   // A fresh run in `run_dir` (empty: runs/<timestamp>), or with `resume` the newest good
-  // checkpoint there (counters, window, weights and optimizer continue). Throws
-  // std::runtime_error / std::invalid_argument with one clear line on start-up problems.
-  TrainingSession(const Config& config, const std::string& run_dir, bool resume);
+  // checkpoint there (counters, window, weights and optimizer continue). The update runs on
+  // `learner_threads` threads (0: cluster.learner_threads; the same bits for any count).
+  // Throws std::runtime_error / std::invalid_argument with one clear line on start-up problems.
+  TrainingSession(const Config& config, const std::string& run_dir, bool resume,
+                  int learner_threads = 0);
+
+  // Serial mode owns its collector's RNGs: `source` gives their state for every checkpoint,
+  // and a resumed run's state is resumed_collector_rng() ("" when none was saved).
+  void SetCollectorRngSource(std::function<std::string()> source) {
+    collector_rng_ = std::move(source);
+  }
+  const std::string& resumed_collector_rng() const { return resumed_collector_rng_; }
+  const A2CLearner& learner() const { return *learner_; }
 
   const std::filesystem::path& run_dir() const { return run_.path(); }
   int obs_size() const { return obs_size_; }
@@ -43,12 +54,13 @@ class TrainingSession {
   const wire::Weights& weights() const { return weights_envelope_.weights(); }
   wire::Envelope& weights_envelope() { return weights_envelope_; }
 
-  // One A2C update from a barrier's rollouts (ordered by worker id), merged into one block
-  // so that the update sees exactly serial mode's batch; checkpoints every
+  // One A2C update from a batch's rollouts (a barrier's, ordered by worker id, are merged into
+  // one block so that the update sees exactly serial mode's batch); checkpoints every
   // checkpoint_every_iters.
   void Update(std::span<const Rollout> batch);
 
-  // A metrics.csv row and a progress line when log_every_s has passed (or `force`).
+  // A metrics.csv row and a progress line (with the ETA to the stop criterion) when
+  // log_every_s has passed (or `force`).
   void MaybeLog(bool force = false);
 
   // The stop criterion that holds ("total_env_steps", "max_wall_s", "target_success_rate"),
@@ -63,12 +75,16 @@ class TrainingSession {
   // A periodic evaluation starts on this version: keep its checkpoint until the result.
   void HoldBestCandidate();
   // That evaluation's success rate (0..1): written in the next metrics.csv row, and the held
-  // checkpoint becomes checkpoints/best.pb when the rate beats every earlier one of this run.
+  // checkpoint becomes checkpoints/best.pb when the rate beats every earlier one of this run
+  // (across --resume). A failed best.pb write is logged; training goes on.
   void NoteEvalSuccess(double rate);
+  double best_eval_rate() const { return counters_.best_eval_rate; }
+  int64_t skipped_updates() const { return learner_->skipped_updates(); }
   const std::string& best_checkpoint() const { return best_checkpoint_; }
 
  private:
   void RefreshWeights();
+  proto::Checkpoint MakeCheckpointNow();
 
   Config config_;
   RunDirectory run_;
@@ -92,6 +108,8 @@ class TrainingSession {
   double pending_eval_success_ = -1.0;
   std::optional<proto::Checkpoint> best_candidate_;
   std::string best_checkpoint_;
+  std::function<std::string()> collector_rng_;
+  std::string resumed_collector_rng_;
 };
 
 }  // namespace dronerl

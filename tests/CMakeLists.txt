@@ -1,10 +1,37 @@
-# GoogleTest unit and integration tests: every *_test.cc joins one binary.
-file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-add_executable(dronerl_tests ${test_srcs})
-target_link_libraries(dronerl_tests PRIVATE tools GTest::gtest_main)
-target_compile_definitions(dronerl_tests PRIVATE
-  DRONERL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DRONERL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+# GoogleTest unit and integration tests: one binary per library, tests/<library>/*_test.cc,
+# linking only that library and what it depends on (a planner change relinks the planner's
+# tests, and those link neither Bullet nor ZeroMQ). tests/system/ starts real learner and
+# worker processes; tests/cluster/ runs real daemons, namespaces and containers.
 include(GoogleTest)
-gtest_discover_tests(dronerl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+function(dronerl_test_binary folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  set(name dronerl_${folder}_tests)
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    DRONERL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DRONERL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+dronerl_test_binary(base dronerl_base)
+dronerl_test_binary(config dronerl_config)
+dronerl_test_binary(sim dronerl_sim)
+dronerl_test_binary(plan dronerl_plan)
+dronerl_test_binary(rl dronerl_rl)
+dronerl_test_binary(agents dronerl_agents)
+dronerl_test_binary(net dronerl_net)
+dronerl_test_binary(learner learner)
+dronerl_test_binary(tools tools)
+dronerl_test_binary(system tools)
+# Tests that run the programs need them built first.
+foreach(t net learner tools system)
+  add_dependencies(dronerl_${t}_tests dronerl dronerl-learner dronerl-worker)
+endforeach()
+
 add_subdirectory(cluster)
+
+# The layout's dependency rule is checked, and the checker itself is tested on planted faults.
+add_test(NAME LayoutCheckTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(LayoutCheckTest PROPERTIES TIMEOUT 60)

@@ -1,4 +1,5 @@
-# The dronerl command-line tool: train, eval, status, plan, report, bench, keygen.
-dronerl_folder_library(tools bench learner worker common CLI11::CLI11)
+# tools: the dronerl command line (train, eval, status, plan, report, bench, keygen, ...).
+# May depend on: everything.
+dronerl_folder_library(tools bench learner worker CLI11::CLI11)
 add_executable(dronerl dronerl_main.cc)
 target_link_libraries(dronerl PRIVATE tools)

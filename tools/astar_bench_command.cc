@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "common/config.h"
-#include "common/env_factory.h"
-#include "common/eval_report.h"
-#include "common/known_town_grid.h"
-#include "common/route_eval.h"
+#include "common/agents/astar_agent.h"
+#include "common/agents/eval_report.h"
+#include "common/agents/known_town_grid.h"
+#include "common/agents/route_eval.h"
+#include "common/config/config.h"
+#include "common/sim/env_factory.h"
 #include "tools/commands.h"
-#include "worker/astar_agent.h"
 
 namespace dronerl {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <exception>
 
-#include "common/config_fields.h"
+#include "common/config/config_fields.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {

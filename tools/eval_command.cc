@@ -18,18 +18,18 @@
 #include <string>
 #include <vector>
 
-#include "common/checkpoint.h"
-#include "common/config.h"
-#include "common/env_factory.h"
-#include "common/eval_report.h"
-#include "common/known_town_grid.h"
-#include "common/policy_agent.h"
-#include "common/route_eval.h"
-#include "common/socket_security.h"
+#include "common/agents/astar_agent.h"
+#include "common/agents/eval_report.h"
+#include "common/agents/known_town_grid.h"
+#include "common/agents/policy_agent.h"
+#include "common/agents/route_eval.h"
+#include "common/config/config.h"
+#include "common/net/socket_security.h"
+#include "common/rl/checkpoint.h"
+#include "common/sim/env_factory.h"
 #include "tools/commands.h"
 #include "tools/pool_eval_client.h"
 #include "tools/route_traces.h"
-#include "worker/astar_agent.h"
 #include "worker/task_runner.h"
 
 namespace dronerl {
@@ -81,9 +81,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
     proto::Checkpoint checkpoint;
     if (!f->checkpoint.empty()) {
-      const std::string problem = ReadCheckpointFile(f->checkpoint, &checkpoint);
-      if (!problem.empty())
-        throw std::runtime_error("checkpoint " + f->checkpoint + " refused: " + problem);
+      if (const Status s = ReadCheckpointFile(f->checkpoint, &checkpoint); !s.ok())
+        throw std::runtime_error("checkpoint " + f->checkpoint + " refused: " + s.message());
     }
     Config config;
     if (!f->config.empty()) {
@@ -98,8 +97,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                                config.env.kind);
     auto policy = std::make_shared<PolicySnapshot>();
     if (!astar && !f->checkpoint.empty()) {
-      const std::string bad = FromProto(checkpoint.weights(), policy.get());
-      if (!bad.empty()) throw std::runtime_error("checkpoint " + f->checkpoint + ": " + bad);
+      if (const Status s = FromProto(checkpoint.weights(), policy.get()); !s.ok())
+        throw std::runtime_error("checkpoint " + f->checkpoint + ": " + s.message());
     }
     const int available =
         f->routes == "eval" ? config.env.routes.eval_routes : config.env.routes.train_routes;

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "common/curve_keys.h"
+#include "common/net/curve_keys.h"
 #include "tools/commands.h"
 
 namespace dronerl {

@@ -5,8 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "common/grid_planner.h"
-#include "common/movingai.h"
+#include "common/plan/grid_planner.h"
+#include "common/plan/movingai.h"
 #include "tools/commands.h"
 
 namespace dronerl {

@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <zmq.hpp>
 
-#include "common/eval_wire.h"
-#include "common/wire.h"
-#include "common/zmq_sockets.h"
+#include "common/net/eval_wire.h"
+#include "common/net/wire.h"
+#include "common/net/zmq_sockets.h"
 
 namespace dronerl {
 
@@ -36,7 +36,7 @@ PoolEvalAnswer RunPoolEvaluation(const std::string& control_endpoint, const wire
     if (ReceiveMessage(socket, limits.max_message_bytes, 1, &frames) != ReceiveStatus::kOk)
       continue;
     wire::Envelope reply;
-    const WireStatus status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits, &reply);
+    const Status status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits, &reply);
     if (!status.ok()) throw std::runtime_error("bad answer from the learner: " + status.message());
     if (!reply.has_eval_job_result()) continue;
     const auto& r = reply.eval_job_result();
@@ -46,10 +46,10 @@ PoolEvalAnswer RunPoolEvaluation(const std::string& control_endpoint, const wire
                                " routes for a job of " + std::to_string(job.route_ids_size()));
     PoolEvalAnswer answer;
     for (int i = 0; i < r.results_size(); ++i) {
-      const std::string problem = CheckWireRouteResult(r.results(i));
-      if (!problem.empty() || r.results(i).route_id() != job.route_ids(i))
+      const Status s = CheckWireRouteResult(r.results(i));
+      if (!s.ok() || r.results(i).route_id() != job.route_ids(i))
         throw std::runtime_error("the learner's result " + std::to_string(i) +
-                                 " is malformed: " + problem);
+                                 " is malformed: " + (s.ok() ? "another route" : s.message()));
       answer.results.push_back(RouteResultFromWire(r.results(i)));
     }
     answer.config_yaml = r.config_yaml();

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "common/eval_report.h"
+#include "common/agents/eval_report.h"
 #include "wire.pb.h"
 
 namespace dronerl {

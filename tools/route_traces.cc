@@ -4,10 +4,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/checkpoint.h"
-#include "common/drone_env.h"
-#include "common/policy_agent.h"
-#include "worker/astar_agent.h"
+#include "common/agents/astar_agent.h"
+#include "common/agents/policy_agent.h"
+#include "common/rl/checkpoint.h"
+#include "common/sim/drone_env.h"
 
 namespace dronerl {
 

@@ -1,7 +1,7 @@
 // Flown-path traces for the pictures (tools/plots.py): the first K routes of an evaluation
 // flown again in this process with position recording -> OUT_traces.csv with the columns
 // route,t_s,x,y,z (t_s = 0 at the start point, then one row per control step). The flights
-// are the report's own: same agent, same route, same noise seed (common/route_eval.h).
+// are the report's own: same agent, same route, same noise seed (common/agents/route_eval.h).
 #pragma once
 
 #include <filesystem>
@@ -10,9 +10,9 @@
 #include <span>
 #include <string>
 
-#include "common/eval_report.h"
-#include "common/route_eval.h"
-#include "common/world.h"
+#include "common/agents/eval_report.h"
+#include "common/agents/route_eval.h"
+#include "common/sim/world.h"
 
 namespace dronerl {
 

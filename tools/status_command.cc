@@ -10,9 +10,9 @@
 #include <iostream>
 #include <thread>
 
-#include "common/socket_security.h"
-#include "common/status_client.h"
-#include "common/zmq_sockets.h"
+#include "common/net/socket_security.h"
+#include "common/net/status_client.h"
+#include "common/net/zmq_sockets.h"
 #include "tools/commands.h"
 
 namespace dronerl {

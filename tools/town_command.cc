@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "common/config.h"
-#include "common/world.h"
+#include "common/config/config.h"
+#include "common/sim/world.h"
 #include "tools/commands.h"
 
 namespace dronerl {

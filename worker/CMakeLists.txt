@@ -1,6 +1,6 @@
-# The worker: env loop, policy agent, A* agent.
-dronerl_folder_library(worker common cppzmq)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/worker_main.cc)
-  add_executable(dronerl-worker worker_main.cc)
-  target_link_libraries(dronerl-worker PRIVATE worker CLI11::CLI11)
-endif()
+# worker: the worker process only: its client (hello, rollouts, weights, heartbeats) and the
+# evaluation task runner.
+# May depend on: every common/ library and proto; never on learner/.
+dronerl_folder_library(worker dronerl_net CLI11::CLI11)
+add_executable(dronerl-worker worker_main.cc)
+target_link_libraries(dronerl-worker PRIVATE worker)

@@ -6,11 +6,11 @@
 
 #include <vector>
 
-#include "common/env_factory.h"
-#include "common/eval_wire.h"
-#include "common/policy_agent.h"
-#include "common/policy_weights.h"
-#include "worker/astar_agent.h"
+#include "common/agents/astar_agent.h"
+#include "common/agents/policy_agent.h"
+#include "common/net/eval_wire.h"
+#include "common/rl/policy_weights.h"
+#include "common/sim/env_factory.h"
 
 namespace dronerl {
 
@@ -26,8 +26,8 @@ std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string&
   if (agent != "policy")
     throw std::invalid_argument("unknown agent '" + agent + "' (policy or astar)");
   auto policy = std::make_shared<PolicySnapshot>();
-  const std::string problem = FromProto(weights.policy(), policy.get());
-  if (!problem.empty()) throw std::invalid_argument("the task's weights: " + problem);
+  if (const Status s = FromProto(weights.policy(), policy.get()); !s.ok())
+    throw std::invalid_argument("the task's weights: " + s.message());
   policy->version = weights.version();
   PolicyAgent probe(policy);  // refuses a policy that does not fit the drone
   return [policy] { return std::make_unique<PolicyAgent>(policy); };

@@ -12,9 +12,9 @@
 #include <string>
 #include <thread>
 
-#include "common/config.h"
-#include "common/route_eval.h"
-#include "common/world.h"
+#include "common/agents/route_eval.h"
+#include "common/config/config.h"
+#include "common/sim/world.h"
 #include "wire.pb.h"
 
 namespace dronerl {

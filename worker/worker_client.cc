@@ -7,8 +7,8 @@
 
 #include <thread>
 
-#include "common/env_factory.h"
-#include "common/zmq_sockets.h"
+#include "common/net/zmq_sockets.h"
+#include "common/sim/env_factory.h"
 
 namespace dronerl {
 namespace {
@@ -92,7 +92,7 @@ bool WorkerClient::Join(const std::atomic<bool>& stop) {
     if (ReceiveMessage(*control_, limits_.max_message_bytes, 1, &frames) != ReceiveStatus::kOk)
       continue;
     wire::Envelope reply;
-    const WireStatus status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits_, &reply);
+    const Status status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits_, &reply);
     if (!status.ok()) {
       spdlog::warn("bad message from the learner dropped: {}", status.message());
       continue;
@@ -143,10 +143,9 @@ void WorkerClient::AdoptWeights(const wire::Weights& weights) {
   // Decode into the spare snapshot (its buffers are reused) and swap it in.
   if (!spare_policy_) spare_policy_ = std::make_unique<PolicySnapshot>();
   const NetworkShape* expected = policy_ ? &policy_->net.shape() : nullptr;
-  const std::string problem = FromProto(weights.policy(), spare_policy_.get(), expected);
-  if (!problem.empty()) {
+  if (const Status s = FromProto(weights.policy(), spare_policy_.get(), expected); !s.ok()) {
     spdlog::warn("worker {}: weights version {} refused: {}", worker_id_, weights.version(),
-                 problem);
+                 s.message());
     return;
   }
   spare_policy_->version = weights.version();
@@ -177,8 +176,7 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
            ReceiveStatus::kNothing) {
       if (received != ReceiveStatus::kOk) continue;
       wire::Envelope message;
-      const WireStatus status =
-          DecodeEnvelope(frames[0].data(), frames[0].size(), limits_, &message);
+      const Status status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits_, &message);
       if (!status.ok()) {
         spdlog::warn("worker {}: bad message from the learner dropped: {}", worker_id_,
                      status.message());

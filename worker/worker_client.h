@@ -11,10 +11,10 @@
 #include <string>
 #include <zmq.hpp>
 
-#include "common/config.h"
-#include "common/policy_weights.h"
-#include "common/wire.h"
-#include "worker/rollout_collector.h"
+#include "common/config/config.h"
+#include "common/net/wire.h"
+#include "common/rl/policy_weights.h"
+#include "common/rl/rollout_collector.h"
 #include "worker/task_runner.h"
 
 namespace dronerl {

@@ -4,9 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 
-#include "common/socket_security.h"
-#include "common/stop_signal.h"
-#include "common/zmq_sockets.h"
+#include "common/base/stop_signal.h"
+#include "common/net/socket_security.h"
+#include "common/net/zmq_sockets.h"
 #include "worker/worker_client.h"
 
 int main(int argc, char** argv) {

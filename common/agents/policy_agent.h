@@ -1,0 +1,31 @@
+// The trained policy as a RouteAgent: normalise the observation with the snapshot's
+// normaliser, take the greedy (most probable) action, step, until the episode ends.
+#pragma once
+
+#include <memory>
+
+#include "common/agents/route_eval.h"
+#include "common/rl/policy_weights.h"
+
+namespace dronerl {
+
+class PolicyAgent : public RouteAgent {
+ public:
+  // Shares the snapshot (read-only) with the other threads' agents. Throws
+  // std::invalid_argument when the policy does not fit the drone's observation/action sizes.
+  explicit PolicyAgent(std::shared_ptr<const PolicySnapshot> policy);
+  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
+
+  // Records the drone's position after every control step of the next flights (for traces).
+  void set_record_trajectory(bool on) { record_ = on; }
+  const std::vector<Eigen::Vector3d>& trajectory() const { return trajectory_; }
+
+ private:
+  std::shared_ptr<const PolicySnapshot> policy_;
+  std::vector<float> obs_, norm_obs_;
+  MatrixRM logits_;
+  bool record_ = false;
+  std::vector<Eigen::Vector3d> trajectory_;
+};
+
+}  // namespace dronerl

@@ -1,0 +1,54 @@
+// FlyRoutes: a shared atomic cursor over the route ids, one env + agent per thread.
+#include "common/agents/route_eval.h"
+
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace dronerl {
+
+uint64_t RouteNoiseSeed(const std::string& set, int index) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a over the set name, then the index
+  for (unsigned char c : set) h = (h ^ c) * 1099511628211ull;
+  h = (h ^ static_cast<uint64_t>(index)) * 1099511628211ull;
+  return h;
+}
+
+std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std::string& set,
+                                   std::span<const int> ids, int threads,
+                                   const std::function<std::unique_ptr<RouteAgent>()>& make_agent) {
+  const auto& routes = world->routes(set);
+  for (int id : ids)
+    if (id < 0 || static_cast<size_t>(id) >= routes.size())
+      throw std::out_of_range("route " + std::to_string(id) + " is not in the " + set + " set (" +
+                              std::to_string(routes.size()) + " routes)");
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min<int>(threads, static_cast<int>(std::max<size_t>(1, ids.size())));
+  std::vector<RouteResult> results(ids.size());
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto run = [&] {
+    try {
+      DroneEnv env(world);
+      auto agent = make_agent();
+      for (size_t i; (i = next.fetch_add(1)) < ids.size();) {
+        results[i] = agent->Fly(env, routes[ids[i]], RouteNoiseSeed(set, ids[i]));
+        results[i].route = ids[i];
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = ids.size();  // the other threads stop after their current route
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
+  run();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+}  // namespace dronerl

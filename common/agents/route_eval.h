@@ -1,0 +1,36 @@
+// Flies a list of routes of a World with an agent, in threads over the cores (one DroneEnv and
+// one agent per thread): route ids -> RouteAgent::Fly -> RouteResult per route, in id order.
+// The greedy policy and the A* agent are both RouteAgents.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/agents/eval_report.h"
+#include "common/sim/drone_env.h"
+#include "common/sim/world.h"
+
+namespace dronerl {
+
+// One agent instance is used by one thread at a time.
+class RouteAgent {
+ public:
+  virtual ~RouteAgent() = default;
+  // Flies `route` from a Reset(route, noise_seed) of `env` until the episode ends.
+  virtual RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) = 0;
+};
+
+// The sensor-noise seed of route `index` of `set`: fixed, so every agent and every run meets
+// the same noise on the same route.
+uint64_t RouteNoiseSeed(const std::string& set, int index);
+
+// Flies routes[ids[i]] of `set` with agents from `make_agent` on `threads` threads (0 = one
+// per core). Results come back in the order of `ids`. Exceptions of an agent propagate.
+std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std::string& set,
+                                   std::span<const int> ids, int threads,
+                                   const std::function<std::unique_ptr<RouteAgent>()>& make_agent);
+
+}  // namespace dronerl

@@ -1,0 +1,90 @@
+// Options of the networks, the A2C algorithm and a training run. Algorithm names and defaults
+// follow Stable-Baselines3's A2C unless the drone task needs others (then the comment says why).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/config/config_fields.h"
+
+namespace dronerl {
+
+struct NetworkOptions {
+  std::vector<int> hidden = {64, 64};  // hidden layer sizes, the same for actor and critic
+  std::string activation = "tanh";     // "tanh" or "relu"
+  bool normalize_observations = true;  // running mean/variance, saved with the weights
+  double obs_clip = 10.0;              // normalised observations are clipped to +-obs_clip
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("hidden", hidden, PositiveList());
+    v.Field("activation", activation, OneOf({"tanh", "relu"}));
+    v.Field("normalize_observations", normalize_observations);
+    v.Field("obs_clip", obs_clip, Positive());
+  }
+};
+
+struct A2COptions {
+  int n_steps = 5;                       // steps per env per update (the rollout length)
+  double gamma = 0.99;                   // discount
+  double gae_lambda = 1.0;               // 1.0 = plain n-step returns, as SB3's default
+  double ent_coef = 0.0;                 // weight of the entropy bonus
+  double vf_coef = 0.5;                  // weight of the value loss (MSE to the returns)
+  double max_grad_norm = 0.5;            // global-norm gradient clipping
+  double learning_rate = 7e-4;           // initial learning rate
+  std::string lr_schedule = "constant";  // "constant" or "linear" (to 0 at train.total_env_steps)
+  std::string optimizer = "rmsprop";     // "rmsprop" (TF-style eps, SB3's RMSpropTFLike) or "adam"
+  double rms_alpha = 0.99;               // RMSprop's square-average decay
+  double rms_eps = 1e-5;                 // inside the square root (TensorFlow's placement)
+  double adam_beta1 = 0.9;
+  double adam_beta2 = 0.999;
+  double adam_eps = 1e-8;
+  bool normalize_advantage = false;  // per batch: (A - mean) / (std + 1e-8)
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("n_steps", n_steps, Positive());
+    v.Field("gamma", gamma, InRange(0, 1));
+    v.Field("gae_lambda", gae_lambda, InRange(0, 1));
+    v.Field("ent_coef", ent_coef, NonNegative());
+    v.Field("vf_coef", vf_coef, NonNegative());
+    v.Field("max_grad_norm", max_grad_norm, Positive());
+    v.Field("learning_rate", learning_rate, Positive());
+    v.Field("lr_schedule", lr_schedule, OneOf({"constant", "linear"}));
+    v.Field("optimizer", optimizer, OneOf({"rmsprop", "adam"}));
+    v.Field("rms_alpha", rms_alpha, InRange(0, 1));
+    v.Field("rms_eps", rms_eps, Positive());
+    v.Field("adam_beta1", adam_beta1, InRange(0, 1));
+    v.Field("adam_beta2", adam_beta2, InRange(0, 1));
+    v.Field("adam_eps", adam_eps, Positive());
+    v.Field("normalize_advantage", normalize_advantage);
+  }
+};
+
+struct TrainOptions {
+  uint64_t seed = 1;  // network initialisation, action sampling, route choice: same seed, same run
+  int num_envs = 16;  // envs in serial mode; in distributed mode, envs per worker
+  int64_t total_env_steps = 5'000'000;  // stop criteria: whichever comes first
+  double max_wall_s = 1200.0;
+  double target_success_rate = 1.01;  // over the recent episodes; > 1 never stops early
+  int success_window = 200;           // episodes in "recent"
+  double log_every_s = 5.0;           // progress line and metrics row
+  int checkpoint_every_iters = 2000;  // plus one at the end of the run
+  int keep_checkpoints = 3;           // the newest K checkpoint-<iteration>.pb files
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("seed", seed);
+    v.Field("num_envs", num_envs, Positive());
+    v.Field("total_env_steps", total_env_steps, Positive());
+    v.Field("max_wall_s", max_wall_s, Positive());
+    v.Field("target_success_rate", target_success_rate, Positive());
+    v.Field("success_window", success_window, Positive());
+    v.Field("log_every_s", log_every_s, Positive());
+    v.Field("checkpoint_every_iters", checkpoint_every_iters, Positive());
+    v.Field("keep_checkpoints", keep_checkpoints, Positive());
+  }
+};
+
+}  // namespace dronerl

@@ -1,0 +1,46 @@
+// Options of the distributed system: where the learner binds, the barrier, heartbeats, limits.
+#pragma once
+
+#include <string>
+
+#include "common/config/config_fields.h"
+
+namespace dronerl {
+
+struct ClusterOptions {
+  std::string bind_host = "127.0.0.1";
+  int control_port = 0;  // 0 = pick a free port
+  int weights_port = 0;
+  int status_port = 0;
+  int barrier_timeout_ms = 5000;
+  int heartbeat_interval_ms = 500;
+  int heartbeat_liveness = 6;           // missed heartbeats before a peer is dropped
+  int worker_start_timeout_ms = 60000;  // a welcomed worker's time to build its envs
+  int max_message_mb = 64;  // one message; the socket drops a peer sending over twice this
+  int min_workers = 1;      // training workers that must have joined before iteration 1
+  // After the stop criteria: keep serving evaluation jobs on every worker (state "serving")
+  // until SIGTERM/SIGINT, instead of exiting.
+  bool serve_after_training = false;
+  // Threads of the learner's A2C update (0: one per hardware thread). The workers wait for
+  // weights while it runs, so on a shared machine the update may use every core. Any count
+  // gives the same weights; serial mode always updates on its one thread.
+  int learner_threads = 0;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("bind_host", bind_host);
+    v.Field("control_port", control_port, InRange(0, 65535));
+    v.Field("weights_port", weights_port, InRange(0, 65535));
+    v.Field("status_port", status_port, InRange(0, 65535));
+    v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
+    v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
+    v.Field("heartbeat_liveness", heartbeat_liveness, Positive());
+    v.Field("worker_start_timeout_ms", worker_start_timeout_ms, Positive());
+    v.Field("max_message_mb", max_message_mb, InRange(1, 1024));
+    v.Field("min_workers", min_workers, InRange(1, 4096));
+    v.Field("serve_after_training", serve_after_training);
+    v.Field("learner_threads", learner_threads, InRange(0, 256));
+  }
+};
+
+}  // namespace dronerl

@@ -1,0 +1,76 @@
+// Cross-field checks of the drone world's options, run once when a config is loaded: each
+// failure is a ConfigError naming the key, its value and what it must satisfy.
+#include "common/config/env_options.h"
+
+#include <cmath>
+#include <string>
+
+namespace dronerl {
+namespace {
+
+void Require(bool ok, const std::string& key, double value, const std::string& problem) {
+  if (!ok) throw ConfigError("env." + key, ToConfigString(value), problem);
+}
+
+}  // namespace
+
+void EnvOptions::Validate() const {
+  const TownOptions& t = town;
+  // Along x: world start < start zone < town < finish zone < world end.
+  Require(t.start_zone_min_x_m > t.world_min_x_m, "town.start_zone_min_x_m", t.start_zone_min_x_m,
+          "must be > town.world_min_x_m (the zone lies inside the world)");
+  Require(t.start_zone_max_x_m > t.start_zone_min_x_m, "town.start_zone_max_x_m",
+          t.start_zone_max_x_m, "must be > town.start_zone_min_x_m");
+  Require(t.town_min_x_m >= t.start_zone_max_x_m, "town.town_min_x_m", t.town_min_x_m,
+          "must be >= town.start_zone_max_x_m (the town lies between the zones)");
+  Require(t.town_max_x_m > t.town_min_x_m, "town.town_max_x_m", t.town_max_x_m,
+          "must be > town.town_min_x_m");
+  Require(t.finish_zone_min_x_m >= t.town_max_x_m, "town.finish_zone_min_x_m",
+          t.finish_zone_min_x_m, "must be >= town.town_max_x_m (the town lies between the zones)");
+  Require(t.finish_zone_max_x_m > t.finish_zone_min_x_m, "town.finish_zone_max_x_m",
+          t.finish_zone_max_x_m, "must be > town.finish_zone_min_x_m");
+  Require(t.world_max_x_m > t.finish_zone_max_x_m, "town.finish_zone_max_x_m",
+          t.finish_zone_max_x_m, "must be < town.world_max_x_m (the zone lies inside the world)");
+  Require(t.zone_half_width_m < t.world_half_width_m, "town.zone_half_width_m", t.zone_half_width_m,
+          "must be < town.world_half_width_m (zones inside the world)");
+  Require(t.town_half_width_m <= t.world_half_width_m, "town.town_half_width_m",
+          t.town_half_width_m, "must be <= town.world_half_width_m");
+  Require(t.building_max_side_m >= t.building_min_side_m, "town.building_max_side_m",
+          t.building_max_side_m, "must be >= town.building_min_side_m");
+  Require(t.building_min_height_m < 0.9 * t.ceiling_m, "town.building_min_height_m",
+          t.building_min_height_m, "must be < 0.9 * town.ceiling_m");
+  Require(t.ball_max_radius_m >= t.ball_min_radius_m, "town.ball_max_radius_m", t.ball_max_radius_m,
+          "must be >= town.ball_min_radius_m");
+  Require(t.cylinder_max_radius_m >= t.cylinder_min_radius_m, "town.cylinder_max_radius_m",
+          t.cylinder_max_radius_m, "must be >= town.cylinder_min_radius_m");
+  Require(t.cylinder_min_height_m < 1.2 * t.ceiling_m, "town.cylinder_min_height_m",
+          t.cylinder_min_height_m, "must be < 1.2 * town.ceiling_m");
+
+  // Altitudes: the drone starts clear of the floor and below the ceiling.
+  Require(routes.min_altitude_m > drone.radius_m, "routes.min_altitude_m", routes.min_altitude_m,
+          "must be > drone.radius_m (a route must not start on the floor)");
+  Require(routes.max_altitude_m >= routes.min_altitude_m, "routes.max_altitude_m",
+          routes.max_altitude_m, "must be >= routes.min_altitude_m");
+  Require(routes.max_altitude_m < t.ceiling_m, "routes.max_altitude_m", routes.max_altitude_m,
+          "must be < town.ceiling_m");
+
+  // Sensors.
+  Require(sensors.range_min_m < sensors.range_max_m, "sensors.range_min_m", sensors.range_min_m,
+          "must be < sensors.range_max_m");
+
+  // Physics: at top speed one physics step moves less than the drone's radius, so no
+  // collision slips between two checks.
+  const double physics_hz = drone.control_hz * drone.physics_steps_per_control;
+  Require(drone.max_speed_mps / physics_hz < drone.radius_m, "drone.physics_steps_per_control",
+          drone.physics_steps_per_control,
+          "too few: at max_speed_mps one physics step moves " +
+              ToConfigString(drone.max_speed_mps / physics_hz) +
+              " m, more than drone.radius_m; raise it or control_hz");
+  Require(episode.max_flight_s >= 1.0 / drone.control_hz, "episode.max_flight_s",
+          episode.max_flight_s, "must be >= one control step (1 / drone.control_hz)");
+  Require(reward.target_radius_m > drone.radius_m, "reward.target_radius_m", reward.target_radius_m,
+          "must be > drone.radius_m");
+  // Route capacity needs the generated town: World::Build checks it (common/sim/world.cc).
+}
+
+}  // namespace dronerl

@@ -1,0 +1,75 @@
+// Options of evaluation runs and of the A* agent (LiDAR occupancy grid, planner, path following).
+#pragma once
+
+#include <string>
+
+#include "common/config/config_fields.h"
+
+namespace dronerl {
+
+// The A* agent (common/agents/astar_agent.h). Its speed and acceleration limits are the drone's
+// (env.drone): these fields only shape how it uses them.
+struct AStarOptions {
+  double cell_m = 0.5;                 // occupancy grid resolution
+  double inflate_margin_m = 0.5;       // added to the drone's radius when inflating obstacles
+  double replan_min_interval_s = 0.5;  // at most one re-plan per this much flight time
+  int max_expansions = 2'000'000;      // a search past this reports "no path"
+  // LiDAR sweeps per scan: 1 = at the locked altitude only; 3 = also at the locked altitude
+  // +- (drone radius + vertical_margin_m), so roofs and ball tops just below the drone and
+  // ball bottoms just above it are seen too (a single level sweep passes them by).
+  int lidar_sweeps = 3;
+  double vertical_margin_m = 0.15;
+  // The upper and lower sweeps only need to see what is close (what the drone could touch
+  // soon), so they are sparser and shorter than the main one (sensors.lidar_*): a third of the
+  // cost each.
+  int side_sweep_rays = 120;
+  double side_sweep_range_m = 10.0;
+  double corner_speed_mps = 1.5;        // speed through a 90-degree corner of the path
+  double brake_accel_fraction = 0.6;    // planned braking, as a fraction of drone.max_accel_mps2
+  double cross_track_gain_per_s = 1.5;  // lateral set-point per metre off the path
+  // How fast the follower wants the drone's velocity to converge (per second); its set-points
+  // lead by the ratio to drone.velocity_gain_per_s (a slower drone loop is not sped up past it).
+  double tracking_gain_per_s = 4.0;
+  double altitude_gain_per_s = 1.5;  // vertical set-point per metre off the locked altitude
+  double deviation_replan_m = 1.5;   // re-plan when the drone is this far off its path
+  // Climb (or descend) to the locked altitude while already flying the plan, rather than
+  // straight up first; see common/agents/astar_agent.h.
+  bool climb_while_flying = true;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("cell_m", cell_m, Positive());
+    v.Field("inflate_margin_m", inflate_margin_m, NonNegative());
+    v.Field("replan_min_interval_s", replan_min_interval_s, NonNegative());
+    v.Field("max_expansions", max_expansions, Positive());
+    v.Field("lidar_sweeps", lidar_sweeps,
+            [](int n) -> std::string { return n == 1 || n == 3 ? "" : "must be 1 or 3"; });
+    v.Field("vertical_margin_m", vertical_margin_m, NonNegative());
+    v.Field("side_sweep_rays", side_sweep_rays, Positive());
+    v.Field("side_sweep_range_m", side_sweep_range_m, Positive());
+    v.Field("corner_speed_mps", corner_speed_mps, Positive());
+    v.Field("brake_accel_fraction", brake_accel_fraction, InRange(0.05, 1.0));
+    v.Field("cross_track_gain_per_s", cross_track_gain_per_s, NonNegative());
+    v.Field("tracking_gain_per_s", tracking_gain_per_s, Positive());
+    v.Field("altitude_gain_per_s", altitude_gain_per_s, Positive());
+    v.Field("deviation_replan_m", deviation_replan_m, Positive());
+    v.Field("climb_while_flying", climb_while_flying);
+  }
+};
+
+struct EvalOptions {
+  int threads = 0;      // 0 = one per core
+  int every_iters = 0;  // periodic evaluation during training; 0 = off
+  int routes_during_training = 100;
+  AStarOptions astar;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("threads", threads, NonNegative());
+    v.Field("every_iters", every_iters, NonNegative());
+    v.Field("routes_during_training", routes_during_training, Positive());
+    v.Section("astar", astar);
+  }
+};
+
+}  // namespace dronerl

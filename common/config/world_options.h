@@ -1,0 +1,186 @@
+// Options of the drone world: the town, the routes, the drone, its sensors, the reward and the
+// episode limits. Units are in the names; x points from the start zone to the finish zone,
+// z is up, the ground is z = 0. Cross-field checks: EnvOptions::Validate (env_options.cc).
+#pragma once
+
+#include <cstdint>
+
+#include "common/config/config_fields.h"
+
+namespace dronerl {
+
+// The town's layout (town.h), in the manner of AirSim's Blocks: start zone, town, finish zone
+// along +x. Obstacles keep their whole footprint inside the town's x range and |y| limit, and
+// keep min_gap_m apart from each other in plan view, so a passage always exists at any altitude.
+struct TownOptions {
+  uint64_t seed = 1;             // the town's layout is a pure function of these options
+  double world_min_x_m = -10.0;  // world limits: leaving this box ends the episode
+  double world_max_x_m = 110.0;
+  double world_half_width_m = 60.0;  // |y| limit
+  double ceiling_m = 30.0;
+  double start_zone_min_x_m = 0.0;  // start zone: x range, |y| <= zone_half_width_m
+  double start_zone_max_x_m = 10.0;
+  double town_min_x_m = 20.0;  // obstacles lie in this x range ...
+  double town_max_x_m = 80.0;
+  double town_half_width_m = 50.0;  // ... and in |y| <= this
+  double finish_zone_min_x_m = 90.0;
+  double finish_zone_max_x_m = 100.0;
+  double zone_half_width_m = 40.0;  // |y| range of the zones' route points
+  double min_gap_m = 5.0;           // plan-view gap between any two obstacles (passage width)
+  int buildings = 28;               // requested counts; a crowded town may place fewer
+  int balls = 8;
+  int cylinders = 8;
+  double building_min_side_m = 4.0;  // footprint side lengths
+  double building_max_side_m = 10.0;
+  double building_min_height_m = 4.0;
+  double tall_building_fraction = 0.35;  // buildings taller than the ceiling
+  double ball_min_radius_m = 1.5;
+  double ball_max_radius_m = 4.0;
+  double floating_ball_fraction = 0.5;  // balls whose bottom is above the ground
+  double cylinder_min_radius_m = 1.0;
+  double cylinder_max_radius_m = 3.0;
+  double cylinder_min_height_m = 6.0;
+  int placement_attempts = 200;  // tries per obstacle before it is left out
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("seed", seed);
+    v.Field("world_min_x_m", world_min_x_m, Finite());
+    v.Field("world_max_x_m", world_max_x_m, Finite());
+    v.Field("world_half_width_m", world_half_width_m, Positive());
+    v.Field("ceiling_m", ceiling_m, Positive());
+    v.Field("start_zone_min_x_m", start_zone_min_x_m, Finite());
+    v.Field("start_zone_max_x_m", start_zone_max_x_m, Finite());
+    v.Field("town_min_x_m", town_min_x_m, Finite());
+    v.Field("town_max_x_m", town_max_x_m, Finite());
+    v.Field("town_half_width_m", town_half_width_m, Positive());
+    v.Field("finish_zone_min_x_m", finish_zone_min_x_m, Finite());
+    v.Field("finish_zone_max_x_m", finish_zone_max_x_m, Finite());
+    v.Field("zone_half_width_m", zone_half_width_m, Positive());
+    v.Field("min_gap_m", min_gap_m, NonNegative());
+    v.Field("buildings", buildings, NonNegative());
+    v.Field("balls", balls, NonNegative());
+    v.Field("cylinders", cylinders, NonNegative());
+    v.Field("building_min_side_m", building_min_side_m, Positive());
+    v.Field("building_max_side_m", building_max_side_m, Positive());
+    v.Field("building_min_height_m", building_min_height_m, Positive());
+    v.Field("tall_building_fraction", tall_building_fraction, InRange(0, 1));
+    v.Field("ball_min_radius_m", ball_min_radius_m, Positive());
+    v.Field("ball_max_radius_m", ball_max_radius_m, Positive());
+    v.Field("floating_ball_fraction", floating_ball_fraction, InRange(0, 1));
+    v.Field("cylinder_min_radius_m", cylinder_min_radius_m, Positive());
+    v.Field("cylinder_max_radius_m", cylinder_max_radius_m, Positive());
+    v.Field("cylinder_min_height_m", cylinder_min_height_m, Positive());
+    v.Field("placement_attempts", placement_attempts, Positive());
+  }
+};
+
+// Route points lie on a lattice of point_spacing_m inside the zones (x range, |y| <= zone half
+// width, altitude range), at least clearance_m from every obstacle. Train and eval are drawn
+// from separate streams of `seed`; no eval (start, target) pair is a train pair.
+struct RouteOptions {
+  uint64_t seed = 7;
+  int train_routes = 10000;
+  int eval_routes = 1000;
+  double clearance_m = 2.0;     // no route point closer than this to an obstacle's surface
+  double min_altitude_m = 2.0;  // route points' altitude range
+  double max_altitude_m = 10.0;
+  double point_spacing_m = 1.0;  // lattice of candidate route points
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("seed", seed);
+    v.Field("train_routes", train_routes, NonNegative());
+    v.Field("eval_routes", eval_routes, NonNegative());
+    v.Field("clearance_m", clearance_m, NonNegative());
+    v.Field("min_altitude_m", min_altitude_m, Positive());
+    v.Field("max_altitude_m", max_altitude_m, Positive());
+    v.Field("point_spacing_m", point_spacing_m, Positive());
+  }
+};
+
+// The drone (drone_dynamics.h): a sphere for collisions, a velocity set-point controller.
+struct DroneOptions {
+  double radius_m = 0.3;                  // collision sphere, quadrotor-sized
+  double action_increment_mps = 1.0;      // each discrete action adds this to the set-point
+  double max_speed_mps = 5.0;             // the set-point's norm is clamped to this
+  double max_accel_mps2 = 5.0;            // the controller's commanded acceleration limit
+  double max_tilt_deg = 30.0;             // pitch/roll limit; bounds horizontal acceleration too
+  double velocity_gain_per_s = 2.0;       // commanded accel = gain * (set-point - velocity)
+  double attitude_time_constant_s = 0.1;  // pitch/roll follow their command with this lag
+  double drag_per_s = 0.05;               // linear drag: accel -= drag * velocity
+  double control_hz = 10.0;               // decisions per simulated second
+  int physics_steps_per_control = 5;      // physics at control_hz * this
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("radius_m", radius_m, Positive());
+    v.Field("action_increment_mps", action_increment_mps, Positive());
+    v.Field("max_speed_mps", max_speed_mps, Positive());
+    v.Field("max_accel_mps2", max_accel_mps2, Positive());
+    v.Field("max_tilt_deg", max_tilt_deg, InRange(1, 89));
+    v.Field("velocity_gain_per_s", velocity_gain_per_s, Positive());
+    v.Field("attitude_time_constant_s", attitude_time_constant_s, Positive());
+    v.Field("drag_per_s", drag_per_s, NonNegative());
+    v.Field("control_hz", control_hz, Positive());
+    v.Field("physics_steps_per_control", physics_steps_per_control, Positive());
+  }
+};
+
+// Forward and downward distance sensors (range_sensor.h) and the A* agent's LiDAR (lidar.h).
+struct SensorOptions {
+  double range_min_m = 0.2;  // AirSim's distance-sensor defaults
+  double range_max_m = 40.0;
+  double noise_sigma_m = 0.2;
+  bool noise = true;       // false: exact readings
+  bool body_fixed = true;  // sensors tilt with pitch/roll (as AirSim); false: gimballed
+  int lidar_rays = 360;    // horizontal sweep for the A* agent
+  double lidar_range_m = 40.0;
+  double lidar_hz = 10.0;  // how often the A* agent scans (simulated)
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("range_min_m", range_min_m, NonNegative());
+    v.Field("range_max_m", range_max_m, Positive());
+    v.Field("noise_sigma_m", noise_sigma_m, NonNegative());
+    v.Field("noise", noise);
+    v.Field("body_fixed", body_fixed);
+    v.Field("lidar_rays", lidar_rays, Positive());
+    v.Field("lidar_range_m", lidar_range_m, Positive());
+    v.Field("lidar_hz", lidar_hz, Positive());
+  }
+};
+
+// The paper's reward: progress towards the target each step, a bonus on reaching it, and a
+// penalty for each failure (added to that step's progress term).
+struct RewardOptions {
+  double progress_scale = 1.0;  // reward per metre gained towards the target
+  double reach_bonus = 100.0;
+  double target_radius_m = 2.0;
+  double crash_obstacle = -100.0;
+  double crash_floor = -100.0;
+  double timeout = -100.0;
+  double out_of_bounds = -100.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("progress_scale", progress_scale, Finite());
+    v.Field("reach_bonus", reach_bonus, Finite());
+    v.Field("target_radius_m", target_radius_m, Positive());
+    v.Field("crash_obstacle", crash_obstacle, Finite());
+    v.Field("crash_floor", crash_floor, Finite());
+    v.Field("timeout", timeout, Finite());
+    v.Field("out_of_bounds", out_of_bounds, Finite());
+  }
+};
+
+struct EpisodeOptions {
+  double max_flight_s = 120.0;  // simulated seconds before a timeout (a truncation)
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("max_flight_s", max_flight_s, Positive());
+  }
+};
+
+}  // namespace dronerl

@@ -1,0 +1,149 @@
+// Z85 CURVE key pairs: generation through libzmq, key files and allow-lists.
+#include "common/net/curve_keys.h"
+
+#include <fcntl.h>
+#include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zmq.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace dronerl {
+namespace {
+
+std::string Trim(const std::string& s) {
+  const auto begin = s.find_first_not_of(" \t\r\n");
+  if (begin == std::string::npos) return "";
+  const auto end = s.find_last_not_of(" \t\r\n");
+  return s.substr(begin, end - begin + 1);
+}
+
+// '#' is a Z85 digit, so a line is a comment only when it starts with '#' and is not a key.
+bool IsComment(const std::string& trimmed) {
+  return trimmed.empty() || (trimmed[0] == '#' && !IsZ85Key(trimmed));
+}
+
+// Writes `text` to a new file with `mode`; O_EXCL so an existing key is never overwritten.
+void WriteNewFile(const std::string& path, const std::string& text, mode_t mode) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  if (fd < 0)
+    throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno) +
+                             (errno == EEXIST ? " (keys are never overwritten)" : ""));
+  ::fchmod(fd, mode);  // the umask must not widen nor narrow what we promise
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string err = std::strerror(errno);
+      ::close(fd);
+      throw std::runtime_error("cannot write " + path + ": " + err);
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+bool CurveAvailable() {
+  return zmq_has("curve") != 0;
+}
+
+CurveKeyPair GenerateCurveKeyPair() {
+  if (!CurveAvailable()) throw std::runtime_error("this libzmq has no CURVE support");
+  char public_key[kZ85KeyLength + 1];
+  char secret_key[kZ85KeyLength + 1];
+  if (zmq_curve_keypair(public_key, secret_key) != 0)
+    throw std::runtime_error(std::string("zmq_curve_keypair failed: ") + zmq_strerror(zmq_errno()));
+  return {public_key, secret_key};
+}
+
+bool IsZ85Key(const std::string& key) {
+  if (key.size() != kZ85KeyLength) return false;
+  uint8_t bytes[32];
+  return zmq_z85_decode(bytes, key.c_str()) != nullptr;
+}
+
+std::string CurvePublicKeyOf(const std::string& secret_key) {
+  if (!IsZ85Key(secret_key)) throw std::runtime_error("not a Z85 CURVE key");
+  char public_key[kZ85KeyLength + 1];
+  if (zmq_curve_public(public_key, secret_key.c_str()) != 0)
+    throw std::runtime_error(std::string("zmq_curve_public failed: ") + zmq_strerror(zmq_errno()));
+  return public_key;
+}
+
+CurveKeyPair WriteCurveKeyPair(const std::string& dir, const std::string& name) {
+  if (name.empty() || name.find('/') != std::string::npos)
+    throw std::runtime_error("key name '" + name + "' must be non-empty and contain no '/'");
+  std::filesystem::create_directories(dir);
+  const CurveKeyPair keys = GenerateCurveKeyPair();
+  const std::string base = (std::filesystem::path(dir) / name).string();
+  WriteNewFile(base + ".secret",
+               "# dronerl CURVE secret key '" + name + "': keep it private (mode 0600)\n" +
+                   keys.secret_key + "\n",
+               0600);
+  WriteNewFile(base + ".public",
+               "# dronerl CURVE public key '" + name + "': give it to the learner's allow-list\n" +
+                   keys.public_key + "\n",
+               0644);
+  return keys;
+}
+
+std::string ReadCurveKeyFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read key file " + path);
+  std::string line, key;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    line = Trim(line);
+    if (IsComment(line)) continue;
+    if (!key.empty())
+      throw std::runtime_error(path + ":" + std::to_string(number) +
+                               ": more than one key in a key file");
+    if (!IsZ85Key(line))
+      throw std::runtime_error(path + ":" + std::to_string(number) +
+                               ": not a 40-character Z85 CURVE key");
+    key = line;
+  }
+  if (key.empty()) throw std::runtime_error(path + ": no key in the file");
+  return key;
+}
+
+CurveKeyPair ReadCurveSecretKeyFile(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0007) != 0)
+    spdlog::warn("secret key file {} is readable by every user (mode {:o}); chmod 600 it", path,
+                 st.st_mode & 0777);
+  const std::string secret = ReadCurveKeyFile(path);
+  return {CurvePublicKeyOf(secret), secret};
+}
+
+std::set<std::string> ReadAllowedKeys(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read allow-list " + path);
+  std::set<std::string> keys;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    std::istringstream fields(line);
+    std::string key;
+    if (!(fields >> key) || IsComment(key)) continue;  // what follows a key is its name
+    if (!IsZ85Key(key))
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": '" + key +
+                               "' is not a 40-character Z85 CURVE public key");
+    keys.insert(key);
+  }
+  return keys;
+}
+
+}  // namespace dronerl

@@ -1,0 +1,56 @@
+// Encoding and checked decoding of the wire protocol (proto/wire.proto): bytes from a socket
+// become an Envelope only after every bound is checked, and a wire Rollout becomes a
+// common/rl/rollout.h Rollout only when its arrays match its declared shape and hold finite
+// numbers. Nothing here throws on bad input: a bad message comes back as an InvalidArgument Status
+// that the caller counts, logs once per peer and drops.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "common/base/status.h"
+#include "common/rl/rollout.h"
+#include "wire.pb.h"
+
+namespace dronerl {
+
+// Bounds that every decode enforces. Defaults are generous for real runs and tight enough
+// that a hostile peer cannot make a process allocate without limit.
+struct WireLimits {
+  size_t max_message_bytes = 64u << 20;  // one envelope, all frames together
+  int max_envs = 4096;                   // per rollout
+  int max_n_steps = 65536;
+  int max_obs_size = 4096;
+};
+
+// The shape a receiver expects of a rollout; a field of 0 is not checked.
+struct RolloutShape {
+  int num_envs = 0;
+  int n_steps = 0;
+  int obs_size = 0;
+  int action_count = 0;  // actions must lie in [0, action_count)
+};
+
+// Serialises `envelope` after stamping the current protocol version. Never fails.
+std::string EncodeEnvelope(wire::Envelope& envelope);
+
+// Parses `size` bytes into `out`: size limit, protobuf well-formedness, protocol version, a
+// body present, and the body's own checks (a rollout's shape and finiteness, see
+// CheckRollout). `out` is unspecified after an error.
+Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits, wire::Envelope* out);
+
+// The structural checks of a wire rollout: dimensions within `limits` and `expected`, every
+// array length equal to what the dimensions declare, flags 0/1, truncation indices valid and
+// increasing, every float finite, episode outcomes valid.
+Status CheckRollout(const wire::Rollout& rollout, const WireLimits& limits,
+                    const RolloutShape& expected = {});
+
+// Copies a wire rollout that passed CheckRollout into `out` (whose buffers are reused).
+void RolloutFromWire(const wire::Rollout& rollout, Rollout* out);
+
+// Copies `rollout` into the wire form, replacing what `out` held.
+void RolloutToWire(const Rollout& rollout, wire::Rollout* out);
+
+}  // namespace dronerl

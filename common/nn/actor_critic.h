@@ -1,0 +1,72 @@
+// The paper's actor-critic: two MLPs over the same (normalised) observation, an actor with
+// action_count logits and a critic with one value, their parameters packed in one flat vector
+// (actor first). A categorical policy over the logits: sampling, log-probability, entropy and
+// the greedy action, all from a numerically stable log-softmax.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/nn/mlp.h"
+
+namespace dronerl {
+
+struct NetworkShape {
+  int obs_size = 0;
+  int action_count = 0;
+  std::vector<int> hidden = {64, 64};
+  Activation activation = Activation::kTanh;
+  bool operator==(const NetworkShape&) const = default;
+  std::string ToString() const;  // "obs 12, actions 6, hidden [64, 64], tanh"
+};
+
+class ActorCritic {
+ public:
+  ActorCritic() = default;
+  explicit ActorCritic(const NetworkShape& shape);  // parameters zero until Initialize
+
+  // SB3's initialisation: orthogonal, gain sqrt(2) on hidden layers, 0.01 on the policy head,
+  // 1 on the value head; zero biases. Same seed, same parameters.
+  void Initialize(uint64_t seed);
+
+  // Parameter counts of a shape without building its networks: the actor's, and both.
+  static size_t ActorParamCount(const NetworkShape& shape);
+  static size_t ParamCount(const NetworkShape& shape);
+
+  const NetworkShape& shape() const { return shape_; }
+  const Mlp& actor() const { return actor_; }
+  const Mlp& critic() const { return critic_; }
+  size_t param_count() const { return params_.size(); }
+  std::span<float> params() { return params_; }
+  std::span<const float> params() const { return params_; }
+  bool AllFinite() const;
+
+  // Inference on a batch of normalised observations [B][obs_size]. Logits are row-exact
+  // (Mlp::InferRows): a row's logits do not depend on the batch it came in.
+  void Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits) const;
+  void Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf* values) const;
+
+ private:
+  NetworkShape shape_;
+  Mlp actor_;
+  Mlp critic_;
+  std::vector<float> params_;
+};
+
+// Row-wise log-softmax: logits - max - log(sum(exp(logits - max))). Finite for any finite
+// logits, however large.
+void LogSoftmax(const Eigen::Ref<const MatrixRM>& logits, MatrixRM* log_probs);
+
+// Entropy of each row's categorical distribution, from its log-probabilities.
+Eigen::VectorXf Entropy(const MatrixRM& log_probs);
+
+// Index of the largest logit (the first on ties).
+int GreedyAction(std::span<const float> logits);
+
+// Samples from softmax(logits) with a uniform u in [0, 1) (inverse CDF), so the caller's RNG
+// fully determines the action.
+int SampleAction(std::span<const float> logits, double u);
+
+}  // namespace dronerl

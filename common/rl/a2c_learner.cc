@@ -1,0 +1,286 @@
+// A2CLearner::Update: the whole synchronous A2C step over a batch of rollouts.
+#include "common/rl/a2c_learner.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "common/rl/advantages.h"
+
+namespace dronerl {
+namespace {
+
+OptimizerOptions OptimizerOptionsOf(const A2COptions& a) {
+  OptimizerOptions o;
+  o.kind = a.optimizer;
+  o.rms_alpha = a.rms_alpha;
+  o.rms_eps = a.rms_eps;
+  o.adam_beta1 = a.adam_beta1;
+  o.adam_beta2 = a.adam_beta2;
+  o.adam_eps = a.adam_eps;
+  return o;
+}
+
+void CheckRollout(const Rollout& r, const NetworkShape& shape, size_t index) {
+  const std::string where = "rollout " + std::to_string(index) + ": ";
+  if (r.obs_size != shape.obs_size)
+    throw std::invalid_argument(where + "obs_size " + std::to_string(r.obs_size) +
+                                ", the network expects " + std::to_string(shape.obs_size));
+  if (r.num_envs <= 0 || r.n_steps <= 0) throw std::invalid_argument(where + "empty");
+  const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
+  const size_t obs = static_cast<size_t>(r.obs_size);
+  if (r.obs.size() != n * obs || r.actions.size() != n || r.rewards.size() != n ||
+      r.terminated.size() != n || r.truncated.size() != n ||
+      r.last_obs.size() != static_cast<size_t>(r.num_envs) * obs ||
+      r.truncated_obs.size() != r.truncated_index.size() * obs)
+    throw std::invalid_argument(where + "array lengths do not match its shape");
+  for (int32_t a : r.actions)
+    if (a < 0 || a >= shape.action_count) throw std::invalid_argument(where + "bad action");
+  for (int32_t i : r.truncated_index)
+    if (i < 0 || static_cast<size_t>(i) >= n || !r.truncated[i])
+      throw std::invalid_argument(where + "truncated_index does not name a truncated step");
+}
+
+constexpr size_t kChunkRows = 64;  // rows per pass: fixed, so the bits never depend on threads
+
+// Sum of squares in double over eight fixed lanes (vectorisable, always the same order).
+double SquaredNorm(std::span<const float> v) {
+  double lanes[8] = {};
+  size_t i = 0;
+  for (; i + 8 <= v.size(); i += 8)
+    for (int l = 0; l < 8; ++l) lanes[l] += static_cast<double>(v[i + l]) * v[i + l];
+  for (; i < v.size(); ++i) lanes[0] += static_cast<double>(v[i]) * v[i];
+  double sum = 0.0;
+  for (double lane : lanes) sum += lane;
+  return sum;
+}
+
+}  // namespace
+
+NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count) {
+  NetworkShape shape;
+  shape.obs_size = obs_size;
+  shape.action_count = action_count;
+  shape.hidden = network.hidden;
+  shape.activation = ParseActivation(network.activation);
+  return shape;
+}
+
+A2CLearner::A2CLearner(const NetworkOptions& network, const A2COptions& a2c,
+                       const NetworkShape& shape, uint64_t seed, int64_t total_env_steps,
+                       int update_threads)
+    : options_(a2c),
+      total_env_steps_(total_env_steps),
+      net_(shape),
+      norm_(shape.obs_size, network.normalize_observations, network.obs_clip),
+      optimizer_(OptimizerOptionsOf(a2c), net_.param_count()),
+      team_(std::make_unique<ThreadTeam>(UpdateThreadsFor(update_threads))) {
+  net_.Initialize(seed);
+}
+
+int A2CLearner::UpdateThreadsFor(int requested) {
+  return std::min(ThreadTeam::Resolve(requested), 2);  // two networks: two threads do work
+}
+
+A2CLearner::~A2CLearner() = default;
+A2CLearner::A2CLearner(A2CLearner&&) noexcept = default;
+
+const Mlp& A2CLearner::NetworkOf(Network which) const {
+  return which == Network::kActor ? net_.actor() : net_.critic();
+}
+
+A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
+  const NetworkShape& shape = net_.shape();
+  const int obs_size = shape.obs_size;
+  size_t rows = 0, boot_rows = 0;
+  for (size_t k = 0; k < batch.size(); ++k) {
+    CheckRollout(batch[k], shape, k);
+    rows += static_cast<size_t>(batch[k].num_envs) * batch[k].n_steps;
+    boot_rows += batch[k].num_envs + batch[k].truncated_index.size();
+  }
+  if (rows == 0) throw std::invalid_argument("A2CLearner::Update: empty batch");
+  const ThreadTeam::Burst burst(*team_);  // helpers stay awake between the phases below
+
+  // 1. The normaliser learns from this batch's raw observations, then everything is
+  //    normalised with the updated statistics.
+  for (const Rollout& r : batch) norm_.Update(r.obs);
+  obs_.resize(static_cast<Eigen::Index>(rows), obs_size);
+  bootstrap_obs_.resize(static_cast<Eigen::Index>(boot_rows), obs_size);
+  actions_.resize(rows);
+  size_t at = 0, boot_at = 0;
+  for (const Rollout& r : batch) {
+    const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
+    norm_.Normalize(r.obs, {obs_.data() + at * obs_size, n * obs_size});
+    std::copy(r.actions.begin(), r.actions.end(), actions_.begin() + at);
+    norm_.Normalize(r.last_obs, {bootstrap_obs_.data() + boot_at * obs_size, r.last_obs.size()});
+    boot_at += r.num_envs;
+    norm_.Normalize(r.truncated_obs,
+                    {bootstrap_obs_.data() + boot_at * obs_size, r.truncated_obs.size()});
+    boot_at += r.truncated_index.size();
+    at += n;
+  }
+
+  // 2. Forward passes in fixed row chunks, kept for the backward pass: the actor on one
+  //    thread, the critic (and the bootstrap observations' values) on another.
+  const size_t chunks = (rows + kChunkRows - 1) / kChunkRows;
+  if (workspaces_.size() < chunks) workspaces_.resize(chunks);
+  auto chunk_rows = [&](size_t c) { return std::min(kChunkRows, rows - c * kChunkRows); };
+  auto chunk_obs = [&](size_t c) {
+    return obs_.middleRows(static_cast<Eigen::Index>(c * kChunkRows),
+                           static_cast<Eigen::Index>(chunk_rows(c)));
+  };
+  team_->ForEach(kNetworks, [&](int half) {
+    const Network which = static_cast<Network>(half);
+    for (size_t c = 0; c < chunks; ++c) {
+      if (which == Network::kActor) {
+        ActorForward(net_, chunk_obs(c), &workspaces_[c]);
+      } else {
+        CriticForward(net_, chunk_obs(c), &workspaces_[c]);
+      }
+    }
+    if (which == Network::kCritic)
+      net_.critic().Forward(net_.params(), bootstrap_obs_, &bootstrap_values_, &bootstrap_cache_);
+  });
+  values_.resize(rows);
+  for (size_t c = 0; c < chunks; ++c) {
+    const MatrixRM& v = workspaces_[c].values;
+    std::copy(v.data(), v.data() + v.rows(), values_.begin() + c * kChunkRows);
+  }
+
+  // 3. Advantages and returns per rollout.
+  advantages_.resize(rows);
+  returns_.resize(rows);
+  at = 0;
+  boot_at = 0;
+  for (const Rollout& r : batch) {
+    const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
+    const float* boot = bootstrap_values_.data() + boot_at;
+    ComputeAdvantages(r, {values_.data() + at, n}, {boot, static_cast<size_t>(r.num_envs)},
+                      {boot + r.num_envs, r.truncated_index.size()}, options_.gamma,
+                      options_.gae_lambda, {advantages_.data() + at, n}, {returns_.data() + at, n});
+    boot_at += r.num_envs + r.truncated_index.size();
+    at += n;
+  }
+  if (options_.normalize_advantage && rows > 1) {
+    double mean = 0.0, sq = 0.0;
+    for (float a : advantages_) mean += a;
+    mean /= static_cast<double>(rows);
+    for (float a : advantages_) sq += (a - mean) * (a - mean);
+    const double std = std::sqrt(sq / static_cast<double>(rows - 1));  // torch's unbiased std
+    for (float& a : advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
+  }
+
+  // 4. Backward passes, again one network per thread, the chunks added in order; each thread
+  //    also takes its half's squared gradient norm.
+  grad_.resize(net_.param_count());
+  A2CLossSums half_sums[2];
+  double half_sq_norm[2] = {0.0, 0.0};
+  team_->ForEach(kNetworks, [&](int half) {
+    const Network which = static_cast<Network>(half);
+    const Mlp& mlp = NetworkOf(which);
+    const std::span<float> part(grad_.data() + mlp.offset(), mlp.param_count());
+    std::fill(part.begin(), part.end(), 0.0f);
+    A2CLossSums sums;
+    for (size_t c = 0; c < chunks; ++c) {
+      const size_t begin = c * kChunkRows, n = chunk_rows(c);
+      if (which == Network::kActor) {
+        const A2CLossSums s = ActorBackward(net_, chunk_obs(c), {actions_.data() + begin, n},
+                                            {advantages_.data() + begin, n}, options_.ent_coef,
+                                            rows, grad_, &workspaces_[c]);
+        sums.policy += s.policy;
+        sums.entropy += s.entropy;
+      } else {
+        sums.value += CriticBackward(net_, chunk_obs(c), {returns_.data() + begin, n},
+                                     options_.vf_coef, rows, grad_, &workspaces_[c])
+                          .value;
+      }
+    }
+    half_sums[half] = sums;
+    half_sq_norm[half] = SquaredNorm(part);
+  });
+  const A2CLossSums sums{half_sums[0].policy, half_sums[1].value, half_sums[0].entropy};
+  const A2CLossTerms terms = LossTerms(sums, rows, options_.vf_coef, options_.ent_coef);
+
+  // 5. Clipping and the optimizer step.
+  A2CStats stats;
+  stats.env_steps = static_cast<int64_t>(rows);
+  stats.learning_rate = ScheduledLearningRate(options_.lr_schedule, options_.learning_rate,
+                                              env_steps_, total_env_steps_);
+  stats.policy_loss = terms.policy_loss;
+  stats.value_loss = terms.value_loss;
+  stats.entropy = terms.entropy;
+  stats.grad_norm = std::sqrt(half_sq_norm[0] + half_sq_norm[1]);
+  env_steps_ += stats.env_steps;
+  ++version_;
+
+  if (!std::isfinite(terms.total) || !std::isfinite(stats.grad_norm)) {
+    stats.skipped = true;
+    ++skipped_;
+    spdlog::warn("A2C update {} skipped: non-finite {} (skipped so far: {})", version_,
+                 std::isfinite(terms.total) ? "gradient" : "loss", skipped_);
+    return stats;
+  }
+  const double clip = options_.max_grad_norm / (stats.grad_norm + 1e-6);  // torch's clip_grad_norm_
+  if (!Step(stats.learning_rate, clip < 1.0 ? static_cast<float>(clip) : 1.0f)) {
+    stats.skipped = true;
+    ++skipped_;
+    spdlog::warn("A2C update {} skipped: the step made weights non-finite (skipped so far: {})",
+                 version_, skipped_);
+  }
+  return stats;
+}
+
+bool A2CLearner::Step(double learning_rate, float grad_scale) {
+  const size_t n = net_.param_count();
+  const int64_t step_backup = optimizer_.step_count();
+  const bool adam = !optimizer_.first_moment().empty();
+  backup_params_.resize(n);
+  backup_second_.resize(n);
+  backup_first_.resize(adam ? n : 0);
+  bool finite[2] = {true, true};
+  optimizer_.BeginStep();
+  team_->ForEach(
+      kNetworks, [&](int half) {  // each thread steps the network whose gradient it holds
+        const Network which = static_cast<Network>(half);
+        const Mlp& mlp = NetworkOf(which);
+        const size_t begin = mlp.offset(), end = mlp.offset() + mlp.param_count();
+        if (grad_scale != 1.0f)
+          for (size_t i = begin; i < end; ++i) grad_[i] *= grad_scale;
+        const auto params = net_.params();
+        std::copy(params.begin() + begin, params.begin() + end, backup_params_.begin() + begin);
+        const auto& second = optimizer_.second_moment();
+        std::copy(second.begin() + begin, second.begin() + end, backup_second_.begin() + begin);
+        if (adam) {
+          const auto& first = optimizer_.first_moment();
+          std::copy(first.begin() + begin, first.begin() + end, backup_first_.begin() + begin);
+        }
+        optimizer_.StepSlice(params, grad_, learning_rate, begin, end);
+        for (size_t i = begin; i < end; ++i)
+          finite[half] = finite[half] && std::isfinite(params[i]);
+      });
+  if (finite[0] && finite[1]) return true;
+  std::copy(backup_params_.begin(), backup_params_.end(), net_.params().begin());
+  optimizer_.SetState(optimizer_.kind(), step_backup, backup_first_, backup_second_);
+  return false;
+}
+
+void A2CLearner::Restore(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+                         const Optimizer& optimizer, int64_t env_steps, int64_t skipped_updates) {
+  if (!(net.shape() == net_.shape()))
+    throw std::invalid_argument("restored network " + net.shape().ToString() +
+                                " differs from the configured " + net_.shape().ToString());
+  if (norm.size() != norm_.size()) throw std::invalid_argument("restored normaliser size differs");
+  if (!net.AllFinite()) throw std::invalid_argument("restored weights are not finite");
+  net_ = net;
+  norm_ = norm;
+  optimizer_.SetState(optimizer.kind(), optimizer.step_count(), optimizer.first_moment(),
+                      optimizer.second_moment());
+  version_ = version;
+  env_steps_ = env_steps;
+  skipped_ = skipped_updates;
+}
+
+}  // namespace dronerl

@@ -1,0 +1,99 @@
+// The A2C update, as Stable-Baselines3's A2C: a batch of rollouts (ordered by worker id, env
+// index) -> normaliser update -> values, GAE advantages and returns -> loss gradient ->
+// global-norm clipping -> optimizer step -> weights version + 1. Serial mode and the
+// distributed learner both call exactly this.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "common/base/thread_team.h"
+#include "common/config/a2c_options.h"
+#include "common/nn/actor_critic.h"
+#include "common/nn/optimizer.h"
+#include "common/nn/running_norm.h"
+#include "common/rl/a2c_loss.h"
+#include "common/rl/rollout.h"
+
+namespace dronerl {
+
+struct A2CStats {
+  double policy_loss = 0.0;
+  double value_loss = 0.0;
+  double entropy = 0.0;
+  double grad_norm = 0.0;  // before clipping
+  double learning_rate = 0.0;
+  bool skipped = false;   // non-finite loss, gradient or resulting weights: nothing changed
+  int64_t env_steps = 0;  // steps in this batch
+};
+
+// The shape of the network a config asks for, for an env with these sizes.
+NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count);
+
+// Owns the policy (networks + normaliser), the optimizer and the update counters.
+// One caller at a time. The update runs the actor and the critic on two threads when it has
+// them (they share no parameters, so nothing is summed across threads), each over the batch
+// in fixed row chunks added in order. Deterministic: the same construction and the same
+// batches give bit-identical weights, on one thread or two.
+class A2CLearner {
+ public:
+  // `total_env_steps` drives the linear learning-rate schedule. The networks are initialised
+  // from `seed`.
+  // `update_threads`: 1 runs the update on the caller's thread, 2 or more (0: one per hardware
+  // thread) run the two networks side by side; more than two gain nothing yet.
+  A2CLearner(const NetworkOptions& network, const A2COptions& a2c, const NetworkShape& shape,
+             uint64_t seed, int64_t total_env_steps, int update_threads = 1);
+  ~A2CLearner();
+  A2CLearner(A2CLearner&&) noexcept;
+
+  // One update from `batch`. Throws std::invalid_argument when a rollout does not fit the
+  // network (obs size, action range, array lengths); the distributed learner validates
+  // messages before. A non-finite loss or gradient skips the step (stats.skipped, counted in
+  // skipped_updates(), logged); the version advances either way.
+  A2CStats Update(std::span<const Rollout> batch);
+
+  const ActorCritic& net() const { return net_; }
+  const RunningNorm& normalizer() const { return norm_; }
+  uint64_t version() const { return version_; }
+  int64_t env_steps() const { return env_steps_; }
+  int64_t skipped_updates() const { return skipped_; }
+  int update_threads() const { return team_->size(); }
+  // The threads an update really uses when `requested` (0: the machine's) are asked for.
+  static int UpdateThreadsFor(int requested);
+  const Optimizer& optimizer() const { return optimizer_; }
+
+  // Restores a checkpoint's state (already validated against shape()): weights, normaliser,
+  // optimizer, counters. Throws std::invalid_argument on mismatch.
+  void Restore(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+               const Optimizer& optimizer, int64_t env_steps, int64_t skipped_updates);
+
+ private:
+  // The two networks share no parameters, so each can have a thread of its own.
+  enum class Network : int { kActor = 0, kCritic = 1 };
+  static constexpr int kNetworks = 2;
+  const Mlp& NetworkOf(Network which) const;
+  // Scales the gradient and steps the optimizer, one network per thread; false (and every
+  // change undone) if the weights went non-finite.
+  bool Step(double learning_rate, float grad_scale);
+
+  A2COptions options_;
+  int64_t total_env_steps_;
+  ActorCritic net_;
+  RunningNorm norm_;
+  Optimizer optimizer_;
+  uint64_t version_ = 0;
+  int64_t env_steps_ = 0;
+  int64_t skipped_ = 0;
+  std::unique_ptr<ThreadTeam> team_;
+  // Reused buffers (the update allocates nothing in steady state).
+  std::vector<A2CLossWorkspace> workspaces_;  // one per row chunk
+  MatrixRM obs_, bootstrap_obs_, bootstrap_values_;
+  Mlp::Cache bootstrap_cache_;
+  std::vector<float> values_, advantages_, returns_, grad_;
+  std::vector<float> backup_params_, backup_first_, backup_second_;
+  std::vector<int32_t> actions_;
+};
+
+}  // namespace dronerl

@@ -1,0 +1,158 @@
+// CheckpointStore: atomic protobuf checkpoint files with a verifying hash.
+#include "common/rl/checkpoint.h"
+
+#include <fcntl.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace dronerl {
+namespace fs = std::filesystem;
+namespace {
+
+uint64_t Fnv1a64(const std::string& bytes) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+[[noreturn]] void Fail(const std::string& what, const fs::path& path) {
+  throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
+}
+
+// The iteration encoded in "checkpoint-<n>.pb", or -1.
+int64_t IterationOf(const fs::path& p) {
+  const std::string name = p.filename().string();
+  const std::string prefix = "checkpoint-", suffix = ".pb";
+  if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
+      name.substr(name.size() - suffix.size()) != suffix)
+    return -1;
+  const std::string digits =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return -1;
+  return std::stoll(digits);
+}
+
+}  // namespace
+
+void WriteFileAtomically(const fs::path& path, const std::string& bytes) {
+  const fs::path tmp = path.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) Fail("cannot create", tmp);
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      Fail("cannot write", tmp);
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    Fail("cannot fsync", tmp);
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    Fail("cannot rename into", path);
+  }
+  const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const int dir_fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {  // makes the rename itself durable
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
+}
+
+CheckpointStore::CheckpointStore(fs::path dir, int keep) : dir_(std::move(dir)), keep_(keep) {
+  if (keep < 1) throw std::invalid_argument("keep_checkpoints must be >= 1");
+  fs::create_directories(dir_);
+}
+
+fs::path CheckpointStore::WriteAs(const proto::Checkpoint& checkpoint,
+                                  const std::string& filename) {
+  for (float p : checkpoint.weights().params())
+    if (!std::isfinite(p)) throw std::invalid_argument("refusing to save non-finite weights");
+  proto::CheckpointFile file;
+  file.set_format(kCheckpointFormat);
+  if (!checkpoint.SerializeToString(file.mutable_payload()))
+    throw std::runtime_error("cannot serialize the checkpoint");
+  file.set_payload_fnv1a64(Fnv1a64(file.payload()));
+  const fs::path path = dir_ / filename;
+  WriteFileAtomically(path, file.SerializeAsString());
+  return path;
+}
+
+fs::path CheckpointStore::Write(const proto::Checkpoint& checkpoint, int64_t iteration) {
+  char name[64];
+  std::snprintf(name, sizeof name, "checkpoint-%012lld.pb", static_cast<long long>(iteration));
+  const fs::path path = WriteAs(checkpoint, name);
+  const auto all = List();
+  for (size_t i = static_cast<size_t>(keep_); i < all.size(); ++i) {
+    std::error_code ec;
+    fs::remove(all[i], ec);
+  }
+  return path;
+}
+
+std::vector<fs::path> CheckpointStore::List() const {
+  std::vector<std::pair<int64_t, fs::path>> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+    const int64_t it = IterationOf(entry.path());
+    if (it >= 0 && entry.is_regular_file()) found.emplace_back(it, entry.path());
+  }
+  std::sort(found.begin(), found.end(), [](auto& a, auto& b) { return a.first > b.first; });
+  std::vector<fs::path> paths;
+  for (auto& [it, p] : found) paths.push_back(p);
+  return paths;
+}
+
+Status ReadCheckpointFile(const fs::path& path, proto::Checkpoint* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::NotFound("cannot open");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  proto::CheckpointFile file;
+  if (!file.ParseFromString(buffer.str()))
+    return Status::Corruption("truncated or corrupt: not a protobuf file");
+  if (file.format() != kCheckpointFormat)
+    return Status::Corruption("not a dronerl checkpoint (format '" + file.format() + "')");
+  if (Fnv1a64(file.payload()) != file.payload_fnv1a64())
+    return Status::Corruption("truncated or corrupt: hash mismatch");
+  proto::Checkpoint checkpoint;
+  if (!checkpoint.ParseFromString(file.payload())) return Status::Corruption("corrupt payload");
+  *out = std::move(checkpoint);
+  return Status::Ok();
+}
+
+std::optional<fs::path> CheckpointStore::LoadNewest(
+    const std::function<Status(const proto::Checkpoint&)>& accept, proto::Checkpoint* out) const {
+  for (const fs::path& path : List()) {
+    proto::Checkpoint candidate;
+    Status status = ReadCheckpointFile(path, &candidate);
+    if (status.ok() && accept) status = accept(candidate);
+    if (status.ok()) {
+      *out = std::move(candidate);
+      return path;
+    }
+    spdlog::warn("checkpoint {} refused: {}; trying an older one", path.string(), status.message());
+  }
+  return std::nullopt;
+}
+
+}  // namespace dronerl

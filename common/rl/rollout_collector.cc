@@ -1,0 +1,104 @@
+// RolloutCollector: the env loop of one rollout, auto-resetting finished episodes.
+#include "common/rl/rollout_collector.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "common/base/uniform_unit.h"
+
+namespace dronerl {
+
+RolloutCollector::RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps,
+                                   uint64_t seed, int64_t first_env_index)
+    : envs_(std::move(envs)), n_steps_(n_steps) {
+  if (envs_.empty()) throw std::invalid_argument("RolloutCollector: no envs");
+  if (n_steps <= 0) throw std::invalid_argument("RolloutCollector: n_steps must be > 0");
+  obs_size_ = envs_[0]->observation_size();
+  action_count_ = envs_[0]->action_count();
+  for (const auto& env : envs_)
+    if (env->observation_size() != obs_size_ || env->action_count() != action_count_)
+      throw std::invalid_argument("RolloutCollector: envs of different sizes");
+  current_obs_.resize(envs_.size() * obs_size_);
+  for (size_t e = 0; e < envs_.size(); ++e) {
+    const uint64_t index = static_cast<uint64_t>(first_env_index) + e;
+    std::seed_seq words{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                        static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32)};
+    rngs_.emplace_back(words);
+  }
+}
+
+void RolloutCollector::StartEpisodes() {
+  for (size_t e = 0; e < envs_.size(); ++e)
+    envs_[e]->Reset(rngs_[e](),
+                    {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
+  started_ = true;
+}
+
+void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
+                               Rollout* out) {
+  if (net.shape().obs_size != obs_size_ || net.shape().action_count != action_count_ ||
+      norm.size() != obs_size_)
+    throw std::invalid_argument("RolloutCollector: the policy (" + net.shape().ToString() +
+                                ") does not fit the envs (obs " + std::to_string(obs_size_) +
+                                ", actions " + std::to_string(action_count_) + ")");
+  if (!started_) StartEpisodes();
+  const int num_envs = static_cast<int>(envs_.size());
+  const size_t n = static_cast<size_t>(num_envs) * n_steps_;
+  const size_t obs = static_cast<size_t>(obs_size_);
+  out->num_envs = num_envs;
+  out->n_steps = n_steps_;
+  out->obs_size = obs_size_;
+  out->policy_version = version;
+  out->obs.resize(n * obs);
+  out->actions.resize(n);
+  out->rewards.resize(n);
+  out->terminated.assign(n, 0);
+  out->truncated.assign(n, 0);
+  out->truncated_index.clear();
+  out->truncated_obs.clear();
+  out->episodes.clear();
+  norm_obs_.resize(num_envs * obs);
+
+  for (int t = 0; t < n_steps_; ++t) {
+    float* step_obs = out->obs.data() + static_cast<size_t>(t) * num_envs * obs;
+    std::copy(current_obs_.begin(), current_obs_.end(), step_obs);
+    norm.Normalize(current_obs_, norm_obs_);
+    net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), num_envs, obs_size_), &logits_);
+    for (int e = 0; e < num_envs; ++e) {
+      const size_t i = static_cast<size_t>(t) * num_envs + e;
+      const int action =
+          SampleAction({logits_.data() + e * action_count_, static_cast<size_t>(action_count_)},
+                       UniformUnit(rngs_[e]));
+      std::span<float> env_obs(current_obs_.data() + e * obs, obs);
+      const StepResult result = envs_[e]->Step(action, env_obs);
+      out->actions[i] = action;
+      out->rewards[i] = result.reward;
+      out->terminated[i] = result.terminated;
+      out->truncated[i] = result.truncated;
+      if (!result.done()) continue;
+      if (result.truncated && !result.terminated) {
+        out->truncated_index.push_back(static_cast<int32_t>(i));
+        out->truncated_obs.insert(out->truncated_obs.end(), env_obs.begin(), env_obs.end());
+      }
+      out->episodes.push_back(envs_[e]->summary());
+      envs_[e]->Reset(rngs_[e](), env_obs);
+    }
+  }
+  out->last_obs = current_obs_;
+}
+
+std::string RolloutCollector::RngState() const {
+  std::ostringstream out;
+  for (const auto& rng : rngs_) out << rng << "\n";
+  return out.str();
+}
+
+void RolloutCollector::SetRngState(const std::string& state) {
+  std::istringstream in(state);
+  std::vector<std::mt19937_64> rngs(rngs_.size());
+  for (auto& rng : rngs) in >> rng;
+  if (in.fail()) throw std::invalid_argument("collector RNG state is unreadable");
+  rngs_ = std::move(rngs);
+}
+
+}  // namespace dronerl

@@ -1,0 +1,69 @@
+// Steps E environments n_steps times with one policy snapshot and fills a Rollout: raw
+// observations, sampled actions, rewards, terminations/truncations, the truncated episodes'
+// final observations and the summaries of episodes that ended. Serial training and the
+// distributed worker both collect with it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "common/nn/actor_critic.h"
+#include "common/nn/running_norm.h"
+#include "common/rl/rollout.h"
+#include "common/sim/env.h"
+
+namespace dronerl {
+
+// The collector seed of a run with this train.seed, kept apart from the network
+// initialisation's stream. Serial mode and every worker use it, so that global env i sees the
+// same episodes and actions in both modes.
+constexpr uint64_t CollectorSeed(uint64_t train_seed) {
+  return train_seed ^ 0x9E3779B97F4A7C15ull;
+}
+
+class RolloutCollector {
+ public:
+  // Takes ownership of the envs (all of the same observation and action sizes; throws
+  // std::invalid_argument otherwise). Env e has its own RNG seeded from (`seed`, its global
+  // index first_env_index + e); it drives that env's action sampling and the episode seeds
+  // handed to its Reset, so a fixed seed and fixed weights reproduce a rollout exactly, and
+  // E envs in one process give the same experience as E/2 in each of two workers.
+  RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps, uint64_t seed,
+                   int64_t first_env_index = 0);
+
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int n_steps() const { return n_steps_; }
+  int obs_size() const { return obs_size_; }
+  int action_count() const { return action_count_; }
+
+  // Steps every env n_steps times, sampling actions from softmax(actor(normalise(obs))).
+  // Episodes that end are reset at once (auto-reset) and continue in the same rollout.
+  // `net` must fit the envs (std::invalid_argument otherwise). Single-threaded.
+  void Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version, Rollout* out);
+
+  // Forgets the envs' current episodes: the next Collect starts fresh episodes (on resume).
+  void ResetEpisodes() { started_ = false; }
+
+  // The RNGs' state as text (std::mt19937_64's stream form, one per env) for checkpoints.
+  std::string RngState() const;
+  void SetRngState(const std::string& state);  // throws std::invalid_argument if unreadable
+
+ private:
+  void StartEpisodes();
+
+  std::vector<std::unique_ptr<Env>> envs_;
+  int n_steps_;
+  int obs_size_;
+  int action_count_;
+  std::vector<std::mt19937_64> rngs_;  // one per env
+  bool started_ = false;
+  std::vector<float> current_obs_;  // [E][obs_size], raw
+  // Reused buffers.
+  std::vector<float> norm_obs_;
+  MatrixRM logits_;
+};
+
+}  // namespace dronerl

@@ -1,0 +1,72 @@
+// EpisodeWindow and MetricsCsv.
+#include "common/rl/training_progress.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace dronerl {
+
+void EpisodeWindow::Add(double episode_return, Outcome outcome) {
+  returns_.push_back(episode_return);
+  outcomes_.push_back(outcome);
+  while (size() > capacity_) {
+    returns_.pop_front();
+    outcomes_.pop_front();
+  }
+}
+
+double EpisodeWindow::mean_return() const {
+  if (returns_.empty()) return 0.0;
+  double sum = 0.0;
+  for (double r : returns_) sum += r;
+  return sum / static_cast<double>(returns_.size());
+}
+
+double EpisodeWindow::success_rate() const {
+  if (outcomes_.empty()) return 0.0;
+  int reached = 0;
+  for (Outcome o : outcomes_) reached += o == Outcome::kSuccess;
+  return static_cast<double>(reached) / static_cast<double>(outcomes_.size());
+}
+
+MetricsCsv::MetricsCsv(const std::filesystem::path& path) {
+  const bool fresh = !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0;
+  out_.open(path, std::ios::app);
+  if (!out_) throw std::runtime_error("cannot open " + path.string());
+  if (fresh) out_ << kHeader << "\n" << std::flush;
+}
+
+void MetricsCsv::Append(const MetricsRow& r) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%lld,%.3f,%.1f,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                static_cast<long long>(r.env_steps), r.wall_s, r.steps_per_sec, r.mean_return,
+                r.success_rate, r.stats.policy_loss, r.stats.value_loss, r.stats.entropy,
+                r.stats.grad_norm, r.stats.learning_rate);
+  std::string text(line);
+  text.pop_back();  // the newline
+  if (r.eval_success_rate >= 0) {
+    char eval[32];
+    std::snprintf(eval, sizeof eval, "%.4f", r.eval_success_rate);
+    text += "," + std::string(eval) + "\n";
+  } else {
+    text += ",\n";
+  }
+  out_ << text << std::flush;
+}
+
+std::string FormatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  char buf[32];
+  if (s >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  } else if (s >= 60) {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lds", s);
+  }
+  return buf;
+}
+
+}  // namespace dronerl

@@ -1,0 +1,34 @@
+// A run's whole state <-> proto::Checkpoint: the learner (weights, normaliser, optimizer,
+// counters), the recent-episode window, the collector's RNG and the resolved config.
+#pragma once
+
+#include <string>
+
+#include "checkpoint.pb.h"
+#include "common/base/status.h"
+#include "common/rl/a2c_learner.h"
+#include "common/rl/training_progress.h"
+
+namespace dronerl {
+
+struct TrainingCounters {
+  int64_t iterations = 0;
+  int64_t episodes = 0;
+  double wall_s = 0.0;           // training wall time so far (continues across --resume)
+  double best_eval_rate = -1.0;  // the periodic check's best so far (best.pb), -1 before any
+};
+
+proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounters& counters,
+                                 const EpisodeWindow& window, const std::string& collector_rng,
+                                 const std::string& config_yaml);
+
+// Ok when `checkpoint` can be restored into `learner` (same architecture, sizes, finite), else
+// why not (Mismatch or InvalidArgument). Used as the CheckpointStore::LoadNewest filter.
+Status CheckCheckpointFits(const proto::Checkpoint& checkpoint, const A2CLearner& learner);
+
+// Restores everything; call only after CheckCheckpointFits returned Ok. Throws
+// std::invalid_argument otherwise.
+void RestoreCheckpoint(const proto::Checkpoint& checkpoint, A2CLearner* learner,
+                       TrainingCounters* counters, EpisodeWindow* window);
+
+}  // namespace dronerl

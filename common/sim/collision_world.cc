@@ -1,0 +1,121 @@
+// The town in Bullet: one static btCollisionObject per obstacle plus a ground plane; queries
+// through Bullet's broadphase (btDbvtBroadphase) and narrowphase.
+#include "common/sim/collision_world.h"
+
+#include <btBulletCollisionCommon.h>
+
+#include <algorithm>
+
+namespace dronerl {
+namespace {
+
+// Collision filter groups: the drone's contact query skips the ground (checked exactly).
+constexpr int kObstacleGroup = 1 << 6;
+constexpr int kGroundGroup = 1 << 7;
+
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+
+// Records the first obstacle the probe truly penetrates or touches (distance <= 0).
+struct FirstContact : btCollisionWorld::ContactResultCallback {
+  int obstacle = kGroundIndex;
+  bool found = false;
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                           const btCollisionObjectWrapper* b, int, int) override {
+    if (found || cp.getDistance() > 0) return 0;
+    // One of the two wrappers is the probe (user index -2), the other the obstacle.
+    const int ia = a->getCollisionObject()->getUserIndex();
+    const int ib = b->getCollisionObject()->getUserIndex();
+    obstacle = ia >= 0 ? ia : ib;
+    found = obstacle >= 0;
+    return 0;
+  }
+};
+
+}  // namespace
+
+CollisionWorld::CollisionWorld(const Town& town)
+    : configuration_(std::make_unique<btDefaultCollisionConfiguration>()),
+      dispatcher_(std::make_unique<btCollisionDispatcher>(configuration_.get())),
+      broadphase_(std::make_unique<btDbvtBroadphase>()),
+      world_(std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(),
+                                                configuration_.get())),
+      obstacle_count_(static_cast<int>(town.obstacles.size())) {
+  auto add = [&](std::unique_ptr<btCollisionShape> shape, const Eigen::Vector3d& at, int index,
+                 int group) {
+    auto object = std::make_unique<btCollisionObject>();
+    object->setCollisionShape(shape.get());
+    btTransform transform;
+    transform.setIdentity();
+    transform.setOrigin(ToBt(at));
+    object->setWorldTransform(transform);
+    object->setUserIndex(index);
+    world_->addCollisionObject(object.get(), group, btBroadphaseProxy::AllFilter);
+    shapes_.push_back(std::move(shape));
+    objects_.push_back(std::move(object));
+  };
+  for (int i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = town.obstacles[i];
+    std::unique_ptr<btCollisionShape> shape;
+    switch (o.kind) {
+      case ObstacleKind::kBox:
+        shape = std::make_unique<btBoxShape>(ToBt(o.half_extents));
+        break;
+      case ObstacleKind::kSphere:
+        shape = std::make_unique<btSphereShape>(o.half_extents.x());
+        break;
+      case ObstacleKind::kCylinder:
+        shape = std::make_unique<btCylinderShapeZ>(ToBt(o.half_extents));
+        break;
+    }
+    add(std::move(shape), o.centre, i, kObstacleGroup);
+  }
+  add(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0), Eigen::Vector3d::Zero(),
+      kGroundIndex, kGroundGroup);
+  // Static objects never move: compute their bounding boxes once.
+  world_->updateAabbs();
+
+  probe_shape_ = std::make_unique<btSphereShape>(1.0);
+  probe_ = std::make_unique<btCollisionObject>();
+  probe_->setCollisionShape(probe_shape_.get());
+  probe_->setUserIndex(-2);
+}
+
+CollisionWorld::~CollisionWorld() {
+  for (auto& object : objects_) world_->removeCollisionObject(object.get());
+}
+
+std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
+                                              const Eigen::Vector3d& to) const {
+  const btVector3 a = ToBt(from), b = ToBt(to);
+  btCollisionWorld::ClosestRayResultCallback callback(a, b);
+  // A segment that stays above z = 0 cannot touch the ground: skip the plane, whose infinite
+  // bounding box would otherwise make Bullet triangulate it under every ray (a third of a
+  // level ray's cost).
+  if (std::min(from.z(), to.z()) > 0.0) callback.m_collisionFilterMask = kObstacleGroup;
+  world_->rayTest(a, b, callback);
+  if (!callback.hasHit()) return std::nullopt;
+  RayHit hit;
+  hit.distance_m = callback.m_closestHitFraction * (to - from).norm();
+  hit.point = from + callback.m_closestHitFraction * (to - from);
+  hit.obstacle = callback.m_collisionObject->getUserIndex();
+  return hit;
+}
+
+Contact CollisionWorld::SphereContact(const Eigen::Vector3d& centre, double radius_m) {
+  static_cast<btSphereShape*>(probe_shape_.get())->setUnscaledRadius(radius_m);
+  btTransform transform;
+  transform.setIdentity();
+  transform.setOrigin(ToBt(centre));
+  probe_->setWorldTransform(transform);
+  FirstContact callback;
+  callback.m_collisionFilterGroup = btBroadphaseProxy::DefaultFilter;
+  callback.m_collisionFilterMask = kObstacleGroup;
+  world_->contactTest(probe_.get(), callback);
+  if (callback.found) return {ContactKind::kObstacle, callback.obstacle};
+  if (centre.z() - radius_m <= 0.0) return {ContactKind::kFloor, kGroundIndex};
+  return {};
+}
+
+}  // namespace dronerl

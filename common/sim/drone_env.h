@@ -1,0 +1,106 @@
+// The drone navigation task as an Env: fly a route of the shared World from start to target
+// through the town. One DroneEnv per thread; it owns its CollisionWorld, drone and sensors.
+//   action / velocity set-point -> physics steps (collisions checked at each) -> reward, outcome
+//   -> sensors -> observation
+//
+//   auto world = World::Build(config.env);         // once per process, shared by all envs
+//   DroneEnv env(world);                           // one per thread
+//   std::array<float, kDroneObservationSize> obs;
+//   env.Reset(episode_seed, obs);                  // training; or Reset(world->route("eval", i),
+//   StepResult r = env.Step(kPlusX, obs);          //   noise_seed, obs); or StepVelocity(v, obs)
+//   if (r.done()) report(env.summary());           // then Reset before the next Step
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "common/sim/collision_world.h"
+#include "common/sim/drone_dynamics.h"
+#include "common/sim/env.h"
+#include "common/sim/range_sensor.h"
+#include "common/sim/world.h"
+
+namespace dronerl {
+
+// The paper's observation, in this order (floats; metres, m/s, radians).
+enum DroneObservation : int {
+  kObsDx = 0,  // D(K,B): target minus position, x
+  kObsDy = 1,
+  kObsDz = 2,
+  kObsVx = 3,  // velocity
+  kObsVy = 4,
+  kObsVz = 5,
+  kObsPitch = 6,
+  kObsYaw = 7,
+  kObsRoll = 8,
+  kObsAltitude = 9,  // z above the ground
+  kObsFront = 10,    // forward distance sensor
+  kObsBottom = 11,   // downward distance sensor
+};
+inline constexpr int kDroneObservationSize = 12;
+
+class DroneEnv : public Env {
+ public:
+  // Shares `world` (immutable); builds this env's own CollisionWorld from its town.
+  explicit DroneEnv(std::shared_ptr<const World> world);
+
+  int observation_size() const override { return kDroneObservationSize; }
+  int action_count() const override { return kDroneActionCount; }
+
+  // A training episode: the route is train_routes()[uniform draw from episode_seed], sensor
+  // noise is seeded from episode_seed too. obs.size() must be >= 12 (std::invalid_argument).
+  void Reset(uint64_t episode_seed, std::span<float> obs) override;
+
+  // A given route (evaluation) with the given noise seed.
+  void Reset(const Route& route, uint64_t noise_seed, std::span<float> obs);
+
+  // One decision: applies a DroneAction (drone_dynamics.h), runs
+  // drone.physics_steps_per_control physics steps, checking obstacle, floor, world limits and
+  // the target radius at each, then the timeout. Reward = progress_scale * metres gained
+  // towards the target, plus reach_bonus or the failure's penalty at the step that ends it.
+  // Throws std::invalid_argument for an action outside [0, 6), std::logic_error when the
+  // episode is over or never started (Reset first).
+  StepResult Step(int action, std::span<float> obs) override;
+
+  // The same decision with a continuous velocity set-point (the A* agent), under the same
+  // limits. Throws std::invalid_argument when a component is not finite.
+  StepResult StepVelocity(const Eigen::Vector3d& setpoint_mps, std::span<float> obs);
+
+  EpisodeSummary summary() const override { return summary_; }
+
+  // What the A* agent and tools need. References stay valid for the env's lifetime.
+  const World& world() const { return *world_; }
+  const std::shared_ptr<const World>& shared_world() const { return world_; }
+  CollisionWorld& collision_world() { return collision_; }
+  const DroneState& state() const { return drone_.state(); }
+  const Eigen::Vector3d& position() const { return drone_.state().position; }
+  const Eigen::Vector3d& velocity() const { return drone_.state().velocity; }
+  const Eigen::Vector3d& setpoint() const { return drone_.setpoint(); }
+  const Route& route() const { return route_; }
+  double sim_time_s() const { return sim_time_s_; }
+  double control_dt_s() const { return control_dt_s_; }
+  bool running() const { return running_; }
+
+ private:
+  StepResult Advance(std::span<float> obs);  // the physics steps after the set-point changed
+  Outcome CheckPhysicsStep();                // the outcome after one physics step, if any
+  void WriteObservation(std::span<float> obs);
+  static void CheckObsSize(std::span<float> obs);
+
+  std::shared_ptr<const World> world_;
+  const EnvOptions& options_;
+  CollisionWorld collision_;
+  DroneDynamics drone_;
+  RangeSensor front_;
+  RangeSensor bottom_;
+  Route route_;
+  double control_dt_s_;
+  double sim_time_s_ = 0.0;
+  double distance_to_target_m_ = 0.0;
+  bool running_ = false;
+  EpisodeSummary summary_;
+};
+
+}  // namespace dronerl

@@ -1,0 +1,66 @@
+// The environment interface, in the EnvPool manner: a concrete env writes Reset and Step;
+// the caller owns batching, threads and buffers. An env owns no threads and no sockets, and
+// one instance is used by one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+namespace dronerl {
+
+// How an episode ended; exactly one per finished episode. The codes are shared by every env
+// and travel on the wire and in checkpoints; each env uses those that fit it.
+enum class Outcome : uint8_t {
+  kRunning = 0,
+  kSuccess = 1,        // the task's goal (the drone: its target reached)
+  kCollision = 2,      // touched an obstacle
+  kGroundContact = 3,  // touched the ground
+  kTimeout = 4,        // out of time: a truncation
+  kOutOfBounds = 5,    // left the allowed space (the drone's world, CartPole's track)
+  kFailure = 6,        // failed in the env's own way (CartPole: the pole fell)
+};
+inline constexpr int kOutcomeCount = 7;
+const char* OutcomeName(Outcome outcome);  // "running", "success", "collision", ...
+
+// What one Step returns. Terminated and truncated follow Gymnasium: a timeout is a truncation
+// (the learner bootstraps from the final observation), everything else that ends an episode
+// is a termination.
+struct StepResult {
+  float reward = 0.0f;
+  bool terminated = false;
+  bool truncated = false;
+  Outcome outcome = Outcome::kRunning;  // set when the episode ended at this step
+  bool done() const { return terminated || truncated; }
+};
+
+// The figures of one finished episode.
+struct EpisodeSummary {
+  Outcome outcome = Outcome::kRunning;
+  double episode_return = 0.0;
+  int steps = 0;
+  double sim_time_s = 0.0;     // simulated seconds
+  double path_length_m = 0.0;  // distance travelled
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual int observation_size() const = 0;
+  virtual int action_count() const = 0;
+
+  // Starts a training episode chosen by `episode_seed` (the drone picks a training route and
+  // seeds its sensor noise from it) and writes the first observation. Same seed, same episode.
+  virtual void Reset(uint64_t episode_seed, std::span<float> obs) = 0;
+
+  // Applies `action` (0 <= action < action_count(), else std::invalid_argument) and writes the
+  // next observation. After a step that ended the episode, obs holds the final observation and
+  // the caller must Reset before stepping again (Step throws std::logic_error otherwise).
+  virtual StepResult Step(int action, std::span<float> obs) = 0;
+
+  // The current (or just finished) episode's figures.
+  virtual EpisodeSummary summary() const = 0;
+};
+
+}  // namespace dronerl

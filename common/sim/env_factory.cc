@@ -1,0 +1,33 @@
+// MakeEnv: env.kind -> a concrete Env; SharedWorld: one World per env config per process.
+#include "common/sim/env_factory.h"
+
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "common/sim/cartpole.h"
+#include "common/sim/drone_env.h"
+
+namespace dronerl {
+
+std::shared_ptr<const World> SharedWorld(const EnvOptions& options) {
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const World>> cache;
+  Config key_config;
+  key_config.env = options;
+  const std::string key = ConfigToYaml(key_config);  // the env section decides the world
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto world = cache[key].lock()) return world;
+  auto world = World::Build(options);
+  cache[key] = world;
+  return world;
+}
+
+std::unique_ptr<Env> MakeEnv(const Config& config) {
+  if (config.env.kind == "cartpole") return std::make_unique<CartPoleEnv>(config.env.cartpole);
+  if (config.env.kind == "drone") return std::make_unique<DroneEnv>(SharedWorld(config.env));
+  throw std::invalid_argument("env.kind '" + config.env.kind + "' is not known");
+}
+
+}  // namespace dronerl

@@ -1,0 +1,21 @@
+// Makes the environment a config names (env.kind): the drone world or CartPole. Drone envs
+// of one process share one immutable World per distinct env config (built once, cached).
+#pragma once
+
+#include <memory>
+
+#include "common/config/config.h"
+#include "common/sim/env.h"
+#include "common/sim/world.h"
+
+namespace dronerl {
+
+// One env instance for one thread. Throws std::invalid_argument for an unknown kind, and the
+// World's ConfigError when the drone world cannot be built from the config.
+std::unique_ptr<Env> MakeEnv(const Config& config);
+
+// The process's World for these options: built on first use, shared while anyone holds it.
+// Thread-safe.
+std::shared_ptr<const World> SharedWorld(const EnvOptions& options);
+
+}  // namespace dronerl

@@ -1,0 +1,85 @@
+// Config loading: defaults, overrides, round trip, and one clear line for every bad input.
+#include "common/config/config.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace dronerl {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    ParseConfig(yaml, "test.yaml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigTest, ShippedConfigsLoad) {
+  for (const char* name : {"default.yaml", "smoke.yaml", "cartpole.yaml"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/" + name));
+  }
+}
+
+TEST(ConfigTest, OverridesApplyInOrder) {
+  const Config c =
+      ParseConfig("a2c:\n  gamma: 0.9\n", "t", {"a2c.gamma=0.95", "network.hidden=[32, 16]"});
+  EXPECT_DOUBLE_EQ(c.a2c.gamma, 0.95);
+  EXPECT_EQ(c.network.hidden, (std::vector<int>{32, 16}));
+}
+
+TEST(ConfigTest, RoundTripKeepsEveryField) {
+  const Config c = ParseConfig("", "t", {"a2c.learning_rate=0.000123", "env.kind=cartpole"});
+  const Config back = ParseConfig(ConfigToYaml(c), "t");
+  EXPECT_EQ(ConfigToYaml(back), ConfigToYaml(c));
+  EXPECT_DOUBLE_EQ(back.a2c.learning_rate, 0.000123);
+  EXPECT_EQ(back.env.kind, "cartpole");
+}
+
+TEST(ConfigTest, UnknownKeyNamesKeyAndFile) {
+  const std::string e = ErrorOf("a2c:\n  gama: 0.9\n");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("a2c.gama"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, WrongTypeNamesKeyValueAndType) {
+  const std::string e = ErrorOf("a2c:\n  n_steps: five\n");
+  EXPECT_NE(e.find("a2c.n_steps = five"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, ImpossibleValueIsRefused) {
+  EXPECT_NE(ErrorOf("env:\n  sensors:\n    range_max_m: -3\n").find("env.sensors.range_max_m = -3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a2c:\n  optimizer: sgd\n").find("must be one of"), std::string::npos);
+}
+
+TEST(ConfigTest, BadOverrideIsNamed) {
+  EXPECT_NE(ErrorOf("", {"nokeyvalue"}).find("expected key=value"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"a2c.bogus=1"}).find("--set"), std::string::npos);
+}
+
+TEST(ConfigTest, MissingFileAndBadYaml) {
+  try {
+    LoadConfig("/nonexistent/x.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/x.yaml"), std::string::npos);
+  }
+  const std::string path = WriteTemp("dronerl_bad.yaml", "a2c: [unclosed\n");
+  EXPECT_THROW(LoadConfig(path), ConfigError);
+}
+
+}  // namespace
+}  // namespace dronerl

@@ -1,0 +1,134 @@
+// Serial training end to end in temporary run directories: the smoke config on the real drone
+// world, --resume continuing counters and the learning curve, and refusals at start-up.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "common/agents/policy_agent.h"
+#include "common/agents/route_eval.h"
+#include "common/config/config.h"
+#include "common/rl/checkpoint.h"
+#include "common/rl/policy_weights.h"
+#include "common/rl/training_progress.h"
+#include "common/sim/env_factory.h"
+#include "learner/serial_trainer.h"
+
+namespace dronerl {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+int CountLines(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+const std::string kSmoke = std::string(DRONERL_SOURCE_DIR) + "/configs/smoke.yaml";
+
+TEST(SerialTrainTest, SmokeConfigTrainsTheDroneAndWritesTheRunDirectory) {
+  const fs::path dir = FreshDir("smoke");
+  const Config config = LoadConfig(
+      kSmoke, {"train.log_every_s=0.01", "eval.every_iters=50", "eval.routes_during_training=8"});
+  const TrainResult result = RunSerialTraining(config, {dir.string(), false});
+  EXPECT_EQ(result.stop_reason, "total_env_steps");
+  EXPECT_GE(result.env_steps, config.train.total_env_steps);
+  EXPECT_GT(result.episodes, 0);
+  EXPECT_TRUE(fs::exists(dir / "config.yaml"));
+  EXPECT_TRUE(fs::exists(dir / "train.log"));
+  EXPECT_GT(CountLines(dir / "metrics.csv"), 1);
+  // Greedy validation on training routes: one row per 50 iterations, and a best checkpoint.
+  EXPECT_EQ(CountLines(dir / "greedy_eval.csv"), 1 + result.iterations / 50);
+  EXPECT_TRUE(fs::exists(dir / "checkpoints" / "best.pb"));
+  std::ifstream metrics(dir / "metrics.csv");
+  std::string header;
+  std::getline(metrics, header);
+  EXPECT_EQ(header, MetricsCsv::kHeader);
+  // The saved config reloads to the same config.
+  std::ifstream saved(dir / "config.yaml");
+  std::stringstream text;
+  text << saved.rdbuf();
+  EXPECT_EQ(ConfigToYaml(ParseConfig(text.str(), "config.yaml")), ConfigToYaml(config));
+  // Its checkpoint flies as a policy.
+  proto::Checkpoint checkpoint;
+  ASSERT_TRUE(ReadCheckpointFile(result.last_checkpoint, &checkpoint).ok());
+  auto policy = std::make_shared<PolicySnapshot>();
+  ASSERT_TRUE(FromProto(checkpoint.weights(), policy.get()).ok());
+  const std::vector<int> ids = {0, 1, 2, 3, 4, 5};
+  const auto world = SharedWorld(config.env);
+  auto make = [&] { return std::make_unique<PolicyAgent>(policy); };
+  const auto one = FlyRoutes(world, "eval", ids, 1, make);
+  const auto two = FlyRoutes(world, "eval", ids, 2, make);
+  for (size_t i = 0; i < ids.size(); ++i) {  // same routes, same noise: same flights
+    EXPECT_EQ(one[i].outcome, two[i].outcome);
+    EXPECT_EQ(one[i].steps, two[i].steps);
+    EXPECT_EQ(one[i].route, static_cast<int>(i));
+  }
+}
+
+TEST(SerialTrainTest, ResumeContinuesCountersAndTheLearningCurve) {
+  const fs::path dir = FreshDir("resume");
+  const std::string cartpole = std::string(DRONERL_SOURCE_DIR) + "/configs/cartpole.yaml";
+  const Config first =
+      LoadConfig(cartpole, {"train.total_env_steps=4000", "train.log_every_s=0.001"});
+  const TrainResult a = RunSerialTraining(first, {dir.string(), false});
+  const int rows_before = CountLines(dir / "metrics.csv");
+  const Config second =
+      LoadConfig(cartpole, {"train.total_env_steps=8000", "train.log_every_s=0.001"});
+  const TrainResult b = RunSerialTraining(second, {dir.string(), true});
+  EXPECT_EQ(a.env_steps, 4000);
+  EXPECT_EQ(b.env_steps, 8000);
+  EXPECT_EQ(b.iterations, 2 * a.iterations);
+  EXPECT_GE(b.episodes, a.episodes);
+  EXPECT_GE(b.wall_s, a.wall_s);
+  const int rows_after = CountLines(dir / "metrics.csv");
+  EXPECT_GT(rows_after, rows_before);  // appended, one header
+  std::ifstream metrics(dir / "metrics.csv");
+  int headers = 0;
+  for (std::string line; std::getline(metrics, line);) headers += line.rfind("env_steps,", 0) == 0;
+  EXPECT_EQ(headers, 1);
+}
+
+TEST(SerialTrainTest, ResumeFallsBackPastACorruptNewestCheckpoint) {
+  const fs::path dir = FreshDir("resume_corrupt");
+  const std::string cartpole = std::string(DRONERL_SOURCE_DIR) + "/configs/cartpole.yaml";
+  const Config config =
+      LoadConfig(cartpole, {"train.total_env_steps=4000", "train.checkpoint_every_iters=50"});
+  RunSerialTraining(config, {dir.string(), false});
+  CheckpointStore store(dir / "checkpoints", 3);
+  const auto files = store.List();
+  ASSERT_GE(files.size(), 2u);
+  fs::resize_file(files[0], 10);
+  const Config more = LoadConfig(cartpole, {"train.total_env_steps=6000"});
+  const TrainResult resumed = RunSerialTraining(more, {dir.string(), true});
+  EXPECT_EQ(resumed.env_steps, 6000);
+}
+
+TEST(SerialTrainTest, StartUpRefusals) {
+  const std::string cartpole = std::string(DRONERL_SOURCE_DIR) + "/configs/cartpole.yaml";
+  // --resume with nothing to resume from.
+  const fs::path empty = FreshDir("nothing");
+  EXPECT_THROW(RunSerialTraining(LoadConfig(cartpole), {empty.string(), true}), std::runtime_error);
+  // A run whose checkpoints are of another architecture cannot be resumed.
+  const fs::path dir = FreshDir("other_arch");
+  RunSerialTraining(LoadConfig(cartpole, {"train.total_env_steps=400"}), {dir.string(), false});
+  EXPECT_THROW(
+      RunSerialTraining(LoadConfig(cartpole, {"network.hidden=[32]"}), {dir.string(), true}),
+      std::runtime_error);
+  // A policy that does not fit the drone is refused before it flies.
+  ActorCritic cartpole_net(NetworkShape{4, 2, {8}, Activation::kTanh});
+  auto policy =
+      std::make_shared<PolicySnapshot>(PolicySnapshot{cartpole_net, RunningNorm(4, true, 10.0), 0});
+  EXPECT_THROW(PolicyAgent agent(policy), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dronerl

@@ -1,0 +1,273 @@
+// The categorical policy's arithmetic, GAE/returns against hand computations (truncation
+// bootstrapping included), optimizer steps against hand values, and the learner's guards.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "common/base/uniform_unit.h"
+#include "common/nn/actor_critic.h"
+#include "common/nn/optimizer.h"
+#include "common/rl/a2c_learner.h"
+#include "common/rl/advantages.h"
+
+namespace dronerl {
+namespace {
+
+TEST(A2CPolicy, LogSoftmaxStableForLargeLogits) {
+  MatrixRM logits(2, 3);
+  logits << 1000.0f, 999.0f, -1000.0f, -5e4f, -5e4f, -5e4f;
+  MatrixRM logp;
+  LogSoftmax(logits, &logp);
+  ASSERT_TRUE(logp.allFinite());
+  const double lse = std::log(1.0 + std::exp(-1.0));
+  EXPECT_NEAR(logp(0, 0), -lse, 1e-5);
+  EXPECT_NEAR(logp(0, 1), -1.0 - lse, 1e-5);
+  EXPECT_NEAR(logp(1, 2), -std::log(3.0), 1e-5);
+  const Eigen::VectorXf h = Entropy(logp);
+  EXPECT_TRUE(h.allFinite());
+  EXPECT_NEAR(h[1], std::log(3.0), 1e-5);
+}
+
+TEST(A2CPolicy, SampleFollowsInverseCdfAndGreedyPicksMax) {
+  const std::vector<float> logits = {0.0f, std::log(3.0f)};  // p = 0.25, 0.75
+  EXPECT_EQ(SampleAction(logits, 0.0), 0);
+  EXPECT_EQ(SampleAction(logits, 0.2499), 0);
+  EXPECT_EQ(SampleAction(logits, 0.2501), 1);
+  EXPECT_EQ(SampleAction(logits, 0.9999999), 1);
+  EXPECT_EQ(GreedyAction(logits), 1);
+  std::mt19937_64 rng(1);
+  int ones = 0;
+  for (int i = 0; i < 20000; ++i) ones += SampleAction(logits, UniformUnit(rng));
+  EXPECT_NEAR(ones / 20000.0, 0.75, 0.015);
+}
+
+// One env, 3 steps: rewards 1, 2, 3; values 0.5, 0.25, 0.125; last value 4.
+Rollout ThreeSteps() {
+  Rollout r;
+  r.num_envs = 1;
+  r.n_steps = 3;
+  r.obs_size = 1;
+  r.obs = {0, 0, 0};
+  r.actions = {0, 0, 0};
+  r.rewards = {1, 2, 3};
+  r.terminated = {0, 0, 0};
+  r.truncated = {0, 0, 0};
+  r.last_obs = {0};
+  return r;
+}
+
+TEST(A2CAdvantages, NStepReturnsBootstrapFromLastValue) {
+  const Rollout r = ThreeSteps();
+  const std::vector<float> v = {0.5f, 0.25f, 0.125f}, last = {4.0f};
+  std::vector<float> adv(3), ret(3);
+  ComputeAdvantages(r, v, last, {}, 0.9, 1.0, adv, ret);
+  EXPECT_NEAR(ret[2], 3 + 0.9 * 4, 1e-5);
+  EXPECT_NEAR(ret[1], 2 + 0.9 * ret[2], 1e-5);
+  EXPECT_NEAR(ret[0], 1 + 0.9 * ret[1], 1e-5);
+  for (int t = 0; t < 3; ++t) EXPECT_NEAR(adv[t], ret[t] - v[t], 1e-5);
+}
+
+TEST(A2CAdvantages, GaeByHand) {
+  const Rollout r = ThreeSteps();
+  const std::vector<float> v = {0.5f, 0.25f, 0.125f}, last = {4.0f};
+  std::vector<float> adv(3), ret(3);
+  const double g = 0.9, l = 0.5;
+  ComputeAdvantages(r, v, last, {}, g, l, adv, ret);
+  const double d2 = 3 + g * 4 - 0.125, d1 = 2 + g * 0.125 - 0.25, d0 = 1 + g * 0.25 - 0.5;
+  EXPECT_NEAR(adv[2], d2, 1e-5);
+  EXPECT_NEAR(adv[1], d1 + g * l * d2, 1e-5);
+  EXPECT_NEAR(adv[0], d0 + g * l * (d1 + g * l * d2), 1e-5);
+  EXPECT_NEAR(ret[0], adv[0] + 0.5, 1e-5);
+}
+
+TEST(A2CAdvantages, TerminationStopsAndTruncationBootstrapsFromFinalObservation) {
+  Rollout r = ThreeSteps();
+  r.terminated = {1, 0, 0};  // episode ends at t=0: no bootstrap
+  r.truncated = {0, 1, 0};   // timeout at t=1: bootstrap from V(final obs) = 10
+  r.truncated_index = {1};
+  r.truncated_obs = {0};
+  const std::vector<float> v = {0.5f, 0.25f, 0.125f}, last = {4.0f}, trunc = {10.0f};
+  std::vector<float> adv(3), ret(3);
+  ComputeAdvantages(r, v, last, trunc, 0.9, 1.0, adv, ret);
+  EXPECT_NEAR(ret[0], 1.0, 1e-6);
+  EXPECT_NEAR(ret[1], 2 + 0.9 * 10, 1e-5);  // not 0.125 (the next episode's start)
+  EXPECT_NEAR(ret[2], 3 + 0.9 * 4, 1e-5);
+}
+
+TEST(A2COptimizer, RmspropTfLikeByHand) {
+  Optimizer opt({.kind = "rmsprop", .rms_alpha = 0.99, .rms_eps = 1e-5}, 2);
+  std::vector<float> p = {1.0f, -2.0f};
+  const std::vector<float> g = {0.5f, -3.0f};
+  opt.Step(p, g, 0.1);
+  // s = 0.99 * 1 + 0.01 g^2; p -= lr g / sqrt(s + eps)
+  const double s0 = 0.99 + 0.01 * 0.25, s1 = 0.99 + 0.01 * 9;
+  EXPECT_NEAR(p[0], 1.0 - 0.1 * 0.5 / std::sqrt(s0 + 1e-5), 1e-6);
+  EXPECT_NEAR(p[1], -2.0 + 0.1 * 3.0 / std::sqrt(s1 + 1e-5), 1e-6);
+  opt.Step(p, g, 0.1);
+  const double s0b = 0.99 * s0 + 0.01 * 0.25;
+  EXPECT_NEAR(p[0], 1.0 - 0.05 / std::sqrt(s0 + 1e-5) - 0.05 / std::sqrt(s0b + 1e-5), 1e-6);
+}
+
+TEST(A2COptimizer, AdamByHand) {
+  Optimizer opt({.kind = "adam"}, 1);
+  std::vector<float> p = {1.0f};
+  opt.Step(p, std::vector<float>{2.0f}, 0.01);
+  EXPECT_NEAR(p[0], 1.0 - 0.01, 1e-6);  // first step: m_hat / sqrt(v_hat) = sign(g)
+  opt.Step(p, std::vector<float>{-1.0f}, 0.01);
+  const double m = 0.9 * 0.2 + 0.1 * -1.0, v = 0.999 * 0.004 + 0.001 * 1.0;
+  const double step = 0.01 * (m / (1 - 0.81)) / (std::sqrt(v / (1 - 0.999 * 0.999)) + 1e-8);
+  EXPECT_NEAR(p[0], 0.99 - step, 1e-6);
+}
+
+TEST(A2COptimizer, LinearSchedule) {
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate("constant", 1e-3, 50, 100), 1e-3);
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate("linear", 1e-3, 25, 100), 0.75e-3);
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate("linear", 1e-3, 200, 100), 0.0);
+}
+
+Rollout RandomRollout(int envs, int steps, int obs, int actions, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Rollout r;
+  r.num_envs = envs;
+  r.n_steps = steps;
+  r.obs_size = obs;
+  const size_t n = static_cast<size_t>(envs) * steps;
+  for (size_t i = 0; i < n * obs; ++i) r.obs.push_back(static_cast<float>(UniformUnit(rng)) * 4);
+  for (size_t i = 0; i < n; ++i) {
+    r.actions.push_back(static_cast<int32_t>(rng() % actions));
+    r.rewards.push_back(static_cast<float>(UniformUnit(rng)));
+    r.terminated.push_back(i % 7 == 3);
+    r.truncated.push_back(i % 11 == 5);
+    if (i % 11 == 5 && i % 7 != 3) {
+      r.truncated_index.push_back(static_cast<int32_t>(i));
+      for (int k = 0; k < obs; ++k) r.truncated_obs.push_back(1.0f);
+    }
+  }
+  r.last_obs.assign(static_cast<size_t>(envs) * obs, 0.5f);
+  return r;
+}
+
+TEST(A2CLearnerTest, DeterministicAndImproves) {
+  NetworkOptions net;
+  A2COptions a2c;
+  const NetworkShape shape = ShapeFor(net, 3, 4);
+  A2CLearner a(net, a2c, shape, 7, 1000), b(net, a2c, shape, 7, 1000);
+  const Rollout r = RandomRollout(4, 5, 3, 4, 1);
+  for (int i = 0; i < 5; ++i) {
+    const A2CStats sa = a.Update({&r, 1}), sb = b.Update({&r, 1});
+    EXPECT_FALSE(sa.skipped);
+    EXPECT_EQ(sa.policy_loss, sb.policy_loss);
+    EXPECT_GT(sa.grad_norm, 0.0);
+  }
+  EXPECT_TRUE(
+      std::equal(a.net().params().begin(), a.net().params().end(), b.net().params().begin()));
+  EXPECT_EQ(a.version(), 5u);
+  EXPECT_EQ(a.env_steps(), 100);
+}
+
+// The update runs in 64-row chunks on one thread or the two networks on two: the same bits
+// either way, over batches of several chunks with terminations and truncations.
+TEST(A2CLearnerTest, OneThreadAndTwoThreadsGiveTheSameBits) {
+  NetworkOptions net;
+  net.hidden = {48, 40};
+  A2COptions a2c;
+  const NetworkShape shape = ShapeFor(net, 5, 4);
+  A2CLearner one(net, a2c, shape, 3, 100000, 1), two(net, a2c, shape, 3, 100000, 2);
+  EXPECT_EQ(one.update_threads(), 1);
+  EXPECT_EQ(two.update_threads(), 2);
+  for (int i = 0; i < 6; ++i) {
+    const Rollout r = RandomRollout(9, 17, 5, 4, 20 + i);  // 153 rows: chunks of 64, 64, 25
+    const A2CStats a = one.Update({&r, 1}), b = two.Update({&r, 1});
+    ASSERT_FALSE(a.skipped);
+    EXPECT_EQ(a.policy_loss, b.policy_loss);
+    EXPECT_EQ(a.value_loss, b.value_loss);
+    EXPECT_EQ(a.entropy, b.entropy);
+    EXPECT_EQ(a.grad_norm, b.grad_norm);
+  }
+  EXPECT_TRUE(
+      std::equal(one.net().params().begin(), one.net().params().end(), two.net().params().begin()));
+  EXPECT_EQ(one.optimizer().second_moment(), two.optimizer().second_moment());
+}
+
+// The chunked, two-thread update computes the whole-batch loss and gradient of
+// A2CLossAndGradient (to float round-off: the chunks add in another order).
+TEST(A2CLearnerTest, ChunkedUpdateFollowsTheWholeBatchGradient) {
+  NetworkOptions net;
+  net.hidden = {32, 32};
+  net.normalize_observations = false;
+  A2COptions a2c;
+  a2c.normalize_advantage = false;
+  const NetworkShape shape = ShapeFor(net, 5, 4);
+  A2CLearner learner(net, a2c, shape, 3, 100000, 2);
+  const ActorCritic before = learner.net();
+  Rollout r = RandomRollout(10, 15, 5, 4, 4);
+  r.truncated.assign(r.truncated.size(), 0);
+  r.truncated_index.clear();
+  r.truncated_obs.clear();
+  const A2CStats stats = learner.Update({&r, 1});
+  // The same loss by hand: advantages from the critic's values, then one gradient.
+  Eigen::Map<const MatrixRM> obs(r.obs.data(), 150, 5);
+  Eigen::VectorXf values, last;
+  before.Values(obs, &values);
+  before.Values(Eigen::Map<const MatrixRM>(r.last_obs.data(), 10, 5), &last);
+  std::vector<float> adv(150), ret(150);
+  ComputeAdvantages(r, {values.data(), 150}, {last.data(), 10}, {}, a2c.gamma, a2c.gae_lambda, adv,
+                    ret);
+  std::vector<float> grad(before.param_count());
+  A2CLossWorkspace ws;
+  const A2CLossTerms terms =
+      A2CLossAndGradient(before, obs, r.actions, adv, ret, a2c.vf_coef, a2c.ent_coef, grad, &ws);
+  EXPECT_NEAR(stats.policy_loss, terms.policy_loss, 1e-5);
+  EXPECT_NEAR(stats.value_loss, terms.value_loss, 1e-4 * std::abs(terms.value_loss));
+  double sq = 0.0;
+  for (float g : grad) sq += static_cast<double>(g) * g;
+  EXPECT_NEAR(stats.grad_norm, std::sqrt(sq), 1e-4 * std::sqrt(sq));
+}
+
+TEST(A2CLearnerTest, FitsTheValuesOfAFixedBatch) {
+  // Complete episodes (each env terminates at its last step): returns do not depend on V, so
+  // repeated updates must shrink the value loss.
+  NetworkOptions net;
+  A2COptions a2c;
+  a2c.learning_rate = 3e-3;
+  A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000);
+  Rollout episodes = RandomRollout(4, 5, 3, 4, 9);
+  episodes.truncated.assign(20, 0);
+  episodes.truncated_index.clear();
+  episodes.truncated_obs.clear();
+  episodes.terminated.assign(20, 0);
+  for (int e = 0; e < 4; ++e) episodes.terminated[4 * 4 + e] = 1;
+  const double first = learner.Update({&episodes, 1}).value_loss;
+  double last = first;
+  for (int i = 0; i < 300; ++i) last = learner.Update({&episodes, 1}).value_loss;
+  EXPECT_LT(last, 0.2 * first);
+}
+
+TEST(A2CLearnerTest, NonFiniteRewardSkipsTheUpdate) {
+  NetworkOptions net;
+  A2COptions a2c;
+  A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000);
+  Rollout r = RandomRollout(2, 5, 3, 4, 2);
+  r.rewards[3] = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> before(learner.net().params().begin(), learner.net().params().end());
+  const A2CStats stats = learner.Update({&r, 1});
+  EXPECT_TRUE(stats.skipped);
+  EXPECT_EQ(learner.skipped_updates(), 1);
+  EXPECT_TRUE(std::equal(before.begin(), before.end(), learner.net().params().begin()));
+  EXPECT_TRUE(learner.net().AllFinite());
+}
+
+TEST(A2CLearnerTest, RolloutThatDoesNotFitIsRefused) {
+  NetworkOptions net;
+  A2COptions a2c;
+  A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000);
+  Rollout wrong_obs = RandomRollout(2, 5, 4, 4, 3);
+  EXPECT_THROW(learner.Update({&wrong_obs, 1}), std::invalid_argument);
+  Rollout wrong_action = RandomRollout(2, 5, 3, 4, 3);
+  wrong_action.actions[0] = 4;
+  EXPECT_THROW(learner.Update({&wrong_action, 1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dronerl

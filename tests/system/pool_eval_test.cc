@@ -1,0 +1,224 @@
+// Evaluation on the pool with real processes on loopback: pool results equal `dronerl eval
+// --local` for the same routes and checkpoint; a worker killed (kill -9) mid-job loses and
+// double-counts no route; an eval-role worker does not stall training and the periodic
+// evaluation lands in metrics.csv. Plus the scheduler's bookkeeping in one process.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <sstream>
+
+#include "common/config/config.h"
+#include "common/net/eval_wire.h"
+#include "common/rl/checkpoint.h"
+#include "common/sim/env_factory.h"
+#include "learner/eval_scheduler.h"
+#include "tests/system/dist_harness.h"
+#include "tools/pool_eval_client.h"
+#include "worker/task_runner.h"
+
+namespace dronerl {
+namespace {
+
+using testing::BinPath;
+using testing::ConfigPath;
+using testing::LocalCluster;
+using testing::ReadFile;
+using testing::TempDir;
+using testing::WaitFor;
+
+// The report JSON without its wall-clock fields (the evaluation's and the A* planner's search
+// times), the only ones that may differ between runs.
+std::string WithoutWallTime(std::string json) {
+  for (const char* key : {"\"wall_s\"", "\"plan_ms_mean\"", "\"plan_ms_max\""}) {
+    const auto at = json.find(key);
+    if (at == std::string::npos) continue;
+    const auto end = json.find_first_of(",}", at);
+    json.erase(at, end - at);
+  }
+  return json;
+}
+
+std::vector<std::string> ServingSets() {
+  auto sets = testing::FastClusterSets();
+  sets.insert(sets.end(), {"cluster.serve_after_training=true", "train.total_env_steps=1000"});
+  return sets;
+}
+
+// A learner on smoke.yaml that trains briefly, then serves with `workers` train-role workers.
+void StartServingCluster(LocalCluster& cluster, int workers) {
+  cluster.StartLearner(ConfigPath("smoke.yaml"), ServingSets());
+  for (int i = 0; i < workers; ++i) cluster.StartWorker(2);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        const auto s = cluster.Status();
+        return s.state() == "serving" && static_cast<int>(s.workers_alive()) == workers;
+      },
+      30000))
+      << cluster.LearnerLog();
+}
+
+int RunDronerl(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv = {BinPath("dronerl")};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess child(argv, log);
+  return child.Wait(60000).value_or(-1);
+}
+
+TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  StartServingCluster(cluster, 2);
+  const std::string checkpoint = cluster.Status().last_checkpoint();
+  ASSERT_FALSE(checkpoint.empty());
+  for (const std::string agent : {"policy", "astar"}) {
+    const std::string count = agent == "policy" ? "24" : "4";
+    const std::vector<std::string> common = {
+        "eval", "--agent", agent, "--checkpoint", checkpoint, "--routes", "eval", "--count", count};
+    auto pool = common, local = common;
+    pool.insert(pool.end(), {"--learner", cluster.control(), "--json", dir / (agent + "_pool.json"),
+                             "--csv", dir / (agent + "_pool.csv"), "--timeout-s", "60"});
+    local.insert(local.end(), {"--local", "--json", dir / (agent + "_local.json"), "--csv",
+                               dir / (agent + "_local.csv")});
+    ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
+    ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadFile(dir / "local.out");
+    const std::string pool_csv = ReadFile(dir / (agent + "_pool.csv"));
+    EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), std::stoi(count)) << agent;
+    EXPECT_EQ(pool_csv, ReadFile(dir / (agent + "_local.csv"))) << agent;
+    EXPECT_EQ(WithoutWallTime(ReadFile(dir / (agent + "_pool.json"))),
+              WithoutWallTime(ReadFile(dir / (agent + "_local.json"))))
+        << agent;
+  }
+  EXPECT_NE(cluster.LearnerLog().find("evaluation job 2 done"), std::string::npos);
+}
+
+TEST(PoolEval, AKilledWorkersRoutesAreFlownOnceByAnother) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  StartServingCluster(cluster, 2);
+  wire::EvalJob job;
+  job.set_agent("astar");
+  job.set_route_set("eval");
+  for (int id = 0; id < 20; ++id) job.add_route_ids(id);  // two tasks: one per worker
+  PoolEvalAnswer answer;
+  std::string failure;
+  std::thread client([&] {
+    try {
+      answer = RunPoolEvaluation(cluster.control(), job, 60000);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both tasks are flying
+  cluster.worker(0).Signal(SIGKILL);
+  client.join();
+  ASSERT_TRUE(failure.empty()) << failure << "\n" << cluster.LearnerLog();
+  EXPECT_EQ(answer.tasks_reassigned, 1u) << cluster.LearnerLog();
+  ASSERT_EQ(answer.results.size(), 20u);
+  // Each route once, in order, and what one process flies for it.
+  const Config config = LoadConfig(ConfigPath("smoke.yaml"));
+  wire::Task task;
+  task.set_agent("astar");
+  task.set_route_set("eval");
+  task.mutable_route_ids()->CopyFrom(job.route_ids());
+  const wire::TaskResult local = RunTask(task, SharedWorld(config.env), config, 2);
+  ASSERT_TRUE(local.error().empty()) << local.error();
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(answer.results[i].route, i);
+    EXPECT_EQ(static_cast<int>(answer.results[i].outcome), local.results(i).outcome()) << i;
+    EXPECT_EQ(answer.results[i].steps, local.results(i).steps()) << i;
+    EXPECT_EQ(answer.results[i].path_length_m, local.results(i).path_length_m()) << i;
+  }
+}
+
+TEST(PoolEval, AnEvalWorkerDoesNotStallTrainingAndFeedsMetrics) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  auto sets = testing::FastClusterSets();
+  sets.insert(sets.end(), {"train.total_env_steps=20000", "eval.every_iters=100",
+                           "eval.routes_during_training=20", "train.log_every_s=0.2"});
+  cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
+  // The eval worker first, ready (it has heartbeated) before training starts.
+  cluster.StartWorker(2, "eval");
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().workers_size() == 1; }, 10000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  cluster.StartWorker(2, "train");
+  ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
+  const std::string log = cluster.LearnerLog();
+  EXPECT_EQ(log.find("lagging"), std::string::npos) << log;
+  EXPECT_NE(log.find("role eval"), std::string::npos) << log;
+  // The periodic evaluation flew on the eval worker (a pool job), not in the learner.
+  EXPECT_NE(log.find("periodic evaluation (pool job 1): 20 routes"), std::string::npos) << log;
+  // metrics.csv: the header's last column, and at least one row with a value in it.
+  std::ifstream metrics(dir / "run/metrics.csv");
+  std::string header, line;
+  std::getline(metrics, header);
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "eval_success_rate");
+  int with_eval = 0, rows = 0;
+  while (std::getline(metrics, line)) {
+    ++rows;
+    with_eval += line.back() != ',';
+  }
+  EXPECT_GE(with_eval, 1) << ReadFile(dir / "run/metrics.csv");
+  EXPECT_GT(rows, with_eval);
+  // The periodic check flies training routes and keeps the best policy as best.pb: a whole
+  // checkpoint of an iteration it evaluated.
+  EXPECT_NE(log.find("on the training routes at iteration"), std::string::npos) << log;
+  proto::Checkpoint best;
+  ASSERT_TRUE(ReadCheckpointFile(dir / "run/checkpoints/best.pb", &best).ok());
+  EXPECT_EQ(best.counters().iterations() % 100, 0);
+  EXPECT_GT(best.weights().params_size(), 0);
+}
+
+wire::TaskResult ResultFor(const wire::Task& task, int outcome) {
+  wire::TaskResult r;
+  r.set_job_id(task.job_id());
+  r.set_task_id(task.task_id());
+  for (int id : task.route_ids()) {
+    auto* route = r.add_results();
+    route->set_route_id(id);
+    route->set_outcome(outcome);
+  }
+  return r;
+}
+
+TEST(EvalScheduler, EachRouteOnceThroughLossAndDuplicates) {
+  EvalScheduler scheduler(3);
+  EvalJobSpec spec;
+  spec.agent = "astar";
+  spec.route_ids = {5, 6, 7, 8, 9, 10, 11};  // tasks of 3, 3, 1
+  const uint64_t job = scheduler.Submit(spec, 0.0);
+  auto assigned = scheduler.Assign({1, 2});
+  ASSERT_EQ(assigned.size(), 2u);
+  EXPECT_EQ(assigned[0].second.route_ids_size(), 3);
+  scheduler.OnWorkerLost(1);  // its task goes back to the front
+  auto again = scheduler.Assign({2, 3});
+  ASSERT_EQ(again.size(), 1u);  // worker 2 is still busy
+  EXPECT_EQ(again[0].first, 3u);
+  EXPECT_EQ(again[0].second.task_id(), assigned[0].second.task_id());
+  EXPECT_TRUE(scheduler.OnResult(2, ResultFor(assigned[1].second, 1)).ok());
+  EXPECT_TRUE(scheduler.OnResult(3, ResultFor(again[0].second, 2)).ok());
+  // The lost worker answers late after all: ignored and counted, not double-counted.
+  EXPECT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 4)).ok());
+  auto last = scheduler.Assign({1});
+  ASSERT_EQ(last.size(), 1u);
+  wire::TaskResult wrong = ResultFor(last[0].second, 1);
+  wrong.mutable_results(0)->set_route_id(99);
+  EXPECT_FALSE(scheduler.OnResult(1, wrong).ok());  // a route the task does not have
+  EXPECT_TRUE(scheduler.OnResult(1, ResultFor(last[0].second, 1)).ok());
+  const auto done = scheduler.TakeFinished();
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].job_id, job);
+  ASSERT_EQ(done[0].results.size(), 7u);
+  for (size_t i = 0; i < 7; ++i) EXPECT_EQ(done[0].results[i].route_id(), spec.route_ids[i]);
+  EXPECT_EQ(done[0].results[0].outcome(), 2);  // from worker 3, not the late worker 1
+  EXPECT_EQ(done[0].tasks_reassigned, 1u);
+  EXPECT_EQ(done[0].duplicates_ignored, 3u);
+  EXPECT_TRUE(scheduler.idle());
+}
+
+}  // namespace
+}  // namespace dronerl
