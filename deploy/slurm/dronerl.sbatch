@@ -1,13 +1,15 @@
 #!/bin/bash
-# dronerl on Slurm: the learner runs as the job's first task (on its first node), workers run
-# with srun on every other task, all sharing a run directory on shared storage; when the
-# learner ends, the workers are stopped and the job exits with the learner's exit code.
+# dronerl on Slurm: the learner runs on the job's first node, workers run with srun on the
+# others (on a one-node job they share it), all sharing a run directory on shared storage;
+# when the learner ends, the workers get SIGTERM, and the job exits with the learner's exit code.
 #
 #   sbatch --nodes=4 --ntasks-per-node=8 deploy/slurm/dronerl.sbatch
-#   (1 learner + 31 workers; see deploy/slurm/README.md for sizing and the variables below)
+#   (the learner on node 1 with its 8 CPUs, 24 workers on nodes 2-4; see deploy/slurm/README.md
+#   for sizing and the variables below)
 #
 #SBATCH --job-name=dronerl
-#SBATCH --ntasks=2
+#SBATCH --nodes=1
+#SBATCH --ntasks-per-node=2
 #SBATCH --time=24:00:00
 #SBATCH --output=dronerl-%j.out
 #
@@ -32,22 +34,39 @@ CONTROL_PORT=${DRONERL_CONTROL_PORT:-5555}
 WEIGHTS_PORT=${DRONERL_WEIGHTS_PORT:-5556}
 STATUS_PORT=${DRONERL_STATUS_PORT:-5557}
 NTASKS=${SLURM_NTASKS:-1}
-WORKERS=$((NTASKS - 1))
+NNODES=${SLURM_JOB_NUM_NODES:-1}
+# The learner's host is the job's first node, named by Slurm itself; the batch script runs there.
+NODES=$(scontrol show hostnames "$SLURM_JOB_NODELIST")
+LEARNER_HOST=$(head -n 1 <<< "$NODES")
+# The first entry of "8(x4)" or "8,4(x3)": what the job holds on the learner's node.
+first_count() { local first=${1%%,*}; echo "${first%%(*}"; }
+if [ "$NNODES" -gt 1 ]; then
+  # The learner has its node to itself, with every CPU the job holds there (its update
+  # threads); the workers fill the tasks of the other nodes.
+  WORKER_NODES=$(tail -n +2 <<< "$NODES" | paste -sd, -)
+  WORKERS=$((NTASKS - $(first_count "${SLURM_TASKS_PER_NODE:-1}")))
+  LEARNER_CPUS=$(first_count "${SLURM_JOB_CPUS_PER_NODE:-1}")
+else
+  WORKER_NODES=$LEARNER_HOST
+  WORKERS=$((NTASKS - 1))
+  LEARNER_CPUS=${SLURM_CPUS_PER_TASK:-1}
+fi
 if [ "$WORKERS" -lt 1 ]; then
-  echo "dronerl.sbatch: the job needs at least 2 tasks (1 learner + workers), it has $NTASKS" >&2
+  echo "dronerl.sbatch: no task is left for a worker (job: $NTASKS tasks on $NNODES nodes)" >&2
   exit 2
 fi
-
-# The learner's host is the job's first node, named by Slurm itself; the batch script runs there.
-LEARNER_HOST=$(scontrol show hostnames "$SLURM_JOB_NODELIST" | head -n 1)
+# Workers connect to the address Slurm itself reaches the learner's node at (NodeAddr; the
+# node name where they are the same).
+LEARNER_ADDR=$(scontrol show node "$LEARNER_HOST" | sed -n 's/.*NodeAddr=\([^ ]*\).*/\1/p')
+LEARNER_ADDR=${LEARNER_ADDR:-$LEARNER_HOST}
 mkdir -p "$RUN_DIR"
-echo "dronerl.sbatch: job $SLURM_JOB_ID, learner on $LEARNER_HOST, $WORKERS workers on $SLURM_JOB_NODELIST, run dir $RUN_DIR"
+echo "dronerl.sbatch: job $SLURM_JOB_ID, learner on $LEARNER_HOST ($LEARNER_ADDR, $LEARNER_CPUS CPUs), $WORKERS workers on $WORKER_NODES, run dir $RUN_DIR"
 
 learner_args=(--config "$CONFIG" --run-dir "$RUN_DIR"
   --set "cluster.bind_host=$BIND_HOST" --set "cluster.control_port=$CONTROL_PORT"
   --set "cluster.weights_port=$WEIGHTS_PORT" --set "cluster.status_port=$STATUS_PORT"
   --set "cluster.min_workers=$WORKERS")
-worker_args=(--learner "tcp://$LEARNER_HOST:$CONTROL_PORT")
+worker_args=(--learner "tcp://$LEARNER_ADDR:$CONTROL_PORT")
 [ -n "${DRONERL_ENVS:-}" ] && worker_args+=(--envs "$DRONERL_ENVS")
 if [ -n "${DRONERL_KEYS:-}" ]; then
   learner_args+=(--set security.enabled=true
@@ -62,7 +81,8 @@ fi
 [ -n "${DRONERL_SET:-}" ] && learner_args+=(${DRONERL_SET})
 
 # Each step takes exactly the CPUs of its tasks (--exact), so learner and workers never share.
-srun --nodes=1 --ntasks=1 --nodelist="$LEARNER_HOST" --exact --kill-on-bad-exit=1 \
+srun --job-name=dronerl-learner --nodes=1 --ntasks=1 --cpus-per-task="$LEARNER_CPUS" \
+  --nodelist="$LEARNER_HOST" --exact --kill-on-bad-exit=1 \
   "$BIN/dronerl-learner" "${learner_args[@]}" &
 learner_pid=$!
 
@@ -75,7 +95,9 @@ for _ in $(seq 600); do
 done
 echo "dronerl.sbatch: learner endpoints $(cat "$RUN_DIR/endpoints.json" 2>/dev/null || echo '(none yet)')"
 
-srun --ntasks="$WORKERS" --exact --kill-on-bad-exit=0 \
+WORKER_NODE_COUNT=$(tr , '\n' <<< "$WORKER_NODES" | wc -l)
+srun --job-name=dronerl-workers --nodes="$WORKER_NODE_COUNT" --nodelist="$WORKER_NODES" \
+  --ntasks="$WORKERS" --exact --kill-on-bad-exit=0 \
   "$BIN/dronerl-worker" "${worker_args[@]}" &
 workers_pid=$!
 
@@ -85,6 +107,23 @@ stop_all() {
 }
 trap stop_all TERM INT
 
+# Stops the workers with a plain SIGTERM to their own pids, sent on each worker node, and
+# waits for their srun. (Through Slurm, as srun's own forwarding of SIGTERM or scancel
+# --signal=TERM, slurmstepd marks the step cancelled and prints an error line for it, even
+# when every worker exits 0.) The pids come from the local slurmstepd: scontrol listpids.
+stop_workers() {
+  local step
+  step=$(squeue -h -s -j "$SLURM_JOB_ID" -o '%i %j' | awk '$2 == "dronerl-workers" { print $1 }')
+  if [ -n "$step" ]; then
+    srun --job-name=dronerl-stop-workers --overlap --nodes="$WORKER_NODE_COUNT" \
+      --nodelist="$WORKER_NODES" --ntasks="$WORKER_NODE_COUNT" --ntasks-per-node=1 bash -c \
+      'scontrol listpids "$1" "$SLURMD_NODENAME" | awk "NR > 1 { print \$1 }" | xargs -r kill -TERM' \
+      stop "$step" || true
+  fi
+  workers_rc=0
+  wait "$workers_pid" || workers_rc=$?
+}
+
 # A trapped signal interrupts `wait`; keep waiting while the learner writes its checkpoint.
 learner_rc=0
 while :; do
@@ -92,7 +131,7 @@ while :; do
   wait "$learner_pid" || learner_rc=$?
   kill -0 "$learner_pid" 2>/dev/null || break
 done
-echo "dronerl.sbatch: learner exited with $learner_rc; stopping the workers (srun reports them killed)"
-kill -TERM "$workers_pid" 2>/dev/null || true
-wait "$workers_pid" 2>/dev/null || true
+echo "dronerl.sbatch: learner exited with $learner_rc; stopping the workers (SIGTERM)"
+stop_workers
+echo "dronerl.sbatch: workers exited with $workers_rc"
 exit "$learner_rc"

@@ -5,6 +5,11 @@ add_test(NAME ClusterSlurmTest
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(ClusterSlurmTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
                      RUN_SERIAL TRUE)
+add_test(NAME ClusterSlurmMultiNodeTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_multinode_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterSlurmMultiNodeTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150
+                     RUN_SERIAL TRUE)
 add_test(NAME ClusterK8sManifestsTest
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests_test.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

@@ -1,17 +1,22 @@
-# Three "hosts" on one machine for tests, sourced by tests/cluster/multihost_test.sh: network
-# namespaces for the learner and two workers, each with one veth link into a switch namespace
-# holding a bridge. Addresses come from 198.18.0.0/15 (RFC 2544's benchmarking range) and live
-# only inside these namespaces: the machine's own namespace gets no address and no route.
+# "Hosts" on one machine for tests, sourced by tests/cluster/multihost_test.sh and
+# slurm_multinode_test.sh: a network namespace per host, each with one veth link into a switch
+# namespace holding a bridge. Addresses come from 198.18.0.0/15 (RFC 2544's benchmarking range)
+# and live only inside these namespaces: the machine's own namespace gets no address and no route.
+# The hosts are the learner and two workers unless the caller sets NETNS_HOSTS (names) and
+# NETNS_ADDR (name -> address in 198.18.77.0/24) before sourcing this file.
 #
 #   netns_hosts_can_run        # exits 77 with the reason where namespaces cannot be made
-#   netns_hosts_up             # creates ${NETNS_PREFIX}{sw,learner,w1,w2}
+#   netns_hosts_up             # creates ${NETNS_PREFIX}sw and ${NETNS_PREFIX}HOST for each host
 #   netns_run learner CMD...   # runs CMD inside a host's namespace
+#   netns_enter n1 CMD...      # the same, but only the network changes (see below)
 #   netns_link_down w1 / netns_link_up w1   # cuts / restores a host's only link
 #   netns_hosts_down           # deletes everything created (safe to call twice)
 
 NETNS_PREFIX=${NETNS_PREFIX:-drl$$}
-NETNS_HOSTS=(learner w1 w2)
-declare -A NETNS_ADDR=([learner]=198.18.77.1 [w1]=198.18.77.2 [w2]=198.18.77.3)
+if [ -z "${NETNS_HOSTS+set}" ]; then
+  NETNS_HOSTS=(learner w1 w2)
+  declare -A NETNS_ADDR=([learner]=198.18.77.1 [w1]=198.18.77.2 [w2]=198.18.77.3)
+fi
 
 netns_hosts_can_run() {
   if ! command -v ip > /dev/null; then
@@ -43,6 +48,15 @@ netns_run() {
   ip netns exec "$(netns_name "$host")" "$@"
 }
 
+# `ip netns exec` also mounts a fresh /sys for the namespace, which hides /sys/fs/cgroup;
+# daemons that need cgroups (slurmd) enter only the network namespace. Both exec CMD, so $!
+# of a backgrounded call is CMD's own pid.
+netns_enter() {
+  local host=$1
+  shift
+  nsenter --net="/run/netns/$(netns_name "$host")" "$@"
+}
+
 netns_hosts_up() {
   local sw
   sw=$(netns_name sw)
@@ -61,8 +75,13 @@ netns_hosts_up() {
     ip -n "$ns" addr add "${NETNS_ADDR[$host]}/24" dev eth0
     ip -n "$ns" link set eth0 up
   done
-  for _ in $(seq 50); do  # bridge ports may take a moment before they carry traffic
-    netns_reachable w1 learner && netns_reachable w2 learner && return 0
+  # Bridge ports may take a moment before they carry traffic: wait until every host reaches
+  # the first one.
+  local first=${NETNS_HOSTS[0]} all
+  for _ in $(seq 50); do
+    all=1
+    for host in "${NETNS_HOSTS[@]:1}"; do netns_reachable "$host" "$first" || { all=0; break; }; done
+    [ "$all" = 1 ] && return 0
     sleep 0.2
   done
   echo "FAIL: the namespaces cannot reach each other"

@@ -1,9 +1,11 @@
-# A throw-away single-node Slurm cluster for tests, sourced by tests/cluster/*_test.sh:
-# munged, slurmctld and slurmd run as children of the test with every file in $SLURM_TMP,
-# on free ports, and are stopped by slurm_cluster_stop (call it from an EXIT trap).
+# Throw-away Slurm clusters for tests, sourced by tests/cluster/slurm*_test.sh: munged,
+# slurmctld and slurmd run as children of the test with every file in $SLURM_TMP, on free
+# ports, and are stopped by slurm_cluster_stop (call it from an EXIT trap). One node on this
+# machine's loopback, or several nodes in network namespaces (tests/cluster/netns_hosts.sh).
 #
-#   slurm_cluster_start DIR   # DIR: a fresh directory (shared "storage" for the job too)
-#   SLURM_CONF=... sbatch ... # the environment points the Slurm clients at this cluster
+#   slurm_cluster_start DIR                  # DIR: a fresh directory (shared "storage" too)
+#   slurm_netns_cluster_start DIR n1 n2 n3   # slurmctld in netns host ctl, slurmd in n1..n3
+#   "${SLURM_CLIENT[@]}" sbatch ...          # SLURM_CONF in the environment names the cluster
 #   slurm_cluster_stop
 
 # Prints the reason and exits 77 (ctest's SKIP_RETURN_CODE) when this machine cannot run Slurm.
@@ -28,10 +30,63 @@ free_port() {
 }
 
 slurm_cluster_start() {
+  slurm_files_and_munge "$1" || return 1
+  # This machine as the one node: slurmd -C reports its CPUs, sockets and memory.
+  SLURM_NODE=$(hostname -s)
+  SLURM_NODES=("$SLURM_NODE")
+  local node_line
+  node_line=$(slurmd -C | head -1)
+  mkdir -p "$SLURM_TMP/spool/$SLURM_NODE"
+  slurm_write_conf "$SLURM_NODE(127.0.0.1)" "$node_line NodeAddr=127.0.0.1 State=UNKNOWN" "$SLURM_NODE"
+  slurmctld -D -c -f "$SLURM_CONF" > "$SLURM_TMP/log/slurmctld.out" 2>&1 &
+  SLURMCTLD_PID=$!
+  slurmd -D -f "$SLURM_CONF" -N "$SLURM_NODE" > "$SLURM_TMP/log/slurmd.out" 2>&1 &
+  SLURMD_PIDS=($!)
+  slurm_await_idle || return 1
+  echo "slurm: node $SLURM_NODE idle ($node_line)"
+}
+
+# A multi-node cluster: slurmctld in the netns host "ctl", one slurmd per netns host named in
+# $@ (tests/cluster/netns_hosts.sh, already up), each with its own node name and address, all
+# sharing one munged (its socket is a file, which every namespace sees). Every node declares
+# this machine's CPUs and memory, as slurmd -C finds them in each namespace. Slurm clients
+# must then run in the ctl namespace: prefix them with "${SLURM_CLIENT[@]}".
+slurm_netns_cluster_start() {
+  local dir=$1
+  shift
+  slurm_files_and_munge "$dir" || return 1
+  SLURM_NODES=("$@")
+  local hw node nodes_conf=""
+  hw=$(slurmd -C | head -1 | sed 's/^NodeName=[^ ]* //')
+  for node in "${SLURM_NODES[@]}"; do
+    nodes_conf+="NodeName=$node NodeAddr=${NETNS_ADDR[$node]} $hw State=UNKNOWN"$'\n'
+  done
+  local nodelist
+  nodelist=$(IFS=,; echo "${SLURM_NODES[*]}")
+  # slurmctld checks that it runs on SlurmctldHost: the machine's name, at ctl's address.
+  slurm_write_conf "$(hostname -s)(${NETNS_ADDR[ctl]})" "$nodes_conf" "$nodelist"
+  SLURM_CLIENT=(nsenter --net="/run/netns/$(netns_name ctl)")  # a command: timeout runs it too
+  netns_enter ctl slurmctld -D -c -f "$SLURM_CONF" \
+    > "$SLURM_TMP/log/slurmctld.out" 2>&1 &
+  SLURMCTLD_PID=$!
+  SLURMD_PIDS=()
+  for node in "${SLURM_NODES[@]}"; do
+    mkdir -p "$SLURM_TMP/spool/$node"
+    netns_enter "$node" slurmd -D -f "$SLURM_CONF" -N "$node" \
+      > "$SLURM_TMP/log/slurmd-$node.out" 2>&1 &
+    SLURMD_PIDS+=($!)
+  done
+  slurm_await_idle || return 1
+  echo "slurm: nodes ${SLURM_NODES[*]} idle, each in its own namespace ($hw)"
+}
+
+# The cluster's files in $1, a fresh munge key and a munged on a private socket (the host's
+# munge, if any, is untouched); exports SLURM_CONF and starts the reaper.
+slurm_files_and_munge() {
   SLURM_TMP=$1
+  SLURM_CLIENT=()
   mkdir -p "$SLURM_TMP"/{state,spool,log}
   chmod 755 "$SLURM_TMP"
-  # munge: a fresh key and a private socket, so the host's munge (if any) is untouched.
   mkdir -p "$SLURM_TMP/munge"
   chmod 755 "$SLURM_TMP/munge"  # clients of every user must reach the socket
   dd if=/dev/urandom of="$SLURM_TMP/munge/munge.key" bs=1024 count=1 status=none
@@ -47,14 +102,14 @@ slurm_cluster_start() {
   MUNGED_PID=$!
   for _ in $(seq 50); do [ -S "$MUNGE_SOCKET" ] && break; sleep 0.1; done
   [ -S "$MUNGE_SOCKET" ] || { echo "FAIL: munged did not start"; cat "$SLURM_TMP/log/munged.log"; return 1; }
+}
 
-  # This machine as the one node: slurmd -C reports its CPUs, sockets and memory.
-  SLURM_NODE=$(hostname -s)
-  local node_line
-  node_line=$(slurmd -C | head -1)
+# slurm.conf: $1 SlurmctldHost, $2 the node lines, $3 the partition's nodes. Per-node paths
+# use %n (the node name), so several slurmd share one machine.
+slurm_write_conf() {
   cat > "$SLURM_CONF" <<CONF
 ClusterName=dronerltest
-SlurmctldHost=$SLURM_NODE(127.0.0.1)
+SlurmctldHost=$1
 SlurmctldPort=$(free_port)
 SlurmdPort=$(free_port)
 SlurmUser=root
@@ -63,11 +118,11 @@ AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$MUNGE_SOCKET
 StateSaveLocation=$SLURM_TMP/state
-SlurmdSpoolDir=$SLURM_TMP/spool
+SlurmdSpoolDir=$SLURM_TMP/spool/%n
 SlurmctldPidFile=$SLURM_TMP/slurmctld.pid
-SlurmdPidFile=$SLURM_TMP/slurmd.pid
+SlurmdPidFile=$SLURM_TMP/slurmd-%n.pid
 SlurmctldLogFile=$SLURM_TMP/log/slurmctld.log
-SlurmdLogFile=$SLURM_TMP/log/slurmd.log
+SlurmdLogFile=$SLURM_TMP/log/slurmd-%n.log
 SlurmctldDebug=info
 SlurmdDebug=info
 ProctrackType=proctrack/linuxproc
@@ -84,26 +139,24 @@ MailProg=/bin/true
 PlugStackConfig=$SLURM_TMP/plugstack.conf
 KillWait=5
 MinJobAge=600
-$node_line NodeAddr=127.0.0.1 State=UNKNOWN
-PartitionName=test Nodes=$SLURM_NODE Default=YES MaxTime=10 State=UP OverSubscribe=NO
+$2
+PartitionName=test Nodes=$3 Default=YES MaxTime=10 State=UP OverSubscribe=NO
 CONF
   : > "$SLURM_TMP/plugstack.conf"
-  slurmctld -D -c -f "$SLURM_CONF" > "$SLURM_TMP/log/slurmctld.out" 2>&1 &
-  SLURMCTLD_PID=$!
-  slurmd -D -f "$SLURM_CONF" -N "$SLURM_NODE" > "$SLURM_TMP/log/slurmd.out" 2>&1 &
-  SLURMD_PID=$!
-  local state=""
+}
+
+# Waits (30 s at most) until every node of SLURM_NODES is idle.
+slurm_await_idle() {
+  local states="" want
+  want=$(printf 'idle\n%.0s' "${SLURM_NODES[@]}")
   for _ in $(seq 150); do
-    state=$(sinfo -h -n "$SLURM_NODE" -o %T 2>/dev/null || true)
-    [ "$state" = idle ] && break
+    states=$("${SLURM_CLIENT[@]}" sinfo -h -N -o %T 2> /dev/null || true)
+    [ "$states" = "$want" ] && return 0
     sleep 0.2
   done
-  if [ "$state" != idle ]; then
-    echo "FAIL: the Slurm node did not become idle (state '$state')"
-    tail -n 20 "$SLURM_TMP"/log/slurmctld.log "$SLURM_TMP"/log/slurmd.log "$SLURM_TMP"/log/*.out
-    return 1
-  fi
-  echo "slurm: node $SLURM_NODE idle ($node_line)"
+  echo "FAIL: the Slurm nodes did not all become idle (states: $(echo $states))"
+  tail -n 20 "$SLURM_TMP"/log/*.log "$SLURM_TMP"/log/*.out
+  return 1
 }
 
 # Cancels a job and waits (10 s at most) until it has left the node, so its learner can stop
@@ -111,9 +164,9 @@ CONF
 slurm_cancel_and_wait() {
   local job=$1 state deadline=$((SECONDS + 10))
   kill -0 "${SLURMCTLD_PID:-0}" 2> /dev/null || return 0
-  timeout 5 scancel "$job" 2> /dev/null || true
+  timeout 5 "${SLURM_CLIENT[@]}" scancel "$job" 2> /dev/null || true
   while [ $SECONDS -lt $deadline ]; do
-    state=$(timeout 2 scontrol show job "$job" -o 2> /dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p') || true
+    state=$(timeout 2 "${SLURM_CLIENT[@]}" scontrol show job "$job" -o 2> /dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p') || true
     case "$state" in RUNNING | COMPLETING | PENDING | CONFIGURING) sleep 0.1 ;; *) break ;; esac
   done
 }
@@ -124,13 +177,13 @@ slurm_cancel_and_wait() {
 # its environment, and no other process does. Safe to call twice.
 slurm_cluster_stop() {
   local pid
-  for pid in ${SLURMD_PID:-} ${SLURMCTLD_PID:-} ${MUNGED_PID:-}; do
+  for pid in ${SLURMD_PIDS[@]+"${SLURMD_PIDS[@]}"} ${SLURMCTLD_PID:-} ${MUNGED_PID:-}; do
     kill -TERM "$pid" 2>/dev/null || continue
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null || true
     wait "$pid" 2>/dev/null || true
   done
-  SLURMD_PID="" SLURMCTLD_PID="" MUNGED_PID=""
+  SLURMD_PIDS=() SLURMCTLD_PID="" MUNGED_PID=""
   [ -n "${SLURM_CONF:-}" ] && slurm_kill_leftovers "$SLURM_CONF" $$
   return 0
 }

@@ -2,7 +2,8 @@
 # The Slurm launch, for real: starts a single-node Slurm cluster on this machine (munged,
 # slurmctld, slurmd; tests/cluster/slurm_cluster.sh), submits deploy/slurm/dronerl.sbatch with
 # configs/smoke.yaml and CURVE keys, asks the learner for its status while the job runs, and
-# checks the job's exit code, state and checkpoint. Every daemon is stopped on any exit.
+# checks the job's exit code, state and checkpoint, and that the worker stopped at the end
+# exited 0 with no error line from srun. Every daemon is stopped on any exit.
 #   tests/cluster/slurm_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 SOURCE_DIR=$(cd "$1" && pwd)
@@ -84,4 +85,7 @@ checkpoints=$(find "$RUN_DIR" -type f \( -name '*.ckpt' -o -name 'checkpoint*' \
 [ -n "$checkpoints" ] || fail "no checkpoint in $RUN_DIR: $(ls -R "$RUN_DIR")"
 echo "checkpoint: $checkpoints"
 grep -q "learner exited with 0" "$TMP/shared/job.out" || fail "the batch script did not see the learner end cleanly"
+grep -q "workers exited with 0" "$TMP/shared/job.out" || fail "the worker did not exit 0 on SIGTERM"
+bad=$(grep -iwE 'error|killed' "$TMP/shared/job.out" || true)
+[ -z "$bad" ] || fail "the job's output has error or Killed lines: $bad"
 echo "PASS: Slurm job $JOB_ID_DONE completed with exit code 0:0, status answered, checkpoint written"

@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# Slurm across machines, for real on one machine: slurmctld and three slurmd nodes (n1, n2, n3),
+# each in its own network namespace with its own address on a bridge (tests/cluster/
+# netns_hosts.sh, slurm_cluster.sh), one munged. deploy/slurm/dronerl.sbatch runs the learner
+# on n1 and a worker on each of n2 and n3 (checked against the namespaces' own pid lists).
+# Mid-job, n3's link is cut for longer than the heartbeat time-out: the learner drops its
+# worker and trains on with n2's; the link comes back and the worker rejoins (the learner's
+# status shows each stage). The job ends by its wall-time limit: it must complete with exit
+# code 0:0 and a checkpoint, the workers must exit 0 on the SIGTERM that stops them, and the
+# job's output must hold no "error" or "Killed" line from srun or slurmstepd.
+#   tests/cluster/slurm_multinode_test.sh SOURCE_DIR BIN_DIR
+set -euo pipefail
+SOURCE_DIR=$(cd "$1" && pwd)
+BIN_DIR=$(cd "$2" && pwd)
+HERE=$(cd "$(dirname "$0")" && pwd)
+NETNS_HOSTS=(ctl n1 n2 n3)
+declare -A NETNS_ADDR=([ctl]=198.18.77.10 [n1]=198.18.77.11 [n2]=198.18.77.12 [n3]=198.18.77.13)
+source "$HERE/test_helpers.sh"
+source "$HERE/netns_hosts.sh"
+source "$HERE/slurm_cluster.sh"
+slurm_cluster_can_run
+netns_hosts_can_run
+command -v nsenter > /dev/null || { echo "SKIP: nsenter (util-linux) is not installed"; exit 77; }
+
+TMP=$(mktemp -d /tmp/dronerl-slurm-multinode-test.XXXXXX)
+chmod 755 "$TMP"
+JOB_ID=""
+cleanup() {
+  local rc=$?
+  trap "" INT TERM  # a second signal must not cut the clean-up short
+  set +e            # nor a failing command
+  [ -n "$JOB_ID" ] && slurm_cancel_and_wait "$JOB_ID"
+  slurm_cluster_stop
+  netns_hosts_down
+  if [ "$rc" -ne 0 ]; then
+    echo "--- job output and slurm logs (test failed with $rc) ---"
+    cat "$TMP/shared/job.out" 2> /dev/null
+    tail -n 15 "$TMP"/slurm/log/*.log 2> /dev/null
+  fi
+  rm -rf "$TMP"
+  exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+netns_hosts_up
+SLURM_REAPER_REMOVES=$TMP slurm_netns_cluster_start "$TMP/slurm" n1 n2 n3
+slurm() { "${SLURM_CLIENT[@]}" "$@"; }
+
+RUN_DIR=$TMP/shared/run
+KEYS=$TMP/shared/keys
+"$BIN_DIR/dronerl" keygen --out "$KEYS" --name learner > /dev/null
+"$BIN_DIR/dronerl" keygen --out "$KEYS" --name worker > /dev/null
+grep -v '^#' "$KEYS/worker.public" > "$KEYS/allowed_keys"
+
+# Heartbeats every 200 ms, dropped after 5 missed: a 1 s time-out; the cut lasts 3 s. The job
+# stops itself after 30 s of training, enough for every stage below on a busy 2-core machine.
+HEARTBEAT_MS=200
+LIVENESS=5
+TIMEOUT_MS=$((HEARTBEAT_MS * LIVENESS))
+CUT_S=3
+# One task per node: the learner on n1, a worker on n2 and on n3. Each namespace is its own
+# host, so the script's default ports (5555-5557) and bind address (0.0.0.0) serve as they are.
+JOB_ID=$(DRONERL_BIN=$BIN_DIR DRONERL_CONFIG=$SOURCE_DIR/configs/smoke.yaml \
+  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=30
+    --set cluster.heartbeat_interval_ms=$HEARTBEAT_MS --set cluster.heartbeat_liveness=$LIVENESS
+    --set cluster.barrier_timeout_ms=500" \
+  DRONERL_RUN_DIR=$RUN_DIR DRONERL_KEYS=$KEYS DRONERL_ENVS=4 \
+  slurm sbatch --parsable --nodes=3 --ntasks-per-node=1 --time=3 --chdir="$TMP/shared" \
+  -o "$TMP/shared/job.out" "$SOURCE_DIR/deploy/slurm/dronerl.sbatch")
+echo "submitted job $JOB_ID"
+
+job_state() { slurm scontrol show job "$JOB_ID" -o | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p'; }
+# Status is key-less on the learner's loopback: ask from inside n1's namespace.
+status() { netns_run n1 "$PYTHON" "$HERE/status_probe.py" "$RUN_DIR" 1000; }
+# Polls status until the Python condition $1 on it (d) holds, for up to $2 seconds.
+await() {
+  local deadline=$((SECONDS + $2)) s=""
+  while [ $SECONDS -lt $deadline ]; do
+    if [ -s "$RUN_DIR/endpoints.json" ] && s=$(status 2> /dev/null) && python3_json "$s" "$1"; then
+      LAST_STATUS=$s
+      return 0
+    fi
+    sleep 0.2
+  done
+  LAST_STATUS=${s:-}
+  return 1
+}
+# The pid of program $2 running in host $1's namespace (the kernel's own list, not Slurm's).
+pid_in() {
+  local pid
+  for pid in $(ip netns pids "$(netns_name "$1")"); do
+    [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = "$2" ] && { echo "$pid"; return 0; }
+  done
+  return 1
+}
+
+alive_pids='sorted(w["pid"] for w in d["workers"] if w["alive"])'
+await "d['workers_alive'] == 2 and d['iteration'] >= 10" 60 ||
+  fail "two workers did not train together (job $(job_state)): $LAST_STATUS"
+LEARNER_PID=$(pid_in n1 dronerl-learner) || fail "no learner runs on n1"
+W2=$(pid_in n2 dronerl-worker) || fail "no worker runs on n2"
+W3=$(pid_in n3 dronerl-worker) || fail "no worker runs on n3"
+! pid_in n1 dronerl-worker > /dev/null || fail "a worker runs on the learner's node n1"
+python3_json "$LAST_STATUS" "$alive_pids == sorted([$W2, $W3])" ||
+  fail "the learner's workers are not the processes on n2 and n3: $LAST_STATUS"
+echo "--- status: learner (pid $LEARNER_PID) on n1, workers on n2 (pid $W2) and n3 (pid $W3) ---"
+echo "$LAST_STATUS"
+
+netns_link_down n3
+cut_at=$SECONDS
+echo "cut the link of n3 for ${CUT_S} s (heartbeat time-out ${TIMEOUT_MS} ms)"
+await "$alive_pids == [$W2]" 3 || fail "the learner did not drop n3's worker after the cut: $LAST_STATUS"
+iteration_at_drop=$(python3_json "$LAST_STATUS" 'print(d["iteration"]) or True')
+await "d['iteration'] >= $iteration_at_drop + 10 and $alive_pids == [$W2]" 10 ||
+  fail "training did not go on with n2's worker alone: $LAST_STATUS"
+echo "--- status: n3 cut off, training goes on with n2 ---"
+echo "$LAST_STATUS"
+sleep $((CUT_S - (SECONDS - cut_at) > 0 ? CUT_S - (SECONDS - cut_at) : 0))
+netns_link_up n3
+echo "restored the link of n3"
+await "$alive_pids == sorted([$W2, $W3]) and all(w['env_steps'] > 0 for w in d['workers'] if w['alive'])" 15 ||
+  fail "n3's worker did not rejoin and train: $LAST_STATUS"
+echo "--- status: n3's worker rejoined ---"
+echo "$LAST_STATUS"
+
+# The job ends by itself (train.max_wall_s).
+state=""
+for _ in $(seq 600); do
+  state=$(job_state)
+  case "$state" in PENDING | RUNNING | CONFIGURING | COMPLETING) sleep 0.2 ;; *) break ;; esac
+done
+job_line=$(slurm scontrol show job "$JOB_ID" -o)
+JOB_ID_DONE=$JOB_ID
+JOB_ID=""  # finished: nothing to cancel
+exit_code=$(sed -n 's/.* ExitCode=\([0-9:]*\).*/\1/p' <<< "$job_line")
+echo "--- job output ---"
+cat "$TMP/shared/job.out"
+echo "--- job $JOB_ID_DONE: state $state, exit code $exit_code ---"
+[ "$state" = COMPLETED ] || fail "job state is '$state', not COMPLETED"
+[ "$exit_code" = "0:0" ] || fail "job exit code is '$exit_code', not 0:0"
+grep -q "learner exited with 0" "$TMP/shared/job.out" || fail "the learner did not exit 0"
+grep -q "workers exited with 0" "$TMP/shared/job.out" || fail "the workers did not exit 0 on SIGTERM"
+bad=$(grep -iwE 'error|killed' "$TMP/shared/job.out" || true)
+[ -z "$bad" ] || fail "the job's output has error or Killed lines: $bad"
+checkpoint=$(find "$RUN_DIR/checkpoints" -type f -name 'checkpoint-*.pb' 2> /dev/null | head -n 1)
+[ -n "$checkpoint" ] || fail "no checkpoint in $RUN_DIR/checkpoints: $(ls -R "$RUN_DIR")"
+echo "PASS: learner on n1, workers on n2 and n3; n3 cut off ${CUT_S} s, dropped, rejoined; job $JOB_ID_DONE completed 0:0 with $checkpoint; workers exited 0"
