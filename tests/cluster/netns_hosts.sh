@@ -91,7 +91,7 @@ netns_hosts_up() {
 # True when host $1 reaches host $2 over TCP within 1 s (a refused connection counts: the
 # peer's kernel answered). No ping needed.
 netns_reachable() {
-  netns_run "$1" python3 -c '
+  netns_run "$1" "${PYTHON:-python3}" -c '
 import socket, sys
 try:
     socket.create_connection((sys.argv[1], 9), timeout=1).close()

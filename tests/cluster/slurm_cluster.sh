@@ -26,7 +26,7 @@ slurm_cluster_can_run() {
 
 # A TCP port nobody listens on now (the kernel picks it).
 free_port() {
-  python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+  "${PYTHON:-python3}" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
 }
 
 slurm_cluster_start() {
@@ -188,26 +188,26 @@ slurm_cluster_stop() {
   return 0
 }
 
-# Kills every process whose environment holds SLURM_CONF=$1, except pid $2 (the caller).
+# Kills every process whose environment holds SLURM_CONF=$1, except pid $2 (the caller). One
+# grep reads every environment (NUL-separated entries, -z), which stays quick on a busy machine.
 slurm_kill_leftovers() {
   local environ pid
-  for environ in /proc/[0-9]*/environ; do
+  for environ in $(grep -lzxF "SLURM_CONF=$1" /proc/[0-9]*/environ 2> /dev/null); do
     pid=${environ#/proc/}
     pid=${pid%/environ}
     [ "$pid" = "$2" ] && continue
-    if { tr '\0' '\n' < "$environ"; } 2> /dev/null | grep -qxF "SLURM_CONF=$1"; then
-      kill -KILL "$pid" 2> /dev/null || true
-    fi
+    kill -KILL "$pid" 2> /dev/null || true
   done
 }
 
 # If the test itself is killed (SIGKILL from a time-out), a detached watcher without SLURM_CONF
 # in its own environment still kills the cluster and removes its files (SLURM_TMP, or the
-# directory SLURM_REAPER_REMOVES names).
+# directory SLURM_REAPER_REMOVES names) and the network namespaces SLURM_REAPER_NETNS names.
 slurm_start_reaper() {
   local test_pid=$$ conf=$SLURM_CONF dir=${SLURM_REAPER_REMOVES:-$SLURM_TMP}
   env -u SLURM_CONF setsid bash -c "$(declare -f slurm_kill_leftovers)
     while kill -0 $test_pid 2> /dev/null; do sleep 0.5; done
     slurm_kill_leftovers '$conf' \$\$
+    for ns in ${SLURM_REAPER_NETNS:-}; do ip netns del \$ns 2> /dev/null; done
     rm -rf '$dir'" > /dev/null 2>&1 < /dev/null &
 }

@@ -43,8 +43,12 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+# Stage messages carry the seconds since the test started.
+say() { echo "[${SECONDS} s] $*"; }
 netns_hosts_up
-SLURM_REAPER_REMOVES=$TMP slurm_netns_cluster_start "$TMP/slurm" n1 n2 n3
+say "namespaces up: ${NETNS_HOSTS[*]}"
+SLURM_REAPER_REMOVES=$TMP SLURM_REAPER_NETNS=$(for h in sw "${NETNS_HOSTS[@]}"; do printf "%s " "$(netns_name "$h")"; done) \
+  slurm_netns_cluster_start "$TMP/slurm" n1 n2 n3
 slurm() { "${SLURM_CLIENT[@]}" "$@"; }
 
 RUN_DIR=$TMP/shared/run
@@ -54,7 +58,8 @@ KEYS=$TMP/shared/keys
 grep -v '^#' "$KEYS/worker.public" > "$KEYS/allowed_keys"
 
 # Heartbeats every 200 ms, dropped after 5 missed: a 1 s time-out; the cut lasts 3 s. The job
-# stops itself after 30 s of training, enough for every stage below on a busy 2-core machine.
+# stops itself after 25 s of training: every stage below took under 20 s of it on this 2-core
+# machine with a load average of 18.
 HEARTBEAT_MS=200
 LIVENESS=5
 TIMEOUT_MS=$((HEARTBEAT_MS * LIVENESS))
@@ -62,13 +67,13 @@ CUT_S=3
 # One task per node: the learner on n1, a worker on n2 and on n3. Each namespace is its own
 # host, so the script's default ports (5555-5557) and bind address (0.0.0.0) serve as they are.
 JOB_ID=$(DRONERL_BIN=$BIN_DIR DRONERL_CONFIG=$SOURCE_DIR/configs/smoke.yaml \
-  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=30
+  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=25
     --set cluster.heartbeat_interval_ms=$HEARTBEAT_MS --set cluster.heartbeat_liveness=$LIVENESS
     --set cluster.barrier_timeout_ms=500" \
   DRONERL_RUN_DIR=$RUN_DIR DRONERL_KEYS=$KEYS DRONERL_ENVS=4 \
   slurm sbatch --parsable --nodes=3 --ntasks-per-node=1 --time=3 --chdir="$TMP/shared" \
   -o "$TMP/shared/job.out" "$SOURCE_DIR/deploy/slurm/dronerl.sbatch")
-echo "submitted job $JOB_ID"
+say "submitted job $JOB_ID"
 
 job_state() { slurm scontrol show job "$JOB_ID" -o | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p'; }
 # Status is key-less on the learner's loopback: ask from inside n1's namespace.
@@ -104,24 +109,24 @@ W3=$(pid_in n3 dronerl-worker) || fail "no worker runs on n3"
 ! pid_in n1 dronerl-worker > /dev/null || fail "a worker runs on the learner's node n1"
 python3_json "$LAST_STATUS" "$alive_pids == sorted([$W2, $W3])" ||
   fail "the learner's workers are not the processes on n2 and n3: $LAST_STATUS"
-echo "--- status: learner (pid $LEARNER_PID) on n1, workers on n2 (pid $W2) and n3 (pid $W3) ---"
+say "--- status: learner (pid $LEARNER_PID) on n1, workers on n2 (pid $W2) and n3 (pid $W3) ---"
 echo "$LAST_STATUS"
 
 netns_link_down n3
 cut_at=$SECONDS
-echo "cut the link of n3 for ${CUT_S} s (heartbeat time-out ${TIMEOUT_MS} ms)"
+say "cut the link of n3 for ${CUT_S} s (heartbeat time-out ${TIMEOUT_MS} ms)"
 await "$alive_pids == [$W2]" 3 || fail "the learner did not drop n3's worker after the cut: $LAST_STATUS"
 iteration_at_drop=$(python3_json "$LAST_STATUS" 'print(d["iteration"]) or True')
 await "d['iteration'] >= $iteration_at_drop + 10 and $alive_pids == [$W2]" 10 ||
   fail "training did not go on with n2's worker alone: $LAST_STATUS"
-echo "--- status: n3 cut off, training goes on with n2 ---"
+say "--- status: n3 cut off, training goes on with n2 ---"
 echo "$LAST_STATUS"
 sleep $((CUT_S - (SECONDS - cut_at) > 0 ? CUT_S - (SECONDS - cut_at) : 0))
 netns_link_up n3
-echo "restored the link of n3"
+say "restored the link of n3"
 await "$alive_pids == sorted([$W2, $W3]) and all(w['env_steps'] > 0 for w in d['workers'] if w['alive'])" 15 ||
   fail "n3's worker did not rejoin and train: $LAST_STATUS"
-echo "--- status: n3's worker rejoined ---"
+say "--- status: n3's worker rejoined ---"
 echo "$LAST_STATUS"
 
 # The job ends by itself (train.max_wall_s).
@@ -134,9 +139,9 @@ job_line=$(slurm scontrol show job "$JOB_ID" -o)
 JOB_ID_DONE=$JOB_ID
 JOB_ID=""  # finished: nothing to cancel
 exit_code=$(sed -n 's/.* ExitCode=\([0-9:]*\).*/\1/p' <<< "$job_line")
-echo "--- job output ---"
+say "--- job output ---"
 cat "$TMP/shared/job.out"
-echo "--- job $JOB_ID_DONE: state $state, exit code $exit_code ---"
+say "--- job $JOB_ID_DONE: state $state, exit code $exit_code ---"
 [ "$state" = COMPLETED ] || fail "job state is '$state', not COMPLETED"
 [ "$exit_code" = "0:0" ] || fail "job exit code is '$exit_code', not 0:0"
 grep -q "learner exited with 0" "$TMP/shared/job.out" || fail "the learner did not exit 0"
@@ -145,4 +150,4 @@ bad=$(grep -iwE 'error|killed' "$TMP/shared/job.out" || true)
 [ -z "$bad" ] || fail "the job's output has error or Killed lines: $bad"
 checkpoint=$(find "$RUN_DIR/checkpoints" -type f -name 'checkpoint-*.pb' 2> /dev/null | head -n 1)
 [ -n "$checkpoint" ] || fail "no checkpoint in $RUN_DIR/checkpoints: $(ls -R "$RUN_DIR")"
-echo "PASS: learner on n1, workers on n2 and n3; n3 cut off ${CUT_S} s, dropped, rejoined; job $JOB_ID_DONE completed 0:0 with $checkpoint; workers exited 0"
+say "PASS: learner on n1, workers on n2 and n3; n3 cut off ${CUT_S} s, dropped, rejoined; job $JOB_ID_DONE completed 0:0 with $checkpoint; workers exited 0"
