@@ -108,18 +108,26 @@ stop_all() {
 trap stop_all TERM INT
 
 # Stops the workers with a plain SIGTERM to their own pids, sent on each worker node, and
-# waits for their srun. (Through Slurm, as srun's own forwarding of SIGTERM or scancel
-# --signal=TERM, slurmstepd marks the step cancelled and prints an error line for it, even
-# when every worker exits 0.) The pids come from the local slurmstepd: scontrol listpids.
+# waits for their srun. Not through Slurm: srun answers a SIGTERM of its own by SIGKILLing its
+# tasks ("forcing job termination", "task 0: Killed"), and scancel --signal=TERM makes
+# slurmstepd mark the step cancelled with an error line even when every worker exits 0. The
+# pids come from the local slurmstepd: scontrol listpids.
 stop_workers() {
   local step
   step=$(squeue -h -s -j "$SLURM_JOB_ID" -o '%i %j' | awk '$2 == "dronerl-workers" { print $1 }')
   if [ -n "$step" ]; then
+    # shellcheck disable=SC2016  # the single-quoted script expands on each worker node
     srun --job-name=dronerl-stop-workers --overlap --nodes="$WORKER_NODE_COUNT" \
       --nodelist="$WORKER_NODES" --ntasks="$WORKER_NODE_COUNT" --ntasks-per-node=1 bash -c \
       'scontrol listpids "$1" "$SLURMD_NODENAME" | awk "NR > 1 { print \$1 }" | xargs -r kill -TERM' \
       stop "$step" || true
   fi
+  # Should that not reach them (a node down), srun ends the step after 30 s (with SIGKILL).
+  for _ in $(seq 300); do
+    kill -0 "$workers_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -TERM "$workers_pid" 2>/dev/null || true
   workers_rc=0
   wait "$workers_pid" || workers_rc=$?
 }

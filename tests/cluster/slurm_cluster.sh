@@ -154,7 +154,7 @@ slurm_await_idle() {
     [ "$states" = "$want" ] && return 0
     sleep 0.2
   done
-  echo "FAIL: the Slurm nodes did not all become idle (states: $(echo $states))"
+  echo "FAIL: the Slurm nodes did not all become idle (states: ${states//$'\n'/ })"
   tail -n 20 "$SLURM_TMP"/log/*.log "$SLURM_TMP"/log/*.out
   return 1
 }
