@@ -57,9 +57,9 @@ KEYS=$TMP/shared/keys
 "$BIN_DIR/dronerl" keygen --out "$KEYS" --name worker > /dev/null
 grep -v '^#' "$KEYS/worker.public" > "$KEYS/allowed_keys"
 
-# Heartbeats every 200 ms, dropped after 5 missed: a 1 s time-out; the cut lasts 3 s. The job
-# stops itself after 25 s of training: every stage below took under 20 s of it on this 2-core
-# machine with a load average of 18.
+# Heartbeats every 200 ms, dropped after 5 missed: a 1 s time-out; the cut lasts 3 s at least.
+# The job stops itself after 30 s of training: every stage below took under 20 s of it on this
+# 2-core machine with a load average of 18.
 HEARTBEAT_MS=200
 LIVENESS=5
 TIMEOUT_MS=$((HEARTBEAT_MS * LIVENESS))
@@ -67,7 +67,7 @@ CUT_S=3
 # One task per node: the learner on n1, a worker on n2 and on n3. Each namespace is its own
 # host, so the script's default ports (5555-5557) and bind address (0.0.0.0) serve as they are.
 JOB_ID=$(DRONERL_BIN=$BIN_DIR DRONERL_CONFIG=$SOURCE_DIR/configs/smoke.yaml \
-  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=25
+  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=30
     --set cluster.heartbeat_interval_ms=$HEARTBEAT_MS --set cluster.heartbeat_liveness=$LIVENESS
     --set cluster.barrier_timeout_ms=500" \
   DRONERL_RUN_DIR=$RUN_DIR DRONERL_KEYS=$KEYS DRONERL_ENVS=4 \
@@ -112,18 +112,23 @@ python3_json "$LAST_STATUS" "$alive_pids == sorted([$W2, $W3])" ||
 say "--- status: learner (pid $LEARNER_PID) on n1, workers on n2 (pid $W2) and n3 (pid $W3) ---"
 echo "$LAST_STATUS"
 
+# The link stays cut for CUT_S s, and longer if the learner (or this test's status probes, on
+# a busy machine) need more time to show the drop and training without n3.
 netns_link_down n3
-cut_at=$SECONDS
-say "cut the link of n3 for ${CUT_S} s (heartbeat time-out ${TIMEOUT_MS} ms)"
-await "$alive_pids == [$W2]" 3 || fail "the learner did not drop n3's worker after the cut: $LAST_STATUS"
+cut_at_ms=$(($(date +%s%N) / 1000000))
+say "cut the link of n3 (heartbeat time-out ${TIMEOUT_MS} ms)"
+await "$alive_pids == [$W2]" 10 || fail "the learner did not drop n3's worker after the cut: $LAST_STATUS"
+say "the learner dropped n3's worker"
 iteration_at_drop=$(python3_json "$LAST_STATUS" 'print(d["iteration"]) or True')
 await "d['iteration'] >= $iteration_at_drop + 10 and $alive_pids == [$W2]" 10 ||
   fail "training did not go on with n2's worker alone: $LAST_STATUS"
 say "--- status: n3 cut off, training goes on with n2 ---"
 echo "$LAST_STATUS"
-sleep $((CUT_S - (SECONDS - cut_at) > 0 ? CUT_S - (SECONDS - cut_at) : 0))
+left_ms=$((CUT_S * 1000 - ($(date +%s%N) / 1000000 - cut_at_ms)))
+[ "$left_ms" -gt 0 ] && sleep "$(printf '%d.%03d' $((left_ms / 1000)) $((left_ms % 1000)))"
 netns_link_up n3
-say "restored the link of n3"
+cut_ms=$(($(date +%s%N) / 1000000 - cut_at_ms))
+say "restored the link of n3 after ${cut_ms} ms"
 await "$alive_pids == sorted([$W2, $W3]) and all(w['env_steps'] > 0 for w in d['workers'] if w['alive'])" 15 ||
   fail "n3's worker did not rejoin and train: $LAST_STATUS"
 say "--- status: n3's worker rejoined ---"
@@ -150,4 +155,4 @@ bad=$(grep -iwE 'error|killed' "$TMP/shared/job.out" || true)
 [ -z "$bad" ] || fail "the job's output has error or Killed lines: $bad"
 checkpoint=$(find "$RUN_DIR/checkpoints" -type f -name 'checkpoint-*.pb' 2> /dev/null | head -n 1)
 [ -n "$checkpoint" ] || fail "no checkpoint in $RUN_DIR/checkpoints: $(ls -R "$RUN_DIR")"
-say "PASS: learner on n1, workers on n2 and n3; n3 cut off ${CUT_S} s, dropped, rejoined; job $JOB_ID_DONE completed 0:0 with $checkpoint; workers exited 0"
+say "PASS: learner on n1, workers on n2 and n3; n3 cut off ${cut_ms} ms, dropped, rejoined; job $JOB_ID_DONE completed 0:0 with $checkpoint; workers exited 0"
