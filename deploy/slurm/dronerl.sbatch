@@ -81,7 +81,7 @@ fi
 [ -n "${DRONERL_SET:-}" ] && learner_args+=(${DRONERL_SET})
 
 # Each step takes exactly the CPUs of its tasks (--exact), so learner and workers never share.
-srun --job-name=dronerl-learner --nodes=1 --ntasks=1 --cpus-per-task="$LEARNER_CPUS" \
+srun --job-name=dronerl-learner --nodes=1 --ntasks=1 --ntasks-per-node=1 --cpus-per-task="$LEARNER_CPUS" \
   --nodelist="$LEARNER_HOST" --exact --kill-on-bad-exit=1 \
   "$BIN/dronerl-learner" "${learner_args[@]}" &
 learner_pid=$!
