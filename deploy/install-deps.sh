@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
 # Idempotent: installs only what is missing. Run as root (or with sudo).
+#   deploy/install-deps.sh [--containers]
+# --containers adds what the container tests need (tests/cluster/containers_test.sh,
+# kube_play_test.sh): podman with runc, netavark, aardvark-dns (names on a podman network) and
+# iptables, and debootstrap for the base image (deploy/container-base.sh).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
@@ -9,6 +13,9 @@ packages=(
   python3 python3-matplotlib python3-zmq
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
 )
+if [ "${1:-}" = "--containers" ]; then
+  packages+=(podman runc netavark aardvark-dns iptables debootstrap)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
