@@ -55,7 +55,8 @@ rm -f "$ROOT.log"
   [ -z "$SECURITY" ] || echo "deb $SECURITY $SUITE-security main"
 } > "$ROOT/etc/apt/sources.list"
 rm -rf "$ROOT"/var/cache/apt/archives/*.deb "$ROOT"/var/lib/apt/lists/* "$ROOT"/var/log/*.log
-tar --numeric-owner -C "$ROOT" -c . | podman import --quiet --change 'CMD ["/bin/bash"]' - "${TAGS[0]}" > /dev/null
+tar --numeric-owner -C "$ROOT" -c . | podman import --quiet --change 'CMD ["/bin/bash"]' \
+  --change 'ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin' - "${TAGS[0]}" > /dev/null
 podman tag "${TAGS[0]}" "${TAGS[1]}"
 echo "container-base: ${TAGS[*]} made in $(($(date +%s) - start)) s," \
   "$(podman image inspect --format '{{.Size}}' "${TAGS[0]}") bytes"

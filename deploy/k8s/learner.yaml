@@ -37,10 +37,11 @@ spec:
           image: dronerl:0.1.0
           # --resume only when the volume holds a checkpoint (a restarted or moved pod): the
           # learner refuses --resume on an empty run directory.
-          command: [/bin/sh, -c]
+          # tini (the image's init) is PID 1: it hands SIGTERM to the learner and reaps zombies.
+          command: [/usr/bin/tini, --, /bin/sh, -c]
           args:
             - |
-              set -- --config /etc/dronerl/config.yaml --run-dir /var/lib/dronerl/run
+              set -- --config /etc/dronerl/config/config.yaml --run-dir /var/lib/dronerl/run
               if ls /var/lib/dronerl/run/checkpoints/checkpoint-* > /dev/null 2>&1; then
                 set -- "$@" --resume
               fi
@@ -57,7 +58,9 @@ spec:
             readOnlyRootFilesystem: true
             capabilities: {drop: [ALL]}
           volumeMounts:
-            - {name: config, mountPath: /etc/dronerl/config.yaml, subPath: config.yaml, readOnly: true}
+            # The ConfigMap as a directory, not a subPath file: a subPath mount never sees an
+            # edited ConfigMap (and podman kube play 4.3 mounts a subPath as a directory).
+            - {name: config, mountPath: /etc/dronerl/config, readOnly: true}
             - {name: keys, mountPath: /etc/dronerl/keys, readOnly: true}
             - {name: run, mountPath: /var/lib/dronerl/run}
       volumes:
@@ -67,6 +70,7 @@ spec:
           secret:
             secretName: dronerl-keys
             defaultMode: 0440  # group = fsGroup, so the non-root user reads it
+            optional: false  # the default, said: podman kube play 4.3 crashes where it is unset
             items:
               - {key: learner.secret, path: learner.secret}
               - {key: learner.public, path: learner.public}

@@ -22,7 +22,8 @@ spec:
       containers:
         - name: worker
           image: dronerl:0.1.0
-          command: [/usr/local/bin/dronerl-worker]
+          # tini (the image's init) is PID 1: it hands SIGTERM to the worker and reaps zombies.
+          command: [/usr/bin/tini, --, /usr/local/bin/dronerl-worker]
           args: [--learner, "tcp://dronerl-learner:5555", --envs, "16",
                  --server-public-key, /etc/dronerl/keys/learner.public,
                  --secret-key, /etc/dronerl/keys/worker.secret]
@@ -40,6 +41,7 @@ spec:
           secret:
             secretName: dronerl-keys
             defaultMode: 0440  # group = fsGroup, so the non-root user reads it
+            optional: false  # the default, said: podman kube play 4.3 crashes where it is unset
             items:
               - {key: learner.public, path: learner.public}
               - {key: worker.secret, path: worker.secret}

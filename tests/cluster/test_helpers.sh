@@ -37,3 +37,6 @@ stop_pids() {
     wait "$pid" 2> /dev/null || true
   done
 }
+
+# Field $2 of the JSON text $1.
+python3_json_field() { "$PYTHON" -c "import json,sys; print(json.loads(sys.argv[1])[sys.argv[2]])" "$1" "$2"; }
