@@ -100,6 +100,18 @@ for flag in ("--server-public-key", "--secret-key"):
     check(path in worker_files, f"worker {flag} {path} is not mounted")
 check("learner.secret" not in worker_files.values(), "workers must never get the learner's secret")
 
+# The learner's --config is the ConfigMap's config.yaml where the ConfigMap is mounted.
+learner_volumes = {v["name"]: v for v in learner["spec"]["template"]["spec"]["volumes"]}
+config_files = set()
+for mount in learner_container["volumeMounts"]:
+    volume = learner_volumes[mount["name"]]
+    if volume.get("configMap", {}).get("name") == config_map["metadata"]["name"]:
+        config_files.add(mount["mountPath"] if mount.get("subPath") == "config.yaml"
+                         else os.path.join(mount["mountPath"], "config.yaml"))
+config_flag = re.search(r"--config (\S+)", " ".join(learner_container["command"] + learner_container["args"]))
+check(config_flag is not None and config_flag.group(1) in config_files,
+      f"the learner's --config is not the mounted ConfigMap's config.yaml ({config_files})")
+
 # Non-root everywhere, and the same user as the image.
 dockerfile = open(os.path.join(SOURCE, "deploy", "Dockerfile")).read()
 check(len(re.findall(r"^FROM debian:12", dockerfile, re.M)) >= 2, "Dockerfile is not a multi-stage Debian 12 build")
