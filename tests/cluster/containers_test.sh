@@ -87,7 +87,7 @@ podman kill --signal KILL "$P-worker-2" > /dev/null
 wait_status "d['workers_alive'] == 1 and d['iteration'] >= $before + 30" 90 ||
   fail "training did not go on with one worker after the other was killed: $STATUS"
 echo "one worker left: $STATUS" | cut -c1-400
-steps_per_s=$(python3_json_field "$STATUS" steps_per_sec)
+steps_per_s=$(python3_json_field "$STATUS" steps_per_sec | cut -d. -f1)
 
 # SIGTERM everything: the learner writes a final checkpoint; every container exits 0.
 podman stop -t 30 "$P-learner" "$P-worker-1" > /dev/null

@@ -144,7 +144,7 @@ play "$TMP/workers-scaled.yaml" --network "$NET"
 wait_status "d['workers_alive'] == 3 and d['iteration'] >= $before + 30 and all(w['env_steps'] > 0 for w in d['workers'] if w['alive'])" 120 ||
   fail "the added worker replica did not join the running learner: $STATUS"
 echo "three worker pods: $STATUS" | cut -c1-400
-steps_per_s=$(python3_json_field "$STATUS" steps_per_sec)
+steps_per_s=$(python3_json_field "$STATUS" steps_per_sec | cut -d. -f1)
 
 # SIGTERM to every pod (the learner writes its final checkpoint); every container exits 0.
 pods=$(podman pod ps --format '{{.Name}}' --filter label=app.kubernetes.io/name=dronerl)
