@@ -19,13 +19,14 @@ add_test(NAME ClusterMultiHostTest
 set_tests_properties(ClusterMultiHostTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150
                      RUN_SERIAL TRUE)
 # Container tests (podman): behind DRONERL_SLOW_TESTS=1, since the first builds the image of
-# deploy/Dockerfile (~10-20 min on 2 cores; the second takes it from podman's layer cache).
+# deploy/Dockerfile (10-40 min on 2 cores, longer when they are busy; the second takes it from
+# podman's layer cache).
 foreach(t IN ITEMS Containers:containers_test KubePlay:kube_play_test)
   string(REPLACE ":" ";" parts ${t})
   list(GET parts 0 name)
   list(GET parts 1 script)
   add_test(NAME Cluster${name}Test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Cluster${name}Test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3000
+  set_tests_properties(Cluster${name}Test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 5400
                        RUN_SERIAL TRUE)
 endforeach()

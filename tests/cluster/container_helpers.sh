@@ -10,7 +10,7 @@ skip() {
 # Skips (exit 77) with the reason where these tests cannot or should not run.
 container_test_preflight() {
   [ "${DRONERL_SLOW_TESTS:-}" = "1" ] ||
-    skip "container tests build the image (~10-20 min on 2 cores); set DRONERL_SLOW_TESTS=1 to run them"
+    skip "container tests build the image (10-40 min on 2 cores); set DRONERL_SLOW_TESTS=1 to run them"
   [ "$(id -u)" -eq 0 ] || skip "rootful podman needs root"
   command -v podman > /dev/null || skip "no podman; deploy/install-deps.sh --containers installs it"
   command -v runc > /dev/null || skip "no runc; deploy/install-deps.sh --containers installs it"
