@@ -14,7 +14,9 @@
 # Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
 # Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 300: both 1,000-route
 # evaluations, the pictures and shutdown), TRACES (routes with flown paths, default 8),
-# MAIN_JOB_SKIP_BUILD=1 (use the programs already in build/bin).
+# MAIN_JOB_SKIP_BUILD=1 (use the programs already in build/bin), MAIN_JOB_CONFIG (default
+# configs/default.yaml), HELD_OUT_TOWNS (default 1000000-1000009: towns no config trains on,
+# flown after Table 1 with the same policy; HELD_OUT_ROUTES routes each, default 1000).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -24,6 +26,9 @@ SETS=("$@")
 BUDGET_S=${MAIN_JOB_BUDGET_S:-1200}
 RESERVE_S=${EVAL_RESERVE_S:-300}
 TRACES=${TRACES:-8}
+CONFIG=${MAIN_JOB_CONFIG:-configs/default.yaml}
+HELD_OUT_TOWNS=${HELD_OUT_TOWNS:-1000000-1000009}
+HELD_OUT_ROUTES=${HELD_OUT_ROUTES:-1000}
 B=build/bin
 # Debian's python3 has python3-matplotlib; a python3 first on PATH (pyenv, venv) may not.
 PY=${PYTHON:-python3}
@@ -39,7 +44,7 @@ mkdir -p "$RUN"
 
 # 16 envs per worker: 32 in all, the batch configs/default.yaml was tuned with in serial mode
 # (the distributed learner then computes exactly serial mode's updates).
-"$B/dronerl" train --workers 2 --config configs/default.yaml --run-dir "$RUN" \
+"$B/dronerl" train --workers 2 --config "$CONFIG" --run-dir "$RUN" \
   --set train.num_envs=16 --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
   >"$RUN/train.log" 2>&1 &
 cluster_pid=$!
@@ -108,7 +113,27 @@ fi
 stop_cluster
 trap - EXIT
 
-"$B/dronerl" town --config configs/default.yaml "${SETS[@]}" --json >"$RUN/town.json"
+# The same policy on towns it never trained on: each town's own evaluation routes.
+start=$(date +%s)
+if "$B/dronerl" eval --agent policy --checkpoint "$checkpoint" --towns "$HELD_OUT_TOWNS" \
+  --count "$HELD_OUT_ROUTES" --local --json "$RUN/eval_policy_heldout.json" \
+  >"$RUN/eval_heldout.log" 2>&1; then
+  echo "main job: A2C on held-out towns ${HELD_OUT_TOWNS} (${HELD_OUT_ROUTES} routes each):" \
+    "$(( $(date +%s) - start )) s wall"
+  python3 - "$RUN/eval_policy.json" "$RUN/eval_policy_heldout.json" <<'PY'
+import json, sys
+own, held = (json.load(open(p)) for p in sys.argv[1:])
+print("| A2C (best.pb) | reached | crash obstacle | worst town |")
+print("|---|---|---|---|")
+print(f"| default town (seed 1), Table 1 | {own['reached_pct']:.1f} % | {own['crash_obstacle_pct']:.1f} % | - |")
+print(f"| {len(held['towns'])} held-out towns, pooled | {held['reached_pct']:.1f} % | "
+      f"{held['crash_obstacle_pct']:.1f} % | {held['worst_town_reached_pct']:.1f} % |")
+PY
+else
+  echo "main job: the held-out evaluation failed (see $RUN/eval_heldout.log)" >&2
+fi
+
+"$B/dronerl" town --config "$CONFIG" "${SETS[@]}" --json >"$RUN/town.json"
 echo
 "$B/dronerl" report "${reports[@]}" --md "$RUN/table.md"
 echo

@@ -22,6 +22,7 @@ namespace dronerl {
 struct EvalJobSpec {
   std::string agent;               // "policy" or "astar"
   std::string route_set = "eval";  // "eval" or "train"
+  std::optional<uint64_t> town_seed;  // another town than the config's (dronerl eval --towns)
   std::vector<int> route_ids;
   wire::Weights weights;  // the policy's; empty for astar
   std::string client;     // the requester's control-socket routing id; "" = the learner's own

@@ -1,6 +1,7 @@
 // GreedyValidation: FlyRoutes with the PolicyAgent on training routes.
 #include "learner/greedy_validation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -20,6 +21,12 @@ GreedyValidation::GreedyValidation(const Config& config, const std::filesystem::
   routes_ = std::min<int>(config.eval.routes_during_training,
                           static_cast<int>(world_->train_routes().size()));
   threads_ = config.eval.threads;
+  if (const auto towns = SharedTrainingTowns(config.env)) {
+    for (int i = 0; i < std::min(towns->size(), kValidationTowns); ++i)
+      towns_.push_back(towns->Get(i));
+  } else {
+    towns_.push_back(world_);
+  }
   const bool fresh = !std::filesystem::exists(csv_path);
   csv_.open(csv_path, std::ios::app);
   if (fresh)
@@ -29,11 +36,19 @@ GreedyValidation::GreedyValidation(const Config& config, const std::filesystem::
 EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
                                  int64_t env_steps, double wall_s) {
   auto policy = std::make_shared<const PolicySnapshot>(PolicySnapshot{net, norm, version});
-  std::vector<int> ids(routes_);
-  std::iota(ids.begin(), ids.end(), 0);
   const auto start = std::chrono::steady_clock::now();
-  const auto results = FlyRoutes(world_, "train", ids, threads_,
+  std::vector<RouteResult> results;
+  const int per_town = (routes_ + static_cast<int>(towns_.size()) - 1) /
+                       static_cast<int>(towns_.size());
+  for (size_t t = 0; t < towns_.size() && static_cast<int>(results.size()) < routes_; ++t) {
+    const int count = std::min({per_town, routes_ - static_cast<int>(results.size()),
+                                static_cast<int>(towns_[t]->train_routes().size())});
+    std::vector<int> ids(count);
+    std::iota(ids.begin(), ids.end(), 0);
+    const auto flown = FlyRoutes(towns_[t], "train", ids, threads_,
                                  [&] { return std::make_unique<PolicyAgent>(policy); });
+    results.insert(results.end(), flown.begin(), flown.end());
+  }
   const double took =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const EvalReport report = Aggregate("policy", "train", results, took);

@@ -1,12 +1,14 @@
 // Periodic greedy evaluation during drone training (eval.every_iters): the current policy
 // flies the first eval.routes_during_training TRAINING routes (never the evaluation set, so
 // choosing the best checkpoint does not peek at the test routes) -> greedy_eval.csv and the
-// run's best.pb checkpoint (kept by TrainingSession).
+// run's best.pb checkpoint. With training towns (env.town.train_seeds) the routes are
+// spread over the first kValidationTowns of them; otherwise the env's own town (kept by TrainingSession).
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <vector>
 
 #include "common/agents/eval_report.h"
 #include "common/config/config.h"
@@ -15,6 +17,8 @@
 #include "common/sim/world.h"
 
 namespace dronerl {
+
+inline constexpr int kValidationTowns = 10;
 
 class GreedyValidation {
  public:
@@ -30,7 +34,10 @@ class GreedyValidation {
                  int64_t env_steps, double wall_s);
 
  private:
-  std::shared_ptr<const World> world_;
+  std::shared_ptr<const World> world_;  // the env's own town
+  // The towns flown: world_, or with training towns the first few of them (the routes split
+  // evenly), so best.pb is chosen on the towns training sees.
+  std::vector<std::shared_ptr<const World>> towns_;
   int every_iters_ = 0;
   int routes_ = 0;
   int threads_ = 0;

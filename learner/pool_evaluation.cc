@@ -67,6 +67,7 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
   EvalJobSpec spec;
   spec.agent = job.agent();
   spec.route_set = job.route_set();
+  if (job.has_town_seed()) spec.town_seed = job.town_seed();
   spec.route_ids.assign(job.route_ids().begin(), job.route_ids().end());
   if (spec.agent == "policy") spec.weights = job.has_weights() ? job.weights() : current;
   spec.client = client;

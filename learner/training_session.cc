@@ -11,10 +11,28 @@
 #include "learner/rollout_merge.h"
 
 namespace dronerl {
+namespace {
+
+// Towns from kHeldOutTownSeed up measure generalisation: training on one would spoil it.
+const Config& RefuseHeldOutTowns(const Config& config) {
+  if (config.env.kind != "drone") return config;
+  const TownOptions& town = config.env.town;
+  const bool held_out = town.train_seeds.empty()
+                            ? town.seed >= kHeldOutTownSeed
+                            : static_cast<uint64_t>(town.train_seeds[1]) >= kHeldOutTownSeed;
+  if (held_out)
+    throw std::invalid_argument(
+        "env.town: training on town seeds >= " + std::to_string(kHeldOutTownSeed) +
+        " is refused: they are held out for evaluation (set env.town.seed or "
+        "env.town.train_seeds below it; evaluate held-out towns with dronerl eval --towns)");
+  return config;
+}
+
+}  // namespace
 
 TrainingSession::TrainingSession(const Config& config, const std::string& run_dir, bool resume,
                                  int learner_threads)
-    : config_(config),
+    : config_(RefuseHeldOutTowns(config)),
       run_(run_dir, config, resume),
       store_(run_.checkpoints(), config.train.keep_checkpoints),
       window_(config.train.success_window),

@@ -65,7 +65,9 @@ bool TaskRunner::Start(const wire::Task& task) {
   thread_ = std::thread([this, task] {
     wire::TaskResult result;
     try {
-      result = RunTask(task, SharedWorld(config_.env), config_, threads_);
+      EnvOptions env = config_.env;
+      if (task.has_town_seed()) env.town.seed = task.town_seed();
+      result = RunTask(task, SharedWorld(env), config_, threads_);
     } catch (const std::exception& e) {  // the world could not be built
       result.set_job_id(task.job_id());
       result.set_task_id(task.task_id());

@@ -135,7 +135,7 @@ double AStarAgent::FirstBlockedArc() const {
 
 AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed) {
   AStarRouteResult result;
-  std::array<float, kDroneObservationSize> obs{};
+  std::vector<float> obs(static_cast<size_t>(env.observation_size()));  // unused: A* flies by LiDAR
   env.Reset(route, noise_seed, obs);
   route_ = route;
   altitude_m_ = route.target.z();

@@ -6,22 +6,32 @@
 namespace dronerl {
 
 PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy)
-    : policy_(std::move(policy)), obs_(kDroneObservationSize), norm_obs_(kDroneObservationSize) {
+    : policy_(std::move(policy)),
+      obs_(static_cast<size_t>(policy_->net.shape().obs_size)),
+      norm_obs_(obs_.size()) {
   const NetworkShape& shape = policy_->net.shape();
-  if (shape.obs_size != kDroneObservationSize || shape.action_count != kDroneActionCount)
+  // A drone observation is a whole number of 12-float frames (env.sensors.history).
+  if (shape.obs_size <= 0 || shape.obs_size % kDroneObservationSize != 0 ||
+      shape.action_count != kDroneActionCount)
     throw std::invalid_argument("the policy (" + shape.ToString() +
-                                ") does not fit the drone (obs " +
+                                ") does not fit the drone (obs a multiple of " +
                                 std::to_string(kDroneObservationSize) + ", actions " +
                                 std::to_string(kDroneActionCount) + ")");
 }
 
 RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
+  if (env.observation_size() != static_cast<int>(obs_.size()))
+    throw std::invalid_argument("the policy takes " + std::to_string(obs_.size()) +
+                                " observation floats, the drone env gives " +
+                                std::to_string(env.observation_size()) +
+                                " (env.sensors.history differs from the training config)");
   env.Reset(route, noise_seed, obs_);
   trajectory_.clear();
   StepResult step;
   do {
     policy_->norm.Normalize(obs_, norm_obs_);
-    policy_->net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), 1, kDroneObservationSize),
+    policy_->net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), 1,
+                                                   static_cast<Eigen::Index>(norm_obs_.size())),
                         &logits_);
     step = env.Step(GreedyAction({logits_.data(), static_cast<size_t>(logits_.cols())}), obs_);
     if (record_) trajectory_.push_back(env.position());

@@ -94,4 +94,14 @@ inline auto PositiveList() {
   };
 }
 
+// Empty, or [A, B] with 0 <= A <= B: an inclusive range of seeds.
+inline auto SeedRange() {
+  return [](const std::vector<int>& v) -> std::string {
+    if (v.empty()) return "";
+    if (v.size() != 2) return "must be empty or [first, last]";
+    if (v[0] < 0 || v[1] < v[0]) return "must be [first, last] with 0 <= first <= last";
+    return "";
+  };
+}
+
 }  // namespace dronerl

@@ -4,16 +4,24 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "common/config/config_fields.h"
 
 namespace dronerl {
 
+// Town seeds from here up are held out for testing generalisation: never trained on.
+inline constexpr uint64_t kHeldOutTownSeed = 1000000;
+
 // The town's layout (town.h), in the manner of AirSim's Blocks: start zone, town, finish zone
 // along +x. Obstacles keep their whole footprint inside the town's x range and |y| limit, and
 // keep min_gap_m apart from each other in plan view, so a passage always exists at any altitude.
 struct TownOptions {
-  uint64_t seed = 1;             // the town's layout is a pure function of these options
+  uint64_t seed = 1;  // the town's layout is a pure function of these options
+  // Training draws each episode's town from seeds A..B (inclusive) when set, [A, B]; empty:
+  // town `seed` only. Evaluation always flies town `seed`. Seeds from kHeldOutTownSeed up are
+  // the held-out range: training refuses them (no shipped config uses them).
+  std::vector<int> train_seeds;
   double world_min_x_m = -10.0;  // world limits: leaving this box ends the episode
   double world_max_x_m = 110.0;
   double world_half_width_m = 60.0;  // |y| limit
@@ -45,6 +53,7 @@ struct TownOptions {
   template <class V>
   void Visit(V& v) {
     v.Field("seed", seed);
+    v.Field("train_seeds", train_seeds, SeedRange());
     v.Field("world_min_x_m", world_min_x_m, Finite());
     v.Field("world_max_x_m", world_max_x_m, Finite());
     v.Field("world_half_width_m", world_half_width_m, Positive());
@@ -137,6 +146,9 @@ struct SensorOptions {
   int lidar_rays = 360;    // horizontal sweep for the A* agent
   double lidar_range_m = 40.0;
   double lidar_hz = 10.0;  // how often the A* agent scans (simulated)
+  // Observation history: the observation holds the current frame and the history - 1
+  // previous ones, newest first (12 * history floats); 1 is the paper's observation.
+  int history = 1;
 
   template <class V>
   void Visit(V& v) {
@@ -148,6 +160,7 @@ struct SensorOptions {
     v.Field("lidar_rays", lidar_rays, Positive());
     v.Field("lidar_range_m", lidar_range_m, Positive());
     v.Field("lidar_hz", lidar_hz, Positive());
+    v.Field("history", history, Positive());
   }
 };
 
@@ -161,6 +174,18 @@ struct RewardOptions {
   double crash_floor = -100.0;
   double timeout = -100.0;
   double out_of_bounds = -100.0;
+  // Shaping, the paper's own next steps; each is off at 0. Penalties are per decision step.
+  // Slow down next to obstacles: proximity_penalty * speed (m/s) * (1 - front / proximity_m)
+  // while the front sensor reads less than proximity_m.
+  double proximity_m = 5.0;
+  double proximity_penalty = 0.0;
+  // Keep a minimum altitude: low_altitude_penalty * (min_altitude_m - z) below it.
+  double min_altitude_m = 2.0;
+  double low_altitude_penalty = 0.0;
+  // Keep off the world's limits (its sides and ceiling): limits_penalty * (1 - d / margin)
+  // within limits_margin_m of one.
+  double limits_margin_m = 5.0;
+  double limits_penalty = 0.0;
 
   template <class V>
   void Visit(V& v) {
@@ -171,6 +196,12 @@ struct RewardOptions {
     v.Field("crash_floor", crash_floor, Finite());
     v.Field("timeout", timeout, Finite());
     v.Field("out_of_bounds", out_of_bounds, Finite());
+    v.Field("proximity_m", proximity_m, Positive());
+    v.Field("proximity_penalty", proximity_penalty, NonNegative());
+    v.Field("min_altitude_m", min_altitude_m, NonNegative());
+    v.Field("low_altitude_penalty", low_altitude_penalty, NonNegative());
+    v.Field("limits_margin_m", limits_margin_m, Positive());
+    v.Field("limits_penalty", limits_penalty, NonNegative());
   }
 };
 

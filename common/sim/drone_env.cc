@@ -1,6 +1,7 @@
 // DroneEnv: the drone, its two range sensors and its own CollisionWorld on a shared World.
 #include "common/sim/drone_env.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -17,30 +18,49 @@ uint64_t Mix(uint64_t x) {
 
 }  // namespace
 
-DroneEnv::DroneEnv(std::shared_ptr<const World> world)
-    : world_(std::move(world)),
-      options_(world_->options()),
-      collision_(world_->town()),
+DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const TrainingTowns> towns)
+    : home_(std::move(world)),
+      towns_(std::move(towns)),
+      world_(home_),
+      options_(home_->options()),
+      observation_size_(DroneObservationSize(options_)),
+      collision_(std::in_place, home_->town()),
+      history_(static_cast<size_t>(observation_size_ - kDroneObservationSize)),
       drone_(options_.drone),
       front_(RangeSensor::Front(options_.sensors)),
       bottom_(RangeSensor::Bottom(options_.sensors)),
       control_dt_s_(1.0 / options_.drone.control_hz) {}
 
-void DroneEnv::CheckObsSize(std::span<float> obs) {
-  if (obs.size() < static_cast<size_t>(kDroneObservationSize))
+void DroneEnv::CheckObsSize(std::span<float> obs) const {
+  if (obs.size() < static_cast<size_t>(observation_size_))
     throw std::invalid_argument("observation buffer holds " + std::to_string(obs.size()) +
-                                " floats, DroneEnv writes " +
-                                std::to_string(kDroneObservationSize));
+                                " floats, DroneEnv writes " + std::to_string(observation_size_));
+}
+
+void DroneEnv::FlyWorld(std::shared_ptr<const World> world, int town_index) {
+  world_ = std::move(world);
+  town_index_ = town_index;
+  collision_.emplace(world_->town());  // about a microsecond per obstacle
+  ++town_switches_;
 }
 
 void DroneEnv::Reset(uint64_t episode_seed, std::span<float> obs) {
+  if (towns_) {
+    const int index = towns_->IndexFor(episode_seed);
+    if (index != town_index_) FlyWorld(towns_->Get(index), index);
+  }
   const auto& train = world_->train_routes();
   if (train.empty()) throw std::logic_error("DroneEnv::Reset: the world has no training routes");
   const uint64_t mixed = Mix(episode_seed);
-  Reset(train[mixed % train.size()], Mix(mixed), obs);
+  Start(train[mixed % train.size()], Mix(mixed), obs);
 }
 
 void DroneEnv::Reset(const Route& route, uint64_t noise_seed, std::span<float> obs) {
+  if (town_index_ >= 0) FlyWorld(home_, -1);  // evaluation flies the env's own town
+  Start(route, noise_seed, obs);
+}
+
+void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> obs) {
   CheckObsSize(obs);
   route_ = route;
   drone_.Reset(route.start);
@@ -50,7 +70,7 @@ void DroneEnv::Reset(const Route& route, uint64_t noise_seed, std::span<float> o
   distance_to_target_m_ = (route.target - route.start).norm();
   running_ = true;
   summary_ = EpisodeSummary{};
-  WriteObservation(obs);
+  WriteObservation(obs, /*first=*/true);
 }
 
 StepResult DroneEnv::Step(int action, std::span<float> obs) {
@@ -69,7 +89,7 @@ StepResult DroneEnv::StepVelocity(const Eigen::Vector3d& setpoint_mps, std::span
 
 Outcome DroneEnv::CheckPhysicsStep() {
   const Eigen::Vector3d& p = drone_.state().position;
-  const Contact contact = collision_.SphereContact(p, options_.drone.radius_m);
+  const Contact contact = collision_->SphereContact(p, options_.drone.radius_m);
   if (contact.kind == ContactKind::kObstacle) return Outcome::kCollision;
   if (contact.kind == ContactKind::kFloor) return Outcome::kGroundContact;
   const AxisBox& limits = world_->town().limits;
@@ -118,7 +138,11 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
     case Outcome::kOutOfBounds:
       reward += r.out_of_bounds;
       break;
+    case Outcome::kFailure:  // not a drone outcome
+      break;
   }
+  WriteObservation(obs, /*first=*/false);
+  reward -= ShapingPenalty(obs[kObsFront]);
   result.reward = static_cast<float>(reward);
   result.outcome = outcome;
   result.truncated = outcome == Outcome::kTimeout;
@@ -129,11 +153,30 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
   summary_.episode_return += reward;
   summary_.steps += 1;
   summary_.sim_time_s = sim_time_s_;
-  WriteObservation(obs);
   return result;
 }
 
-void DroneEnv::WriteObservation(std::span<float> obs) {
+double DroneEnv::ShapingPenalty(float front_m) const {
+  const RewardOptions& r = options_.reward;
+  const DroneState& s = drone_.state();
+  double penalty = 0.0;
+  if (r.proximity_penalty > 0 && front_m < r.proximity_m)
+    penalty += r.proximity_penalty * s.velocity.norm() * (1.0 - front_m / r.proximity_m);
+  if (r.low_altitude_penalty > 0 && s.position.z() < r.min_altitude_m)
+    penalty += r.low_altitude_penalty * (r.min_altitude_m - s.position.z());
+  if (r.limits_penalty > 0) {
+    const AxisBox& limits = world_->town().limits;
+    const double to_limit =
+        std::min({s.position.x() - limits.min.x(), limits.max.x() - s.position.x(),
+                  s.position.y() - limits.min.y(), limits.max.y() - s.position.y(),
+                  limits.max.z() - s.position.z()});
+    if (to_limit < r.limits_margin_m)
+      penalty += r.limits_penalty * (1.0 - std::max(to_limit, 0.0) / r.limits_margin_m);
+  }
+  return penalty;
+}
+
+void DroneEnv::WriteObservation(std::span<float> obs, bool first) {
   const DroneState& s = drone_.state();
   const Eigen::Vector3d to_target = route_.target - s.position;
   obs[kObsDx] = static_cast<float>(to_target.x());
@@ -146,8 +189,19 @@ void DroneEnv::WriteObservation(std::span<float> obs) {
   obs[kObsYaw] = static_cast<float>(s.yaw_rad);
   obs[kObsRoll] = static_cast<float>(s.roll_rad);
   obs[kObsAltitude] = static_cast<float>(s.position.z());
-  obs[kObsFront] = static_cast<float>(front_.Measure(collision_, s));
-  obs[kObsBottom] = static_cast<float>(bottom_.Measure(collision_, s));
+  obs[kObsFront] = static_cast<float>(front_.Measure(*collision_, s));
+  obs[kObsBottom] = static_cast<float>(bottom_.Measure(*collision_, s));
+  if (history_.empty()) return;
+  // obs = [frame t, frames t-1 .. t-H+1]; history_ keeps the previous frames, newest first.
+  // An episode's first observation repeats its first frame.
+  const size_t frame = kDroneObservationSize;
+  if (first) {
+    for (size_t k = 0; k < history_.size(); k += frame)
+      std::copy(obs.begin(), obs.begin() + frame, history_.begin() + k);
+  }
+  std::copy(history_.begin(), history_.end(), obs.begin() + frame);
+  std::copy_backward(history_.begin(), history_.end() - frame, history_.end());
+  std::copy(obs.begin(), obs.begin() + frame, history_.begin());
 }
 
 }  // namespace dronerl

@@ -14,12 +14,15 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include "common/sim/collision_world.h"
 #include "common/sim/drone_dynamics.h"
 #include "common/sim/env.h"
 #include "common/sim/range_sensor.h"
+#include "common/sim/training_towns.h"
 #include "common/sim/world.h"
 
 namespace dronerl {
@@ -39,21 +42,30 @@ enum DroneObservation : int {
   kObsFront = 10,    // forward distance sensor
   kObsBottom = 11,   // downward distance sensor
 };
-inline constexpr int kDroneObservationSize = 12;
+inline constexpr int kDroneObservationSize = 12;  // one frame
+
+// The observation's size for these options: one frame per step of env.sensors.history.
+inline int DroneObservationSize(const EnvOptions& options) {
+  return kDroneObservationSize * options.sensors.history;
+}
 
 class DroneEnv : public Env {
  public:
-  // Shares `world` (immutable); builds this env's own CollisionWorld from its town.
-  explicit DroneEnv(std::shared_ptr<const World> world);
+  // Shares `world` (immutable); builds this env's own CollisionWorld from its town. With
+  // `towns`, each training episode flies a town drawn from them (evaluation routes always fly
+  // `world`); the CollisionWorld is rebuilt only when the drawn town changes.
+  explicit DroneEnv(std::shared_ptr<const World> world,
+                    std::shared_ptr<const TrainingTowns> towns = nullptr);
 
-  int observation_size() const override { return kDroneObservationSize; }
+  int observation_size() const override { return observation_size_; }
   int action_count() const override { return kDroneActionCount; }
 
-  // A training episode: the route is train_routes()[uniform draw from episode_seed], sensor
-  // noise is seeded from episode_seed too. obs.size() must be >= 12 (std::invalid_argument).
+  // A training episode: the town (with training towns) and the route, train_routes()[uniform
+  // draw], come from episode_seed, and so does the sensor noise. obs.size() must be >=
+  // observation_size() (std::invalid_argument).
   void Reset(uint64_t episode_seed, std::span<float> obs) override;
 
-  // A given route (evaluation) with the given noise seed.
+  // A given route (evaluation) of the env's own world, with the given noise seed.
   void Reset(const Route& route, uint64_t noise_seed, std::span<float> obs);
 
   // One decision: applies a DroneAction (drone_dynamics.h), runs
@@ -71,9 +83,11 @@ class DroneEnv : public Env {
   EpisodeSummary summary() const override { return summary_; }
 
   // What the A* agent and tools need. References stay valid for the env's lifetime.
+  // The world being flown: the env's own, or a training town during a training episode.
   const World& world() const { return *world_; }
   const std::shared_ptr<const World>& shared_world() const { return world_; }
-  CollisionWorld& collision_world() { return collision_; }
+  int town_switches() const { return town_switches_; }  // CollisionWorld rebuilds (training)
+  CollisionWorld& collision_world() { return *collision_; }
   const DroneState& state() const { return drone_.state(); }
   const Eigen::Vector3d& position() const { return drone_.state().position; }
   const Eigen::Vector3d& velocity() const { return drone_.state().velocity; }
@@ -84,14 +98,23 @@ class DroneEnv : public Env {
   bool running() const { return running_; }
 
  private:
+  void Start(const Route& route, uint64_t noise_seed, std::span<float> obs);
   StepResult Advance(std::span<float> obs);  // the physics steps after the set-point changed
   Outcome CheckPhysicsStep();                // the outcome after one physics step, if any
-  void WriteObservation(std::span<float> obs);
-  static void CheckObsSize(std::span<float> obs);
+  void WriteObservation(std::span<float> obs, bool first);
+  double ShapingPenalty(float front_m) const;  // env.reward's optional per-step penalties
+  void FlyWorld(std::shared_ptr<const World> world, int town_index);
+  void CheckObsSize(std::span<float> obs) const;
 
-  std::shared_ptr<const World> world_;
-  const EnvOptions& options_;
-  CollisionWorld collision_;
+  std::shared_ptr<const World> home_;  // the env's own world: evaluation routes
+  std::shared_ptr<const TrainingTowns> towns_;
+  std::shared_ptr<const World> world_;  // the world being flown
+  int town_index_ = -1;                 // world_'s index in towns_, -1 for home_
+  int town_switches_ = 0;
+  const EnvOptions& options_;  // home_'s; every training town has the same but its seed
+  int observation_size_;
+  std::optional<CollisionWorld> collision_;
+  std::vector<float> history_;  // the previous frames, newest first
   DroneDynamics drone_;
   RangeSensor front_;
   RangeSensor bottom_;

@@ -24,9 +24,25 @@ std::shared_ptr<const World> SharedWorld(const EnvOptions& options) {
   return world;
 }
 
+std::shared_ptr<const TrainingTowns> SharedTrainingTowns(const EnvOptions& options) {
+  if (options.town.train_seeds.empty()) return nullptr;
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const TrainingTowns>> cache;
+  Config key_config;
+  key_config.env = options;
+  key_config.env.town.seed = 0;  // the evaluation town does not change the training towns
+  const std::string key = ConfigToYaml(key_config);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto towns = cache[key].lock()) return towns;
+  auto towns = std::make_shared<const TrainingTowns>(options);
+  cache[key] = towns;
+  return towns;
+}
+
 std::unique_ptr<Env> MakeEnv(const Config& config) {
   if (config.env.kind == "cartpole") return std::make_unique<CartPoleEnv>(config.env.cartpole);
-  if (config.env.kind == "drone") return std::make_unique<DroneEnv>(SharedWorld(config.env));
+  if (config.env.kind == "drone")
+    return std::make_unique<DroneEnv>(SharedWorld(config.env), SharedTrainingTowns(config.env));
   throw std::invalid_argument("env.kind '" + config.env.kind + "' is not known");
 }
 

@@ -6,6 +6,7 @@
 
 #include "common/config/config.h"
 #include "common/sim/env.h"
+#include "common/sim/training_towns.h"
 #include "common/sim/world.h"
 
 namespace dronerl {
@@ -17,5 +18,9 @@ std::unique_ptr<Env> MakeEnv(const Config& config);
 // The process's World for these options: built on first use, shared while anyone holds it.
 // Thread-safe.
 std::shared_ptr<const World> SharedWorld(const EnvOptions& options);
+
+// The process's training towns for these options (env.town.train_seeds), or nullptr when
+// training uses town env.town.seed alone. Thread-safe.
+std::shared_ptr<const TrainingTowns> SharedTrainingTowns(const EnvOptions& options);
 
 }  // namespace dronerl

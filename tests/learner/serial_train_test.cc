@@ -130,5 +130,31 @@ TEST(SerialTrainTest, StartUpRefusals) {
   EXPECT_THROW(PolicyAgent agent(policy), std::invalid_argument);
 }
 
+TEST(SerialTrainTest, HeldOutTownsAreNeverTrainedOn) {
+  for (const std::string& set : {std::string("env.town.seed=1000000"),
+                                 std::string("env.town.train_seeds=[5, 1000003]")}) {
+    const fs::path dir = FreshDir("held_out");
+    try {
+      RunSerialTraining(LoadConfig(kSmoke, {set}), {dir.string(), false});
+      ADD_FAILURE() << set << " trained";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("held out"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir / "checkpoints")) << set;  // refused before touching the run
+  }
+}
+
+TEST(SerialTrainTest, TrainsAcrossTownsWithHistory) {
+  const fs::path dir = FreshDir("towns");
+  const Config config = LoadConfig(
+      kSmoke, {"env.town.train_seeds=[2, 6]", "env.sensors.history=2", "eval.every_iters=20",
+               "eval.routes_during_training=10", "env.routes.train_routes=30"});
+  const TrainResult result = RunSerialTraining(config, {dir.string(), false});
+  EXPECT_GE(result.env_steps, 4000);
+  proto::Checkpoint checkpoint;
+  ASSERT_TRUE(ReadCheckpointFile(result.last_checkpoint, &checkpoint).ok());
+  EXPECT_EQ(checkpoint.weights().architecture().obs_size(), 24);
+}
+
 }  // namespace
 }  // namespace dronerl

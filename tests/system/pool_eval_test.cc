@@ -93,6 +93,45 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
   EXPECT_NE(cluster.LearnerLog().find("evaluation job 2 done"), std::string::npos);
 }
 
+// --towns flies each town's own routes, here and on the pool alike; the JSON has each town
+// and the pooled figures. Held-out seeds (1,000,000 up) need no training config of their own.
+TEST(PoolEval, TownSweepIsTheSameLocallyAndOnThePool) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  StartServingCluster(cluster, 2);
+  const std::string checkpoint = cluster.Status().last_checkpoint();
+  const std::vector<std::string> common = {"eval",    "--agent", "policy",          "--checkpoint",
+                                           checkpoint, "--count", "6", "--towns", "1000000-1000002"};
+  auto pool = common, local = common;
+  pool.insert(pool.end(), {"--learner", cluster.control(), "--json", dir / "pool.json"});
+  local.insert(local.end(), {"--local", "--json", dir / "local.json"});
+  ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
+  ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadFile(dir / "local.out");
+  const std::string json = ReadFile(dir / "local.json");
+  for (const char* key : {"\"towns\"", "\"seed\": 1000000", "\"seed\": 1000002",
+                          "\"worst_town_reached_pct\"", "\"reached_pct\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  EXPECT_EQ(json.find("\"seed\": 1000003"), std::string::npos);
+  EXPECT_NE(json.find("\"routes\": 18"), std::string::npos) << json;  // pooled: 3 x 6
+  // Without the wall-time fields (the pooled and per-town ones), the two are equal.
+  auto strip = [](std::string s) {
+    for (std::string prev; prev != s;) {
+      prev = s;
+      s = WithoutWallTime(s);
+    }
+    return s;
+  };
+  EXPECT_EQ(strip(ReadFile(dir / "pool.json")), strip(json));
+  // A bad range is refused with a clear message.
+  auto bad = common;
+  bad.back() = "7-3";
+  bad.insert(bad.end(), {"--local"});
+  EXPECT_NE(RunDronerl(bad, dir / "bad.out"), 0);
+  EXPECT_NE(ReadFile(dir / "bad.out").find("below the first"), std::string::npos)
+      << ReadFile(dir / "bad.out");
+}
+
 TEST(PoolEval, AKilledWorkersRoutesAreFlownOnceByAnother) {
   TempDir dir;
   LocalCluster cluster(dir / "run");
