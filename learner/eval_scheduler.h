@@ -20,8 +20,8 @@
 namespace dronerl {
 
 struct EvalJobSpec {
-  std::string agent;               // "policy" or "astar"
-  std::string route_set = "eval";  // "eval" or "train"
+  std::string agent;                  // "policy" or "astar"
+  std::string route_set = "eval";     // "eval" or "train"
   std::optional<uint64_t> town_seed;  // another town than the config's (dronerl eval --towns)
   std::vector<int> route_ids;
   wire::Weights weights;  // the policy's; empty for astar

@@ -38,8 +38,8 @@ EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm
   auto policy = std::make_shared<const PolicySnapshot>(PolicySnapshot{net, norm, version});
   const auto start = std::chrono::steady_clock::now();
   std::vector<RouteResult> results;
-  const int per_town = (routes_ + static_cast<int>(towns_.size()) - 1) /
-                       static_cast<int>(towns_.size());
+  const int per_town =
+      (routes_ + static_cast<int>(towns_.size()) - 1) / static_cast<int>(towns_.size());
   for (size_t t = 0; t < towns_.size() && static_cast<int>(results.size()) < routes_; ++t) {
     const int count = std::min({per_town, routes_ - static_cast<int>(results.size()),
                                 static_cast<int>(towns_[t]->train_routes().size())});

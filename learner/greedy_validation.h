@@ -2,7 +2,8 @@
 // flies the first eval.routes_during_training TRAINING routes (never the evaluation set, so
 // choosing the best checkpoint does not peek at the test routes) -> greedy_eval.csv and the
 // run's best.pb checkpoint. With training towns (env.town.train_seeds) the routes are
-// spread over the first kValidationTowns of them; otherwise the env's own town (kept by TrainingSession).
+// spread over the first kValidationTowns of them; otherwise the env's own town (kept by
+// TrainingSession).
 #pragma once
 
 #include <filesystem>

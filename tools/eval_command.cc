@@ -68,10 +68,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       ->excludes(local);
   cmd->add_option("--timeout-s", f->timeout_s, "--learner: give up after this long")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--towns", f->towns,
-                  "fly every town of seeds A-B, each its own routes (held-out: 1000000 up), here or "
-                  "through --learner; "
-                  "the JSON gets per-town and pooled figures");
+  cmd->add_option(
+      "--towns", f->towns,
+      "fly every town of seeds A-B, each its own routes (held-out: 1000000 up), here or "
+      "through --learner; "
+      "the JSON gets per-town and pooled figures");
   cmd->add_option("--traces", f->traces, "write the flown path of the first K routes")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--server-public-key", f->keys.server_public_key_file,
@@ -125,29 +126,29 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       const std::vector<uint64_t> seeds = ParseTownRange(f->towns);
       if (!astar) PolicyAgent probe(policy);
       if (!f->learner.empty()) UseClientKeys(f->keys);
-      const TownSweep sweep = RunTownSweep(seeds, f->agent, f->routes, [&](uint64_t seed,
-                                                                           Config* flown) {
-        if (!f->learner.empty()) {  // one job per town on the learner's pool
-          wire::EvalJob job;
-          job.set_agent(f->agent);
-          job.set_route_set(f->routes);
-          job.set_town_seed(seed);
-          for (int id : ids) job.add_route_ids(id);
-          if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
-          PoolEvalAnswer answer =
-              RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
-          *flown = ParseConfig(answer.config_yaml, "the learner's config");
-          flown->env.town.seed = seed;
-          return std::move(answer.results);
-        }
-        *flown = config;
-        flown->env.town.seed = seed;
-        const auto world = SharedWorld(flown->env);
-        return FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
-          if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-          return std::make_unique<PolicyAgent>(policy);
-        });
-      });
+      const TownSweep sweep =
+          RunTownSweep(seeds, f->agent, f->routes, [&](uint64_t seed, Config* flown) {
+            if (!f->learner.empty()) {  // one job per town on the learner's pool
+              wire::EvalJob job;
+              job.set_agent(f->agent);
+              job.set_route_set(f->routes);
+              job.set_town_seed(seed);
+              for (int id : ids) job.add_route_ids(id);
+              if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
+              PoolEvalAnswer answer =
+                  RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
+              *flown = ParseConfig(answer.config_yaml, "the learner's config");
+              flown->env.town.seed = seed;
+              return std::move(answer.results);
+            }
+            *flown = config;
+            flown->env.town.seed = seed;
+            const auto world = SharedWorld(flown->env);
+            return FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
+              if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
+              return std::make_unique<PolicyAgent>(policy);
+            });
+          });
       std::cout << MarkdownTable({&sweep.pooled, 1});
       spdlog::info("{} towns: pooled reached {:.1f}%, worst town {:.1f}%", seeds.size(),
                    sweep.pooled.reached_pct, sweep.worst_town_reached_pct);

@@ -131,8 +131,8 @@ TEST(SerialTrainTest, StartUpRefusals) {
 }
 
 TEST(SerialTrainTest, HeldOutTownsAreNeverTrainedOn) {
-  for (const std::string& set : {std::string("env.town.seed=1000000"),
-                                 std::string("env.town.train_seeds=[5, 1000003]")}) {
+  for (const std::string& set :
+       {std::string("env.town.seed=1000000"), std::string("env.town.train_seeds=[5, 1000003]")}) {
     const fs::path dir = FreshDir("held_out");
     try {
       RunSerialTraining(LoadConfig(kSmoke, {set}), {dir.string(), false});

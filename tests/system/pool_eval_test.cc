@@ -101,8 +101,9 @@ TEST(PoolEval, TownSweepIsTheSameLocallyAndOnThePool) {
   std::filesystem::create_directories(dir / "run");
   StartServingCluster(cluster, 2);
   const std::string checkpoint = cluster.Status().last_checkpoint();
-  const std::vector<std::string> common = {"eval",    "--agent", "policy",          "--checkpoint",
-                                           checkpoint, "--count", "6", "--towns", "1000000-1000002"};
+  const std::vector<std::string> common = {"eval",           "--agent", "policy", "--checkpoint",
+                                           checkpoint,       "--count", "6",      "--towns",
+                                           "1000000-1000002"};
   auto pool = common, local = common;
   pool.insert(pool.end(), {"--learner", cluster.control(), "--json", dir / "pool.json"});
   local.insert(local.end(), {"--local", "--json", dir / "local.json"});
