@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "bench/bench_scratch.h"
 #include "common/base/child_process.h"
+#include "common/base/thread_team.h"
 #include "common/config/config.h"
 #include "common/net/status_client.h"
 #include "common/net/wire.h"
@@ -139,32 +141,145 @@ class ReplayPeers {
   std::vector<wire::Envelope> rollouts_;
 };
 
+// The learner's steps for one iteration of P rollouts, in this process, on `threads` threads:
+// decode + check, merge, update, weights encode.
+void Profile(const Config& config, const std::vector<wire::Envelope>& prepared, int peers,
+             int envs_per_peer, const NetworkShape& shape, int threads, CapacityBenchResult* r,
+             CapacityByThreads* row) {
+  A2CLearner learner(config.network, config.a2c, shape, config.train.seed,
+                     config.train.total_env_steps, threads);
+  WireLimits limits;
+  const RolloutShape rollout_shape{envs_per_peer, config.a2c.n_steps, shape.obs_size,
+                                   shape.action_count};
+  std::vector<std::string> messages;
+  for (int p = 0; p < peers; ++p) {
+    wire::Envelope e = prepared[p % prepared.size()];
+    messages.push_back(EncodeEnvelope(e));
+  }
+  std::vector<Rollout> batch(peers);
+  Rollout merged;
+  double decode = 0, merge = 0, update = 0, encode = 0;
+  int iterations = 0;
+  const auto start = Clock::now();
+  while (Since(start) < 2.0 || iterations < 3) {
+    auto t = Clock::now();
+    for (int p = 0; p < peers; ++p) {
+      wire::Envelope e;
+      if (!DecodeEnvelope(messages[p].data(), messages[p].size(), limits, &e).ok() ||
+          !CheckRollout(e.rollout(), limits, rollout_shape).ok())
+        throw std::runtime_error("prepared rollout failed its checks");
+      RolloutFromWire(e.rollout(), &batch[p]);
+    }
+    decode += Since(t);
+    t = Clock::now();
+    MergeRollouts(batch, &merged);
+    merge += Since(t);
+    t = Clock::now();
+    learner.Update({&merged, 1});
+    update += Since(t);
+    t = Clock::now();
+    wire::Envelope weights;
+    *weights.mutable_weights()->mutable_policy() =
+        ToProto(learner.net(), learner.normalizer(), learner.version(), /*actor_only=*/true);
+    const std::string bytes = EncodeEnvelope(weights);
+    encode += Since(t);
+    ++iterations;
+  }
+  r->update_threads = learner.update_threads();
+  r->decode_us = 1e6 * decode / iterations;
+  r->merge_us = 1e6 * merge / iterations;
+  r->update_us = 1e6 * update / iterations;
+  r->weights_encode_us = 1e6 * encode / iterations;
+  r->profile_steps_per_sec =
+      static_cast<double>(merged.env_steps()) * iterations / (decode + merge + update + encode);
+  // Forward: every layer's in x out multiply-adds; backward: as many for the weight
+  // gradients, and again for the input gradients of every layer but the first.
+  double macs = 0.0;
+  for (const Mlp* mlp : {&learner.net().actor(), &learner.net().critic()})
+    for (size_t l = 0; l < mlp->layers().size(); ++l) {
+      const double layer = static_cast<double>(mlp->layers()[l].in) * mlp->layers()[l].out;
+      macs += (l == 0 ? 2.0 : 3.0) * layer;
+    }
+  r->update_flops_per_env_step = 2.0 * macs;
+  r->update_gflop_per_sec = r->update_flops_per_env_step * static_cast<double>(merged.env_steps()) /
+                            (r->update_us * 1e-6) * 1e-9;
+  row->update_us = r->update_us;
+  row->profile_steps_per_sec = r->profile_steps_per_sec;
+}
+
+// End to end: a real learner process on `threads` update threads, fed by replaying peers.
+double EndToEnd(const CapacityBenchOptions& o, int envs_per_peer, int threads,
+                const std::vector<wire::Envelope>& prepared, const std::filesystem::path& dir) {
+  const std::string bin = o.bin_dir.empty() ? ProgramDir() : o.bin_dir;
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> args = {bin + "/dronerl-learner", "--config", o.config_path, "--run-dir",
+                                   dir.string()};
+  std::vector<std::string> sets = o.sets;
+  sets.insert(sets.end(), {"train.total_env_steps=100000000000",
+                           "train.max_wall_s=" + std::to_string(o.seconds + 60),
+                           "train.checkpoint_every_iters=100000000", "train.log_every_s=1000",
+                           "cluster.min_workers=" + std::to_string(o.peers)});
+  if (threads > 0) sets.push_back("cluster.learner_threads=" + std::to_string(threads));
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  ChildProcess learner_process(args, (dir / "learner.out").string());
+  std::string control, status, error;
+  for (int i = 0; i < 1000 && control.empty(); ++i) {
+    if (!learner_process.running()) throw std::runtime_error("the learner exited at start");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    control = EndpointFromRunDir(dir.string(), "control", &error);
+    status = EndpointFromRunDir(dir.string(), "status", &error);
+  }
+  if (control.empty()) throw std::runtime_error("the learner did not listen: " + error);
+  ReplayPeers peers(control, o.peers, envs_per_peer, prepared);
+  peers.Run(0.5);  // warm-up
+  auto steps = [&] {
+    const StatusAnswer answer = QueryStatus(status, 2000, 2);
+    wire::StatusReport report;
+    if (!answer.ok || !ParseStatusJson(answer.json, &report, &error))
+      throw std::runtime_error("the learner did not answer its status");
+    return report.env_steps();
+  };
+  const double steps0 = steps();
+  const auto t0 = Clock::now();
+  peers.Run(o.seconds);
+  const double steps1 = steps();
+  const double rate = (steps1 - steps0) / Since(t0);
+  learner_process.Stop(5000);
+  return rate;
+}
+
 }  // namespace
 
 CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
   const Config config = LoadConfig(o.config_path, o.sets);
+  std::vector<int> thread_counts = o.threads;
+  if (thread_counts.empty()) thread_counts.push_back(config.cluster.learner_threads);
+  int most_threads = 1;
+  for (int t : thread_counts) most_threads = std::max(most_threads, ThreadTeam::Resolve(t));
+  // Enough rows that every thread has several 64-row chunks: 64 envs x n_steps per peer for
+  // every four threads (4 peers x 64 envs x 8 steps = 32 chunks up to 4 threads).
+  const int envs_per_peer = o.envs_per_peer > 0 ? o.envs_per_peer : 64 * ((most_threads + 3) / 4);
   CapacityBenchResult r;
   r.peers = o.peers;
-  r.envs_per_peer = o.envs_per_peer;
+  r.envs_per_peer = envs_per_peer;
   r.n_steps = config.a2c.n_steps;
 
   // 1. One worker core: a collector of envs_per_peer envs with the initial policy.
   std::vector<std::unique_ptr<Env>> envs;
-  for (int e = 0; e < o.envs_per_peer; ++e) envs.push_back(MakeEnv(config));
+  for (int e = 0; e < envs_per_peer; ++e) envs.push_back(MakeEnv(config));
   const int obs_size = envs[0]->observation_size();
   const int action_count = envs[0]->action_count();
+  const NetworkShape shape = ShapeFor(config.network, obs_size, action_count);
   RolloutCollector collector(std::move(envs), config.a2c.n_steps, config.train.seed, 0);
-  A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, action_count),
-                     config.train.seed, config.train.total_env_steps,
-                     config.cluster.learner_threads);
-  r.update_threads = learner.update_threads();
+  A2CLearner initial(config.network, config.a2c, shape, config.train.seed,
+                     config.train.total_env_steps, 1);
   Rollout rollout;
-  collector.Collect(learner.net(), learner.normalizer(), 0, &rollout);  // warm-up
+  collector.Collect(initial.net(), initial.normalizer(), 0, &rollout);  // warm-up
   int64_t collected = 0;
   const auto collect_start = Clock::now();
   std::vector<wire::Envelope> prepared;
   while (Since(collect_start) < 1.5) {
-    collector.Collect(learner.net(), learner.normalizer(), 0, &rollout);
+    collector.Collect(initial.net(), initial.normalizer(), 0, &rollout);
     collected += rollout.env_steps();
     if (prepared.size() < 8) {
       prepared.emplace_back();
@@ -181,107 +296,41 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
     wire::Envelope weights;
     weights.mutable_weights()->set_version(1);
     *weights.mutable_weights()->mutable_policy() =
-        ToProto(learner.net(), learner.normalizer(), 1, /*actor_only=*/true);
+        ToProto(initial.net(), initial.normalizer(), 1, /*actor_only=*/true);
     r.weights_broadcast_bytes = static_cast<double>(EncodeEnvelope(weights).size());
     r.weights_bytes_per_env_step =
         r.weights_broadcast_bytes / static_cast<double>(rollout.env_steps() * o.peers);
   }
 
-  // 3. Profile the learner's steps for one iteration of P rollouts, in this process.
-  {
-    WireLimits limits;
-    RolloutShape shape{o.envs_per_peer, config.a2c.n_steps, obs_size, action_count};
-    std::vector<std::string> messages;
-    for (int p = 0; p < o.peers; ++p)
-      messages.push_back(EncodeEnvelope(prepared[p % prepared.size()]));
-    std::vector<Rollout> batch(o.peers);
-    Rollout merged;
-    double decode = 0, merge = 0, update = 0, encode = 0;
-    int iterations = 0;
-    const auto start = Clock::now();
-    while (Since(start) < 2.0 || iterations < 3) {
-      auto t = Clock::now();
-      for (int p = 0; p < o.peers; ++p) {
-        wire::Envelope e;
-        if (!DecodeEnvelope(messages[p].data(), messages[p].size(), limits, &e).ok() ||
-            !CheckRollout(e.rollout(), limits, shape).ok())
-          throw std::runtime_error("prepared rollout failed its checks");
-        RolloutFromWire(e.rollout(), &batch[p]);
-      }
-      decode += Since(t);
-      t = Clock::now();
-      MergeRollouts(batch, &merged);
-      merge += Since(t);
-      t = Clock::now();
-      learner.Update({&merged, 1});
-      update += Since(t);
-      t = Clock::now();
-      wire::Envelope weights;
-      *weights.mutable_weights()->mutable_policy() =
-          ToProto(learner.net(), learner.normalizer(), learner.version(), /*actor_only=*/true);
-      const std::string bytes = EncodeEnvelope(weights);
-      encode += Since(t);
-      ++iterations;
-    }
-    r.decode_us = 1e6 * decode / iterations;
-    r.merge_us = 1e6 * merge / iterations;
-    r.update_us = 1e6 * update / iterations;
-    r.weights_encode_us = 1e6 * encode / iterations;
-    r.profile_steps_per_sec =
-        static_cast<double>(merged.env_steps()) * iterations / (decode + merge + update + encode);
-    // Forward: every layer's in x out multiply-adds; backward: as many for the weight
-    // gradients, and again for the input gradients of every layer but the first.
-    double macs = 0.0;
-    for (const Mlp* mlp : {&learner.net().actor(), &learner.net().critic()})
-      for (size_t l = 0; l < mlp->layers().size(); ++l) {
-        const double layer = static_cast<double>(mlp->layers()[l].in) * mlp->layers()[l].out;
-        macs += (l == 0 ? 2.0 : 3.0) * layer;
-      }
-    r.update_flops_per_env_step = 2.0 * macs;
-    r.update_gflop_per_sec = r.update_flops_per_env_step * static_cast<double>(merged.env_steps()) /
-                             (r.update_us * 1e-6) * 1e-9;
-  }
-
-  // 4. End to end: a real learner process fed by replaying peers.
+  // 3. Per thread count, one after the other: the in-process profile, then a real learner.
   ScratchDir scratch;
-  const std::string bin = o.bin_dir.empty() ? ProgramDir() : o.bin_dir;
-  std::vector<std::string> args = {bin + "/dronerl-learner", "--config", o.config_path, "--run-dir",
-                                   scratch.path.string()};
-  std::vector<std::string> sets = o.sets;
-  sets.insert(sets.end(), {"train.total_env_steps=100000000000",
-                           "train.max_wall_s=" + std::to_string(o.seconds + 60),
-                           "train.checkpoint_every_iters=100000000", "train.log_every_s=1000",
-                           "cluster.min_workers=" + std::to_string(o.peers)});
-  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-  ChildProcess learner_process(args, (scratch.path / "learner.out").string());
-  std::string control, status, error;
-  for (int i = 0; i < 1000 && control.empty(); ++i) {
-    if (!learner_process.running()) throw std::runtime_error("the learner exited at start");
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    control = EndpointFromRunDir(scratch.path.string(), "control", &error);
-    status = EndpointFromRunDir(scratch.path.string(), "status", &error);
+  for (int threads : thread_counts) {
+    CapacityByThreads row;
+    row.threads = ThreadTeam::Resolve(threads);
+    Profile(config, prepared, o.peers, envs_per_peer, shape, threads, &r, &row);
+    row.learner_steps_per_sec = EndToEnd(o, envs_per_peer, threads, prepared,
+                                         scratch.path / ("threads-" + std::to_string(threads)));
+    r.learner_steps_per_sec = row.learner_steps_per_sec;
+    r.by_threads.push_back(row);
   }
-  if (control.empty()) throw std::runtime_error("the learner did not listen: " + error);
-  ReplayPeers peers(control, o.peers, o.envs_per_peer, prepared);
-  peers.Run(0.5);  // warm-up
-  auto steps = [&] {
-    const StatusAnswer answer = QueryStatus(status, 2000, 2);
-    wire::StatusReport report;
-    if (!answer.ok || !ParseStatusJson(answer.json, &report, &error))
-      throw std::runtime_error("the learner did not answer its status");
-    return report.env_steps();
-  };
-  const double steps0 = steps();
-  const auto t0 = Clock::now();
-  peers.Run(o.seconds);
-  const double steps1 = steps();
-  r.learner_steps_per_sec = (steps1 - steps0) / Since(t0);
-  learner_process.Stop(5000);
   r.ratio = r.learner_steps_per_sec / r.worker_core_steps_per_sec;
+  r.thread_scaling =
+      r.by_threads.back().learner_steps_per_sec / r.by_threads.front().learner_steps_per_sec;
+  r.update_thread_scaling = r.by_threads.front().update_us / r.by_threads.back().update_us;
   return r;
 }
 
 std::string ToJson(const CapacityBenchResult& r) {
+  // {"1": x, "2": y}: one member per thread count, in the order asked.
+  auto by_threads = [&](double CapacityByThreads::*field, const char* format) {
+    std::string out = "{";
+    for (size_t i = 0; i < r.by_threads.size(); ++i) {
+      char item[64];
+      std::snprintf(item, sizeof item, format, r.by_threads[i].threads, r.by_threads[i].*field);
+      out += (i ? ", " : "") + std::string(item);
+    }
+    return out + "}";
+  };
   char buf[1536];
   std::snprintf(
       buf, sizeof buf,
@@ -293,14 +342,22 @@ std::string ToJson(const CapacityBenchResult& r) {
       "\"rollout_bytes_per_env_step\": %.1f, \"weights_broadcast_bytes\": %.0f, "
       "\"weights_bytes_per_env_step\": %.2f, \"update_threads\": %d, "
       "\"update_flops_per_env_step\": %.0f, \"update_gflop_per_sec\": %.1f, "
-      "\"gflop_per_sec_for_8x\": %.1f}",
+      "\"gflop_per_sec_for_8x\": %.1f, ",
       r.learner_steps_per_sec, r.worker_core_steps_per_sec, r.ratio, r.peers, r.envs_per_peer,
       r.n_steps, r.decode_us, r.merge_us, r.update_us, r.weights_encode_us, r.profile_steps_per_sec,
       r.rollout_message_bytes, r.rollout_bytes_per_env_step, r.weights_broadcast_bytes,
       r.weights_bytes_per_env_step, r.update_threads, r.update_flops_per_env_step,
       r.update_gflop_per_sec,
       8.0 * r.worker_core_steps_per_sec * r.update_flops_per_env_step * 1e-9);
-  return buf;
+  char tail[256];
+  std::snprintf(tail, sizeof tail, "\"thread_scaling\": %.3f, \"update_thread_scaling\": %.3f}",
+                r.thread_scaling, r.update_thread_scaling);
+  return buf + std::string("\"learner_steps_per_sec_by_threads\": ") +
+         by_threads(&CapacityByThreads::learner_steps_per_sec, "\"%d\": %.0f") +
+         ", \"update_us_by_threads\": " +
+         by_threads(&CapacityByThreads::update_us, "\"%d\": %.1f") +
+         ", \"profile_steps_per_sec_by_threads\": " +
+         by_threads(&CapacityByThreads::profile_steps_per_sec, "\"%d\": %.0f") + ", " + tail;
 }
 
 }  // namespace dronerl

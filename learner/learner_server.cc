@@ -330,6 +330,7 @@ void LearnerServer::AdvanceBarrier() {
   const int64_t now = NowMs();
   const uint64_t version = session_.version();
   if (!barrier_.is_open()) {
+    if (pool_eval_->pauses_training()) return;  // the workers fly the periodic check
     const auto live = registry_.LiveTrainerIds();
     // Before this process's first update, wait for min_workers so that a fixed set of
     // workers shapes every batch from the start (reproducible runs, no lone first worker).
@@ -383,7 +384,7 @@ void LearnerServer::AdvanceBarrier() {
     session_.HoldBestCandidate();
   session_.MaybeLog();
   const auto live = registry_.LiveTrainerIds();
-  if (!live.empty()) {
+  if (!live.empty() && !pool_eval_->pauses_training()) {
     barrier_.Open(session_.version(), live, now);
     barrier_opened_us_ = NowUs();
   }

@@ -76,29 +76,43 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
 }
 
 Status PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
-  return scheduler_.OnResult(worker_id, result);
+  if ((result.job_id() & kBetweenTag) == 0) return scheduler_.OnResult(worker_id, result);
+  if ((result.job_id() & ~uint64_t{0xffffffff}) != BetweenTag()) return Status::Ok();  // older
+  wire::TaskResult untagged = result;
+  untagged.set_job_id(result.job_id() & 0xffffffff);
+  return between_.OnResult(worker_id, untagged);
 }
 
 bool PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weights,
                                     WorkerRegistry& registry, double now_s) {
   const int every = config_.eval.every_iters;
   if (every <= 0 || iteration % every != 0 || config_.env.kind != "drone") return false;
-  if (periodic_job_ != 0 || local_.joinable()) {
+  if (periodic_job_ != 0 || between_job_ != 0 || local_.joinable()) {
     spdlog::info("periodic evaluation at iteration {} skipped: the previous one still flies",
                  iteration);
     return false;
   }
-  bool eval_workers = false;
-  for (const auto& [id, w] : registry.workers())
-    eval_workers |= w.alive && w.ready && w.role == wire::ROLE_EVAL;
-  if (!eval_workers) return StartLocal(weights);
+  int eval_workers = 0, trainers = 0;
+  for (const auto& [id, w] : registry.workers()) {
+    if (!w.alive || !w.ready) continue;
+    eval_workers += w.role == wire::ROLE_EVAL;
+    trainers += w.role != wire::ROLE_EVAL;
+  }
+  if (eval_workers == 0 && trainers == 0) return StartLocal(weights);
   EvalJobSpec spec;
   spec.agent = "policy";
   spec.route_set = "train";
   spec.route_ids.resize(PeriodicRouteCount());
   std::iota(spec.route_ids.begin(), spec.route_ids.end(), 0);
   spec.weights = weights;
-  periodic_job_ = scheduler_.Submit(std::move(spec), now_s);
+  if (eval_workers > 0) {
+    periodic_job_ = scheduler_.Submit(std::move(spec), now_s);
+    return true;
+  }
+  const int routes = static_cast<int>(spec.route_ids.size());
+  between_ = EvalScheduler((routes + trainers - 1) / trainers);
+  between_generation_ = (between_generation_ + 1) & 0x7fffffff;
+  between_job_ = between_.Submit(std::move(spec), now_s);
   return true;
 }
 
@@ -146,11 +160,33 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
   std::optional<double> periodic = TakeLocalResult(/*wait=*/false);
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
-    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL)) eligible.push_back(id);
+    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL) && !between_.busy(id))
+      eligible.push_back(id);
   for (auto& [worker_id, task] : scheduler_.Assign(eligible)) {
     wire::Envelope envelope;
     *envelope.mutable_task() = std::move(task);
     send_(registry.Find(worker_id)->routing_id, envelope);
+  }
+  if (between_job_ != 0) {  // training waits for it: every live worker may fly
+    std::vector<uint32_t> all;
+    for (const auto& [id, w] : registry.workers())
+      if (w.alive && w.ready && !scheduler_.busy(id)) all.push_back(id);
+    for (auto& [worker_id, task] : between_.Assign(all)) {
+      wire::Envelope envelope;
+      task.set_job_id(BetweenTag() | task.job_id());
+      *envelope.mutable_task() = std::move(task);
+      send_(registry.Find(worker_id)->routing_id, envelope);
+    }
+    for (FinishedEvalJob& job : between_.TakeFinished()) {
+      between_job_ = 0;
+      if (job.error.empty()) periodic = SuccessRate(job.results);
+      spdlog::info(
+          "periodic evaluation (between iterations, job {}): {} routes in {:.2f} s on {} workers, "
+          "{}",
+          job.job_id, job.results.size(), now_s - job.started_s, job.workers_used.size(),
+          job.error.empty() ? fmt::format("success {:.1f}%", 100.0 * *periodic)
+                            : "failed: " + job.error);
+    }
   }
   for (FinishedEvalJob& job : scheduler_.TakeFinished()) {
     const double wall = now_s - job.started_s;

@@ -2,8 +2,11 @@
 // evaluation during training -> EvalScheduler tasks to eligible workers -> EvalJobResult back
 // to the client, or the periodic success rate to metrics.csv. Eligible: eval-role workers
 // while training; every live worker once training is over (cluster.serve_after_training).
-// With no eval-role worker, the periodic evaluation flies in a background thread of the
-// learner (one core, the policy snapshot of its iteration), so the barrier never waits for it.
+// With no eval-role worker, the periodic evaluation is handed to the training workers between
+// two iterations: one task per worker, and the barrier stays closed (pauses_training()) until
+// the last result is in, so every core flies routes and no flight competes with collection
+// (a thread beside a synchronous barrier makes stragglers of the workers whose core it takes).
+// Only a learner with no worker at all flies it in a background thread of its own.
 // Single-threaded apart from that thread (the learner's loop calls everything).
 #pragma once
 
@@ -35,10 +38,17 @@ class PoolEvaluation {
                     const wire::Weights& current, double now_s);
   // Ok or what was wrong with the message.
   Status OnTaskResult(uint32_t worker_id, const wire::TaskResult& result);
-  void OnWorkerLost(uint32_t worker_id) { scheduler_.OnWorkerLost(worker_id); }
+  void OnWorkerLost(uint32_t worker_id) {
+    scheduler_.OnWorkerLost(worker_id);
+    between_.OnWorkerLost(worker_id);
+  }
+
+  // A periodic evaluation flies on the training workers: open no barrier until it is done.
+  bool pauses_training() const { return between_job_ != 0; }
 
   // After iteration `iteration`: starts the periodic evaluation (eval.every_iters) with
-  // `weights` when due and none is flying; true when it started one. It flies the first
+  // `weights` when due and none is flying (on the eval workers, else between iterations on
+  // the training workers); true when it started one. It flies the first
   // eval.routes_during_training *training* routes, as serial mode's greedy check does, so that
   // its figure may choose best.pb without looking at the evaluation routes.
   bool AfterIteration(int64_t iteration, const wire::Weights& weights, WorkerRegistry& registry,
@@ -60,7 +70,17 @@ class PoolEvaluation {
   SendFn send_;
   EvalScheduler scheduler_;
   uint64_t periodic_job_ = 0;  // the pool job of the periodic evaluation in flight, or 0
-  std::thread local_;          // the local periodic evaluation, when no eval worker
+  // The periodic evaluation between iterations: a scheduler of its own, made anew for each
+  // check with one task per training worker, so that its tasks are as large as the pool
+  // allows. Its tasks carry job ids tagged kBetweenTag | generation << 32 | id, so their
+  // results find it (and a late one from an older check is ignored) whatever ids the main
+  // scheduler uses.
+  static constexpr uint64_t kBetweenTag = uint64_t{1} << 63;
+  uint64_t BetweenTag() const { return kBetweenTag | (uint64_t{between_generation_} << 32); }
+  EvalScheduler between_{1};
+  uint32_t between_generation_ = 0;
+  uint64_t between_job_ = 0;
+  std::thread local_;  // the local periodic evaluation, when no eval worker
   std::atomic<bool> local_done_{false};
   double local_success_ = 0.0;  // written by local_ before local_done_
 };

@@ -54,8 +54,8 @@ double TrainingSession::wall_s() const {
 
 void TrainingSession::RefreshWeights() {
   wire::Weights* weights = weights_envelope_.mutable_weights();
-  weights->set_version(learner_->version());
-  ToProto(learner_->net(), learner_->normalizer(), learner_->version(), /*actor_only=*/true,
+  weights->set_version(version());
+  ToProto(learner_->net(), learner_->normalizer(), version(), /*actor_only=*/true,
           weights->mutable_policy());
 }
 

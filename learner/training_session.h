@@ -43,7 +43,12 @@ class TrainingSession {
   const std::filesystem::path& run_dir() const { return run_.path(); }
   int obs_size() const { return obs_size_; }
   int action_count() const { return action_count_; }
-  uint64_t version() const { return learner_->version(); }
+  // The round the barrier and the broadcasts count: the weights' version plus the updates
+  // skipped. A skipped update keeps the weights and their version, but its rollouts are spent,
+  // and workers roll once per new round, so the round still advances.
+  uint64_t version() const {
+    return learner_->version() + static_cast<uint64_t>(learner_->skipped_updates());
+  }
   int64_t iterations() const { return counters_.iterations; }
   int64_t env_steps() const { return learner_->env_steps(); }
   int64_t episodes() const { return counters_.episodes; }

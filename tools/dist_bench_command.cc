@@ -43,8 +43,14 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
     cmd->add_option("--seconds", o->seconds, "measured seconds")->check(CLI::PositiveNumber);
     cmd->add_option("--peers", o->peers, "replaying peers (virtual workers)")
         ->check(CLI::Range(1, 256));
-    cmd->add_option("--envs", o->envs_per_peer, "envs per replayed rollout")
+    cmd->add_option("--envs", o->envs_per_peer,
+                    "envs per replayed rollout (default: 64 for every 4 learner threads)")
         ->check(CLI::Range(1, 4096));
+    cmd->add_option("--threads", o->threads,
+                    "learner thread counts, run one after the other, e.g. 1,2 or 1,16 "
+                    "(default: cluster.learner_threads)")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 256));
     cmd->add_flag("--json", *json, "print JSON (the only format)");
     cmd->callback([=] {
       std::cout << ToJson(RunCapacityBench(*o)) << std::endl;

@@ -2,8 +2,11 @@
 // tasks too and then waits until every task is done (a helper still asleep has claimed none).
 #include "common/base/thread_team.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 #include <utility>
 
@@ -49,8 +52,20 @@ constexpr uint32_t TicketNext(uint64_t t) {
 
 int ThreadTeam::Resolve(int threads) {
   if (threads < 0) throw std::invalid_argument("ThreadTeam: threads must be >= 0");
-  return threads > 0 ? threads
-                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return threads > 0 ? threads : AvailableCores();
+}
+
+int ThreadTeam::AvailableCores() {
+  // Under Slurm the job step's CPUs are what it asked for, whatever the node has.
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) {
+    char* end = nullptr;
+    const long cpus = std::strtol(slurm, &end, 10);
+    if (end != slurm && *end == '\0' && cpus > 0 && cpus <= 0xffff) return static_cast<int>(cpus);
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 ThreadTeam::ThreadTeam(int threads) {

@@ -19,14 +19,17 @@ namespace dronerl {
 
 class ThreadTeam {
  public:
-  // `threads` >= 1 members in all; 0 means one per hardware thread.
+  // `threads` >= 1 members in all; 0 means one per available core (AvailableCores).
   explicit ThreadTeam(int threads);
   ~ThreadTeam();
   ThreadTeam(const ThreadTeam&) = delete;
   ThreadTeam& operator=(const ThreadTeam&) = delete;
 
   int size() const { return static_cast<int>(helpers_.size()) + 1; }
-  static int Resolve(int threads);  // 0 -> hardware threads (at least 1); else `threads`
+  static int Resolve(int threads);  // 0 -> AvailableCores(); else `threads`
+  // The cores this process may use: Slurm's --cpus-per-task (SLURM_CPUS_PER_TASK) when set,
+  // else the CPUs of its affinity mask (taskset, cpusets), else the hardware threads; >= 1.
+  static int AvailableCores();
 
   // Runs task(i) for every i in [0, count) and returns when all have finished. Which member
   // runs which i is unspecified, so a task writes only outputs of its own index (that keeps

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/rl/advantages.h"
+#include "common/rl/chunk_sum.h"
 
 namespace dronerl {
 namespace {
@@ -44,8 +45,6 @@ void CheckRollout(const Rollout& r, const NetworkShape& shape, size_t index) {
       throw std::invalid_argument(where + "truncated_index does not name a truncated step");
 }
 
-constexpr size_t kChunkRows = 64;  // rows per pass: fixed, so the bits never depend on threads
-
 // Sum of squares in double over eight fixed lanes (vectorisable, always the same order).
 double SquaredNorm(std::span<const float> v) {
   double lanes[8] = {};
@@ -76,21 +75,18 @@ A2CLearner::A2CLearner(const NetworkOptions& network, const A2COptions& a2c,
       total_env_steps_(total_env_steps),
       net_(shape),
       norm_(shape.obs_size, network.normalize_observations, network.obs_clip),
+      next_norm_(norm_),
       optimizer_(OptimizerOptionsOf(a2c), net_.param_count()),
       team_(std::make_unique<ThreadTeam>(UpdateThreadsFor(update_threads))) {
   net_.Initialize(seed);
 }
 
 int A2CLearner::UpdateThreadsFor(int requested) {
-  return std::min(ThreadTeam::Resolve(requested), 2);  // two networks: two threads do work
+  return ThreadTeam::Resolve(requested);
 }
 
 A2CLearner::~A2CLearner() = default;
 A2CLearner::A2CLearner(A2CLearner&&) noexcept = default;
-
-const Mlp& A2CLearner::NetworkOf(Network which) const {
-  return which == Network::kActor ? net_.actor() : net_.critic();
-}
 
 A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
   const NetworkShape& shape = net_.shape();
@@ -104,53 +100,61 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
   if (rows == 0) throw std::invalid_argument("A2CLearner::Update: empty batch");
   const ThreadTeam::Burst burst(*team_);  // helpers stay awake between the phases below
 
-  // 1. The normaliser learns from this batch's raw observations, then everything is
-  //    normalised with the updated statistics.
-  for (const Rollout& r : batch) norm_.Update(r.obs);
+  // 1. The normaliser learns from this batch's raw observations (into a copy: a skipped
+  //    update keeps the old one), then everything is normalised with the new statistics.
+  next_norm_ = norm_;
+  for (const Rollout& r : batch) next_norm_.Update(r.obs);
   obs_.resize(static_cast<Eigen::Index>(rows), obs_size);
   bootstrap_obs_.resize(static_cast<Eigen::Index>(boot_rows), obs_size);
   actions_.resize(rows);
   size_t at = 0, boot_at = 0;
   for (const Rollout& r : batch) {
     const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
-    norm_.Normalize(r.obs, {obs_.data() + at * obs_size, n * obs_size});
+    next_norm_.Normalize(r.obs, {obs_.data() + at * obs_size, n * obs_size});
     std::copy(r.actions.begin(), r.actions.end(), actions_.begin() + at);
-    norm_.Normalize(r.last_obs, {bootstrap_obs_.data() + boot_at * obs_size, r.last_obs.size()});
+    next_norm_.Normalize(r.last_obs,
+                         {bootstrap_obs_.data() + boot_at * obs_size, r.last_obs.size()});
     boot_at += r.num_envs;
-    norm_.Normalize(r.truncated_obs,
-                    {bootstrap_obs_.data() + boot_at * obs_size, r.truncated_obs.size()});
+    next_norm_.Normalize(r.truncated_obs,
+                         {bootstrap_obs_.data() + boot_at * obs_size, r.truncated_obs.size()});
     boot_at += r.truncated_index.size();
     at += n;
   }
 
-  // 2. Forward passes in fixed row chunks, kept for the backward pass: the actor on one
-  //    thread, the critic (and the bootstrap observations' values) on another.
+  // 2. The critic's values of every batch and bootstrap chunk, one chunk per task; the batch
+  //    chunks keep their forward pass for the backward one.
   const size_t chunks = (rows + kChunkRows - 1) / kChunkRows;
+  const size_t boot_chunks = (boot_rows + kChunkRows - 1) / kChunkRows;
   if (workspaces_.size() < chunks) workspaces_.resize(chunks);
-  auto chunk_rows = [&](size_t c) { return std::min(kChunkRows, rows - c * kChunkRows); };
+  if (boot_workspaces_.size() < boot_chunks) boot_workspaces_.resize(boot_chunks);
+  auto rows_of = [](size_t c, size_t total) {
+    return std::min(kChunkRows, total - c * kChunkRows);
+  };
   auto chunk_obs = [&](size_t c) {
     return obs_.middleRows(static_cast<Eigen::Index>(c * kChunkRows),
-                           static_cast<Eigen::Index>(chunk_rows(c)));
+                           static_cast<Eigen::Index>(rows_of(c, rows)));
   };
-  team_->ForEach(kNetworks, [&](int half) {
-    const Network which = static_cast<Network>(half);
-    for (size_t c = 0; c < chunks; ++c) {
-      if (which == Network::kActor) {
-        ActorForward(net_, chunk_obs(c), &workspaces_[c]);
-      } else {
-        CriticForward(net_, chunk_obs(c), &workspaces_[c]);
-      }
-    }
-    if (which == Network::kCritic)
-      net_.critic().Forward(net_.params(), bootstrap_obs_, &bootstrap_values_, &bootstrap_cache_);
-  });
   values_.resize(rows);
-  for (size_t c = 0; c < chunks; ++c) {
-    const MatrixRM& v = workspaces_[c].values;
-    std::copy(v.data(), v.data() + v.rows(), values_.begin() + c * kChunkRows);
-  }
+  bootstrap_values_.resize(boot_rows);
+  team_->ForEach(static_cast<int>(chunks + boot_chunks), [&](int task) {
+    const size_t c = static_cast<size_t>(task);
+    if (c < chunks) {
+      CriticForward(net_, chunk_obs(c), &workspaces_[c]);
+      const MatrixRM& v = workspaces_[c].values;
+      std::copy(v.data(), v.data() + v.rows(), values_.begin() + c * kChunkRows);
+      return;
+    }
+    const size_t b = c - chunks;
+    A2CLossWorkspace& ws = boot_workspaces_[b];
+    CriticForward(net_,
+                  bootstrap_obs_.middleRows(static_cast<Eigen::Index>(b * kChunkRows),
+                                            static_cast<Eigen::Index>(rows_of(b, boot_rows))),
+                  &ws);
+    std::copy(ws.values.data(), ws.values.data() + ws.values.rows(),
+              bootstrap_values_.begin() + b * kChunkRows);
+  });
 
-  // 3. Advantages and returns per rollout.
+  // 3. Advantages and returns per rollout (cheap: on the caller's thread).
   advantages_.resize(rows);
   returns_.resize(rows);
   at = 0;
@@ -173,38 +177,43 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
     for (float& a : advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
   }
 
-  // 4. Backward passes, again one network per thread, the chunks added in order; each thread
-  //    also takes its half's squared gradient norm.
-  grad_.resize(net_.param_count());
-  A2CLossSums half_sums[2];
-  double half_sq_norm[2] = {0.0, 0.0};
-  team_->ForEach(kNetworks, [&](int half) {
-    const Network which = static_cast<Network>(half);
-    const Mlp& mlp = NetworkOf(which);
-    const std::span<float> part(grad_.data() + mlp.offset(), mlp.param_count());
-    std::fill(part.begin(), part.end(), 0.0f);
-    A2CLossSums sums;
-    for (size_t c = 0; c < chunks; ++c) {
-      const size_t begin = c * kChunkRows, n = chunk_rows(c);
-      if (which == Network::kActor) {
-        const A2CLossSums s = ActorBackward(net_, chunk_obs(c), {actions_.data() + begin, n},
-                                            {advantages_.data() + begin, n}, options_.ent_coef,
-                                            rows, grad_, &workspaces_[c]);
-        sums.policy += s.policy;
-        sums.entropy += s.entropy;
-      } else {
-        sums.value += CriticBackward(net_, chunk_obs(c), {returns_.data() + begin, n},
-                                     options_.vf_coef, rows, grad_, &workspaces_[c])
-                          .value;
-      }
-    }
-    half_sums[half] = sums;
-    half_sq_norm[half] = SquaredNorm(part);
+  // 4. Every chunk's gradient on its own, one chunk per task.
+  const size_t params = net_.param_count();
+  if (chunk_grads_.size() < chunks) chunk_grads_.resize(chunks);
+  chunk_sums_.resize(chunks);
+  team_->ForEach(static_cast<int>(chunks), [&](int task) {
+    const size_t c = static_cast<size_t>(task), begin = c * kChunkRows, n = rows_of(c, rows);
+    chunk_grads_[c].resize(params);
+    chunk_sums_[c] =
+        ChunkGradient(net_, chunk_obs(c), {actions_.data() + begin, n},
+                      {advantages_.data() + begin, n}, {returns_.data() + begin, n},
+                      options_.vf_coef, options_.ent_coef, rows, chunk_grads_[c], &workspaces_[c]);
   });
-  const A2CLossSums sums{half_sums[0].policy, half_sums[1].value, half_sums[0].entropy};
+
+  // 5. The chunks summed by the fixed tree into chunk 0, and the squared norm of each
+  //    parameter block, one block per task.
+  std::vector<float*>& heads = chunk_heads_;
+  heads.resize(chunks);
+  for (size_t c = 0; c < chunks; ++c) heads[c] = chunk_grads_[c].data();
+  const size_t blocks = ParamBlocks();
+  block_sq_norm_.resize(blocks);
+  team_->ForEach(static_cast<int>(blocks), [&](int task) {
+    const size_t begin = static_cast<size_t>(task) * kParamBlock;
+    const size_t end = std::min(params, begin + kParamBlock);
+    TreeSumInPlace(heads, begin, end);
+    block_sq_norm_[task] = SquaredNorm({heads[0] + begin, end - begin});
+  });
+  A2CLossSums sums;
+  for (const A2CLossSums& s : chunk_sums_) {  // in chunk order
+    sums.policy += s.policy;
+    sums.value += s.value;
+    sums.entropy += s.entropy;
+  }
+  double sq_norm = 0.0;
+  for (double s : block_sq_norm_) sq_norm += s;
   const A2CLossTerms terms = LossTerms(sums, rows, options_.vf_coef, options_.ent_coef);
 
-  // 5. Clipping and the optimizer step.
+  // 6. Clipping and the optimizer step; the counters and the normaliser move only with it.
   A2CStats stats;
   stats.env_steps = static_cast<int64_t>(rows);
   stats.learning_rate = ScheduledLearningRate(options_.lr_schedule, options_.learning_rate,
@@ -212,14 +221,11 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
   stats.policy_loss = terms.policy_loss;
   stats.value_loss = terms.value_loss;
   stats.entropy = terms.entropy;
-  stats.grad_norm = std::sqrt(half_sq_norm[0] + half_sq_norm[1]);
-  env_steps_ += stats.env_steps;
-  ++version_;
-
+  stats.grad_norm = std::sqrt(sq_norm);
   if (!std::isfinite(terms.total) || !std::isfinite(stats.grad_norm)) {
     stats.skipped = true;
     ++skipped_;
-    spdlog::warn("A2C update {} skipped: non-finite {} (skipped so far: {})", version_,
+    spdlog::warn("A2C update {} skipped: non-finite {} (skipped so far: {})", version_ + 1,
                  std::isfinite(terms.total) ? "gradient" : "loss", skipped_);
     return stats;
   }
@@ -228,8 +234,12 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
     stats.skipped = true;
     ++skipped_;
     spdlog::warn("A2C update {} skipped: the step made weights non-finite (skipped so far: {})",
-                 version_, skipped_);
+                 version_ + 1, skipped_);
+    return stats;
   }
+  std::swap(norm_, next_norm_);
+  env_steps_ += stats.env_steps;
+  ++version_;
   return stats;
 }
 
@@ -240,28 +250,30 @@ bool A2CLearner::Step(double learning_rate, float grad_scale) {
   backup_params_.resize(n);
   backup_second_.resize(n);
   backup_first_.resize(adam ? n : 0);
-  bool finite[2] = {true, true};
+  const size_t blocks = ParamBlocks();
+  block_finite_.assign(blocks, 1);
+  std::span<float> grad(chunk_grads_[0].data(), n);
   optimizer_.BeginStep();
-  team_->ForEach(
-      kNetworks, [&](int half) {  // each thread steps the network whose gradient it holds
-        const Network which = static_cast<Network>(half);
-        const Mlp& mlp = NetworkOf(which);
-        const size_t begin = mlp.offset(), end = mlp.offset() + mlp.param_count();
-        if (grad_scale != 1.0f)
-          for (size_t i = begin; i < end; ++i) grad_[i] *= grad_scale;
-        const auto params = net_.params();
-        std::copy(params.begin() + begin, params.begin() + end, backup_params_.begin() + begin);
-        const auto& second = optimizer_.second_moment();
-        std::copy(second.begin() + begin, second.begin() + end, backup_second_.begin() + begin);
-        if (adam) {
-          const auto& first = optimizer_.first_moment();
-          std::copy(first.begin() + begin, first.begin() + end, backup_first_.begin() + begin);
-        }
-        optimizer_.StepSlice(params, grad_, learning_rate, begin, end);
-        for (size_t i = begin; i < end; ++i)
-          finite[half] = finite[half] && std::isfinite(params[i]);
-      });
-  if (finite[0] && finite[1]) return true;
+  team_->ForEach(static_cast<int>(blocks), [&](int task) {  // elementwise: any split, same bits
+    const size_t begin = static_cast<size_t>(task) * kParamBlock;
+    const size_t end = std::min(n, begin + kParamBlock);
+    if (grad_scale != 1.0f)
+      for (size_t i = begin; i < end; ++i) grad[i] *= grad_scale;
+    const auto params = net_.params();
+    std::copy(params.begin() + begin, params.begin() + end, backup_params_.begin() + begin);
+    const auto& second = optimizer_.second_moment();
+    std::copy(second.begin() + begin, second.begin() + end, backup_second_.begin() + begin);
+    if (adam) {
+      const auto& first = optimizer_.first_moment();
+      std::copy(first.begin() + begin, first.begin() + end, backup_first_.begin() + begin);
+    }
+    optimizer_.StepSlice(params, grad, learning_rate, begin, end);
+    bool finite = true;
+    for (size_t i = begin; i < end; ++i) finite = finite && std::isfinite(params[i]);
+    block_finite_[task] = finite;
+  });
+  if (std::all_of(block_finite_.begin(), block_finite_.end(), [](uint8_t f) { return f != 0; }))
+    return true;
   std::copy(backup_params_.begin(), backup_params_.end(), net_.params().begin());
   optimizer_.SetState(optimizer_.kind(), step_backup, backup_first_, backup_second_);
   return false;

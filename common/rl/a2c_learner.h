@@ -33,16 +33,18 @@ struct A2CStats {
 NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count);
 
 // Owns the policy (networks + normaliser), the optimizer and the update counters.
-// One caller at a time. The update runs the actor and the critic on two threads when it has
-// them (they share no parameters, so nothing is summed across threads), each over the batch
-// in fixed row chunks added in order. Deterministic: the same construction and the same
-// batches give bit-identical weights, on one thread or two.
+// One caller at a time. The update is data-parallel: the batch is cut into chunks of
+// kChunkRows rows (a constant, so the cut never depends on the threads), each chunk's gradient
+// is computed on its own (ChunkGradient) by whichever thread takes it, and the chunks are
+// summed by a fixed tree (common/rl/chunk_sum.h). Deterministic: the same construction and the
+// same batches give bit-identical weights on any number of threads.
 class A2CLearner {
  public:
+  static constexpr size_t kChunkRows = 64;
+
   // `total_env_steps` drives the linear learning-rate schedule. The networks are initialised
-  // from `seed`.
-  // `update_threads`: 1 runs the update on the caller's thread, 2 or more (0: one per hardware
-  // thread) run the two networks side by side; more than two gain nothing yet.
+  // from `seed`. `update_threads`: 1 runs the update on the caller's thread, more spread its
+  // chunks over a team of that many (0: the cores this process may use, ThreadTeam::Resolve).
   A2CLearner(const NetworkOptions& network, const A2COptions& a2c, const NetworkShape& shape,
              uint64_t seed, int64_t total_env_steps, int update_threads = 1);
   ~A2CLearner();
@@ -50,8 +52,9 @@ class A2CLearner {
 
   // One update from `batch`. Throws std::invalid_argument when a rollout does not fit the
   // network (obs size, action range, array lengths); the distributed learner validates
-  // messages before. A non-finite loss or gradient skips the step (stats.skipped, counted in
-  // skipped_updates(), logged); the version advances either way.
+  // messages before. A non-finite loss, gradient or resulting weights skips the step
+  // (stats.skipped, counted in skipped_updates(), logged): the weights, the optimizer state,
+  // the normaliser, the version and env_steps() stay exactly as they were.
   A2CStats Update(std::span<const Rollout> batch);
 
   const ActorCritic& net() const { return net_; }
@@ -60,7 +63,7 @@ class A2CLearner {
   int64_t env_steps() const { return env_steps_; }
   int64_t skipped_updates() const { return skipped_; }
   int update_threads() const { return team_->size(); }
-  // The threads an update really uses when `requested` (0: the machine's) are asked for.
+  // The threads an update uses when `requested` (0: the machine's) are asked for.
   static int UpdateThreadsFor(int requested);
   const Optimizer& optimizer() const { return optimizer_; }
 
@@ -70,28 +73,34 @@ class A2CLearner {
                const Optimizer& optimizer, int64_t env_steps, int64_t skipped_updates);
 
  private:
-  // The two networks share no parameters, so each can have a thread of its own.
-  enum class Network : int { kActor = 0, kCritic = 1 };
-  static constexpr int kNetworks = 2;
-  const Mlp& NetworkOf(Network which) const;
-  // Scales the gradient and steps the optimizer, one network per thread; false (and every
-  // change undone) if the weights went non-finite.
+  // Parameters go through the sum, the norm and the step in blocks of this many: fixed, so
+  // the norm's order of additions is too.
+  static constexpr size_t kParamBlock = 4096;
+  size_t ParamBlocks() const { return (net_.param_count() + kParamBlock - 1) / kParamBlock; }
+  // Scales the gradient and steps the optimizer, parameter blocks over the team; false (and
+  // every change undone) if the weights went non-finite.
   bool Step(double learning_rate, float grad_scale);
 
   A2COptions options_;
   int64_t total_env_steps_;
   ActorCritic net_;
   RunningNorm norm_;
+  RunningNorm next_norm_;  // this batch's statistics, kept only if the update goes through
   Optimizer optimizer_;
   uint64_t version_ = 0;
   int64_t env_steps_ = 0;
   int64_t skipped_ = 0;
   std::unique_ptr<ThreadTeam> team_;
   // Reused buffers (the update allocates nothing in steady state).
-  std::vector<A2CLossWorkspace> workspaces_;  // one per row chunk
-  MatrixRM obs_, bootstrap_obs_, bootstrap_values_;
-  Mlp::Cache bootstrap_cache_;
-  std::vector<float> values_, advantages_, returns_, grad_;
+  std::vector<A2CLossWorkspace> workspaces_;       // one per batch chunk
+  std::vector<A2CLossWorkspace> boot_workspaces_;  // one per bootstrap chunk
+  std::vector<std::vector<float>> chunk_grads_;    // one gradient per batch chunk
+  std::vector<A2CLossSums> chunk_sums_;
+  std::vector<float*> chunk_heads_;  // chunk_grads_' data, for the tree sum
+  std::vector<double> block_sq_norm_;
+  std::vector<uint8_t> block_finite_;
+  MatrixRM obs_, bootstrap_obs_;
+  std::vector<float> values_, bootstrap_values_, advantages_, returns_;
   std::vector<float> backup_params_, backup_first_, backup_second_;
   std::vector<int32_t> actions_;
 };

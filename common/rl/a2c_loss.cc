@@ -78,6 +78,18 @@ A2CLossSums CriticBackward(const ActorCritic& net, const Eigen::Ref<const Matrix
   return sums;
 }
 
+A2CLossSums ChunkGradient(const ActorCritic& net, const Eigen::Ref<const MatrixRM>& obs,
+                          std::span<const int32_t> actions, std::span<const float> advantages,
+                          std::span<const float> returns, double vf_coef, double ent_coef,
+                          size_t batch_rows, std::span<float> grad, A2CLossWorkspace* ws) {
+  if (grad.size() != net.param_count()) throw std::invalid_argument("ChunkGradient: size mismatch");
+  ActorForward(net, obs, ws);
+  std::fill(grad.begin(), grad.end(), 0.0f);
+  A2CLossSums sums = ActorBackward(net, obs, actions, advantages, ent_coef, batch_rows, grad, ws);
+  sums.value = CriticBackward(net, obs, returns, vf_coef, batch_rows, grad, ws).value;
+  return sums;
+}
+
 A2CLossTerms LossTerms(const A2CLossSums& sums, size_t rows, double vf_coef, double ent_coef) {
   const double inv_b = 1.0 / static_cast<double>(rows);
   A2CLossTerms terms;

@@ -4,8 +4,10 @@
 // Advantages and returns are constants (no gradient flows through them), so the actor's terms
 // touch only the actor's parameters and the value term only the critic's: each half has its
 // own forward and backward, which lets the learner run the two networks on two threads with
-// nothing to sum between them. A batch may also go through in row chunks, each chunk's
-// gradient added in order; A2CLossAndGradient is everything over one batch at once.
+// nothing to sum between them. The learner cuts a batch into fixed-size row chunks and turns
+// each into a gradient of its own with ChunkGradient (the data-parallel unit: no sockets, no
+// threads, so a learner shard on another machine could run it as it is); the chunks' gradients
+// are then summed in a fixed order. A2CLossAndGradient is everything over one batch at once.
 #pragma once
 
 #include <span>
@@ -54,6 +56,16 @@ A2CLossSums ActorBackward(const ActorCritic& net, const Eigen::Ref<const MatrixR
 A2CLossSums CriticBackward(const ActorCritic& net, const Eigen::Ref<const MatrixRM>& obs,
                            std::span<const float> returns, double vf_coef, size_t batch_rows,
                            std::span<float> grad, A2CLossWorkspace* ws);
+
+// One chunk's whole share of the batch gradient, for rows whose critic forward is already in
+// `ws` (CriticForward over the same obs: the values the advantages were computed from). Runs
+// the actor's forward and both backward passes and WRITES (overwrites) into `grad` (layout of
+// net.params()) the gradient of the batch loss from these rows, each weighted 1/batch_rows.
+// A pure function of its arguments: the same inputs give the same bits wherever it runs.
+A2CLossSums ChunkGradient(const ActorCritic& net, const Eigen::Ref<const MatrixRM>& obs,
+                          std::span<const int32_t> actions, std::span<const float> advantages,
+                          std::span<const float> returns, double vf_coef, double ent_coef,
+                          size_t batch_rows, std::span<float> grad, A2CLossWorkspace* ws);
 
 // The loss terms of batch sums over `rows` rows.
 A2CLossTerms LossTerms(const A2CLossSums& sums, size_t rows, double vf_coef, double ent_coef);

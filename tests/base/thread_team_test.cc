@@ -3,9 +3,13 @@
 #include "common/base/thread_team.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
+#include <thread>
 #include <vector>
 
 namespace dronerl {
@@ -46,6 +50,37 @@ TEST(ThreadTeamTest, ZeroMeansOnePerHardwareThread) {
   EXPECT_GE(ThreadTeam::Resolve(0), 1);
   EXPECT_EQ(ThreadTeam::Resolve(3), 3);
   EXPECT_THROW(ThreadTeam(-1), std::invalid_argument);
+}
+
+// Zero threads means the cores this process may use: Slurm's --cpus-per-task when the job
+// step says so, else the affinity mask (what `taskset` or a cpuset leaves it).
+TEST(ThreadTeamTest, AvailableCoresFollowSlurmThenTheAffinityMask) {
+  const char* saved = std::getenv("SLURM_CPUS_PER_TASK");
+  const std::string restore = saved ? saved : "";
+  cpu_set_t mask;
+  ASSERT_EQ(sched_getaffinity(0, sizeof mask, &mask), 0);
+  ::unsetenv("SLURM_CPUS_PER_TASK");
+  EXPECT_EQ(ThreadTeam::AvailableCores(), CPU_COUNT(&mask));
+  ::setenv("SLURM_CPUS_PER_TASK", "7", 1);
+  EXPECT_EQ(ThreadTeam::AvailableCores(), 7);
+  EXPECT_EQ(ThreadTeam::Resolve(0), 7);
+  EXPECT_EQ(ThreadTeam(0).size(), 7);
+  ::setenv("SLURM_CPUS_PER_TASK", "7(x2)", 1);  // not a plain count: the mask decides
+  EXPECT_EQ(ThreadTeam::AvailableCores(), CPU_COUNT(&mask));
+  // A mask of one CPU, set on this thread only (a thread's mask is its own).
+  std::thread([] {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(sched_getcpu(), &one);
+    ::unsetenv("SLURM_CPUS_PER_TASK");
+    ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+    EXPECT_EQ(ThreadTeam::AvailableCores(), 1);
+  }).join();
+  if (saved) {
+    ::setenv("SLURM_CPUS_PER_TASK", restore.c_str(), 1);
+  } else {
+    ::unsetenv("SLURM_CPUS_PER_TASK");
+  }
 }
 
 }  // namespace

@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "common/base/uniform_unit.h"
 #include "common/nn/actor_critic.h"
 #include "common/nn/optimizer.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/advantages.h"
+#include "common/rl/chunk_sum.h"
 
 namespace dronerl {
 namespace {
@@ -166,31 +169,76 @@ TEST(A2CLearnerTest, DeterministicAndImproves) {
   EXPECT_EQ(a.env_steps(), 100);
 }
 
-// The update runs in 64-row chunks on one thread or the two networks on two: the same bits
-// either way, over batches of several chunks with terminations and truncations.
-TEST(A2CLearnerTest, OneThreadAndTwoThreadsGiveTheSameBits) {
+// The data-parallel update: 64-row chunks spread over T threads, summed by a fixed tree. Any
+// T gives serial mode's bits (one thread), over 30 updates of batches of many chunks (a partial
+// last one, and several bootstrap chunks), with terminations and truncations.
+TEST(A2CLearnerTest, AnyThreadCountGivesTheSameBitsAsOneThread) {
   NetworkOptions net;
   net.hidden = {48, 40};
   A2COptions a2c;
   const NetworkShape shape = ShapeFor(net, 5, 4);
-  A2CLearner one(net, a2c, shape, 3, 100000, 1), two(net, a2c, shape, 3, 100000, 2);
-  EXPECT_EQ(one.update_threads(), 1);
-  EXPECT_EQ(two.update_threads(), 2);
-  for (int i = 0; i < 6; ++i) {
-    const Rollout r = RandomRollout(9, 17, 5, 4, 20 + i);  // 153 rows: chunks of 64, 64, 25
-    const A2CStats a = one.Update({&r, 1}), b = two.Update({&r, 1});
-    ASSERT_FALSE(a.skipped);
-    EXPECT_EQ(a.policy_loss, b.policy_loss);
-    EXPECT_EQ(a.value_loss, b.value_loss);
-    EXPECT_EQ(a.entropy, b.entropy);
-    EXPECT_EQ(a.grad_norm, b.grad_norm);
+  std::vector<A2CLearner> learners;
+  for (int threads = 1; threads <= 4; ++threads) {
+    learners.emplace_back(net, a2c, shape, 3, 100000, threads);
+    EXPECT_EQ(learners.back().update_threads(), threads);
   }
-  EXPECT_TRUE(
-      std::equal(one.net().params().begin(), one.net().params().end(), two.net().params().begin()));
-  EXPECT_EQ(one.optimizer().second_moment(), two.optimizer().second_moment());
+  for (int i = 0; i < 30; ++i) {
+    // 90 envs x 7 steps = 630 rows: 9 full chunks and one of 54; 90+ bootstrap rows.
+    const Rollout r = RandomRollout(90, 7, 5, 4, 20 + i);
+    const A2CStats serial = learners[0].Update({&r, 1});
+    ASSERT_FALSE(serial.skipped);
+    for (size_t t = 1; t < learners.size(); ++t) {
+      const A2CStats s = learners[t].Update({&r, 1});
+      EXPECT_EQ(serial.policy_loss, s.policy_loss) << t + 1 << " threads";
+      EXPECT_EQ(serial.value_loss, s.value_loss) << t + 1 << " threads";
+      EXPECT_EQ(serial.entropy, s.entropy) << t + 1 << " threads";
+      EXPECT_EQ(serial.grad_norm, s.grad_norm) << t + 1 << " threads";
+    }
+  }
+  const auto& one = learners[0];
+  for (size_t t = 1; t < learners.size(); ++t) {
+    EXPECT_TRUE(std::equal(one.net().params().begin(), one.net().params().end(),
+                           learners[t].net().params().begin()))
+        << t + 1 << " threads";
+    EXPECT_EQ(one.optimizer().second_moment(), learners[t].optimizer().second_moment());
+    EXPECT_EQ(one.normalizer(), learners[t].normalizer());
+    EXPECT_EQ(learners[t].version(), 30u);
+  }
 }
 
-// The chunked, two-thread update computes the whole-batch loss and gradient of
+// The fixed tree: an aligned block of chunks summed on its own (as a shard would) and then
+// combined gives the same bits as the whole tree in one place.
+TEST(A2CLearnerTest, AlignedBlocksOfTheChunkTreeSumAlone) {
+  std::mt19937_64 rng(5);
+  constexpr size_t kChunks = 11, kSize = 97;
+  std::vector<std::vector<float>> chunks(kChunks, std::vector<float>(kSize));
+  for (auto& c : chunks)
+    for (float& v : c) v = static_cast<float>(UniformUnit(rng) * 2 - 1) * 1e3f;
+  auto whole = chunks;
+  std::vector<float*> heads;
+  for (auto& c : whole) heads.push_back(c.data());
+  TreeSumInPlace(heads, 0, kSize);
+  // Shards of 4 aligned chunks: [0,4), [4,8), [8,11). Each sums alone; the partials are then
+  // the tree's level-4 nodes.
+  auto sharded = chunks;
+  std::vector<float*> partials;
+  for (size_t begin = 0; begin < kChunks; begin += 4) {
+    std::vector<float*> shard;
+    for (size_t c = begin; c < std::min(kChunks, begin + 4); ++c)
+      shard.push_back(sharded[c].data());
+    TreeSumInPlace(shard, 0, kSize);
+    partials.push_back(shard[0]);
+  }
+  TreeSumInPlace(partials, 0, kSize);
+  EXPECT_TRUE(std::equal(whole[0].begin(), whole[0].end(), partials[0]));
+  // And the order matters: a plain left-to-right sum rounds differently somewhere.
+  std::vector<float> left(kSize, 0.0f);
+  for (const auto& c : chunks)
+    for (size_t k = 0; k < kSize; ++k) left[k] += c[k];
+  EXPECT_FALSE(std::equal(left.begin(), left.end(), whole[0].begin()));
+}
+
+// The chunked update on several threads computes the whole-batch loss and gradient of
 // A2CLossAndGradient (to float round-off: the chunks add in another order).
 TEST(A2CLearnerTest, ChunkedUpdateFollowsTheWholeBatchGradient) {
   NetworkOptions net;
@@ -199,7 +247,7 @@ TEST(A2CLearnerTest, ChunkedUpdateFollowsTheWholeBatchGradient) {
   A2COptions a2c;
   a2c.normalize_advantage = false;
   const NetworkShape shape = ShapeFor(net, 5, 4);
-  A2CLearner learner(net, a2c, shape, 3, 100000, 2);
+  A2CLearner learner(net, a2c, shape, 3, 100000, 3);
   const ActorCritic before = learner.net();
   Rollout r = RandomRollout(10, 15, 5, 4, 4);
   r.truncated.assign(r.truncated.size(), 0);
@@ -244,18 +292,46 @@ TEST(A2CLearnerTest, FitsTheValuesOfAFixedBatch) {
   EXPECT_LT(last, 0.2 * first);
 }
 
-TEST(A2CLearnerTest, NonFiniteRewardSkipsTheUpdate) {
+// A skipped update leaves everything as it was: weights, optimizer state (moments and step
+// count), the observation normaliser, the version and the env-step counter. Only the skip is
+// counted. The next good update then matches a learner that never saw the bad batch.
+TEST(A2CLearnerTest, NonFiniteRewardSkipsTheUpdateAndTouchesNothing) {
   NetworkOptions net;
   A2COptions a2c;
-  A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000);
-  Rollout r = RandomRollout(2, 5, 3, 4, 2);
-  r.rewards[3] = std::numeric_limits<float>::quiet_NaN();
-  const std::vector<float> before(learner.net().params().begin(), learner.net().params().end());
-  const A2CStats stats = learner.Update({&r, 1});
+  a2c.optimizer = "adam";
+  A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000, 2);
+  A2CLearner clean(net, a2c, ShapeFor(net, 3, 4), 7, 1000, 2);
+  const Rollout good = RandomRollout(2, 5, 3, 4, 1);
+  ASSERT_FALSE(learner.Update({&good, 1}).skipped);
+  ASSERT_FALSE(clean.Update({&good, 1}).skipped);
+  Rollout bad = RandomRollout(2, 5, 3, 4, 2);
+  for (float& o : bad.obs) o += 50.0f;  // would move the normaliser a long way
+  bad.rewards[3] = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> params(learner.net().params().begin(), learner.net().params().end());
+  const std::vector<float> first = learner.optimizer().first_moment();
+  const std::vector<float> second = learner.optimizer().second_moment();
+  const int64_t step = learner.optimizer().step_count();
+  const RunningNorm norm = learner.normalizer();
+  const uint64_t version = learner.version();
+  const int64_t env_steps = learner.env_steps();
+  const A2CStats stats = learner.Update({&bad, 1});
   EXPECT_TRUE(stats.skipped);
   EXPECT_EQ(learner.skipped_updates(), 1);
-  EXPECT_TRUE(std::equal(before.begin(), before.end(), learner.net().params().begin()));
+  EXPECT_TRUE(std::equal(params.begin(), params.end(), learner.net().params().begin()));
+  EXPECT_EQ(learner.optimizer().first_moment(), first);
+  EXPECT_EQ(learner.optimizer().second_moment(), second);
+  EXPECT_EQ(learner.optimizer().step_count(), step);
+  EXPECT_EQ(learner.normalizer(), norm);
+  EXPECT_EQ(learner.version(), version);
+  EXPECT_EQ(learner.env_steps(), env_steps);
   EXPECT_TRUE(learner.net().AllFinite());
+  const Rollout next = RandomRollout(2, 5, 3, 4, 3);
+  ASSERT_FALSE(learner.Update({&next, 1}).skipped);
+  ASSERT_FALSE(clean.Update({&next, 1}).skipped);
+  EXPECT_TRUE(std::equal(clean.net().params().begin(), clean.net().params().end(),
+                         learner.net().params().begin()));
+  EXPECT_EQ(clean.normalizer(), learner.normalizer());
+  EXPECT_EQ(clean.version(), learner.version());
 }
 
 TEST(A2CLearnerTest, RolloutThatDoesNotFitIsRefused) {

@@ -1,8 +1,9 @@
 // Equivalence: with a fixed seed, the same total envs and no failures, a learner with two
-// workers (2 envs each, over TCP loopback) ends with exactly serial mode's weights (4 envs in
-// one process) after K iterations. Exact, not approximate: each env's RNG is seeded from its
-// global index, the learner merges the barrier's rollouts into serial mode's batch layout and
-// calls the same A2C update, and the weights travel as raw floats and doubles.
+// workers (over TCP loopback) ends with exactly serial mode's weights (all envs in one
+// process, the update on one thread) after 30 iterations. Exact, not approximate: each env's
+// RNG is seeded from its global index, the learner merges the barrier's rollouts into serial
+// mode's batch layout and calls the same A2C update, the update's chunks are summed in an
+// order that no thread count changes, and the weights travel as raw floats and doubles.
 #include <gtest/gtest.h>
 
 #include "common/rl/checkpoint.h"
@@ -16,6 +17,9 @@ using testing::ConfigPath;
 using testing::LocalCluster;
 using testing::TempDir;
 
+constexpr int kIterations = 30;
+constexpr int kSteps = 5;
+
 proto::Checkpoint NewestCheckpoint(const std::string& run_dir) {
   CheckpointStore store(run_dir + "/checkpoints", 3);
   proto::Checkpoint checkpoint;
@@ -24,35 +28,45 @@ proto::Checkpoint NewestCheckpoint(const std::string& run_dir) {
   return checkpoint;
 }
 
-TEST(DistEquivalence, TwoWorkersEndWithSerialModesWeights) {
-  TempDir dir;
-  constexpr int kIterations = 30;  // 30 x 5 steps x 4 envs
-  const std::vector<std::string> common = {
-      "train.total_env_steps=" + std::to_string(kIterations * 5 * 4), "a2c.n_steps=5",
-      "train.seed=7"};
-  {
-    std::vector<std::string> args = {
-        BinPath("dronerl"), "train",        "--serial", "--config",        ConfigPath("smoke.yaml"),
-        "--run-dir",        dir / "serial", "--set",    "train.num_envs=4"};
-    for (const auto& s : common) args.insert(args.end(), {"--set", s});
-    ChildProcess serial(args, dir / "serial.out");
-    ASSERT_EQ(serial.Wait(60000), 0);
-  }
-  {
-    LocalCluster cluster(dir / "dist");
-    std::filesystem::create_directories(dir / "dist");
-    std::vector<std::string> sets = common;
-    sets.push_back("cluster.min_workers=2");
-    cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
-    cluster.StartWorker(2);
-    // The second worker joins after the first has its welcome, so ids (and env offsets)
-    // follow the start order: worker 1 has global envs 0-1, worker 2 envs 2-3.
-    ASSERT_TRUE(testing::WaitFor([&] { return cluster.Status().workers_size() == 1; }, 10000));
-    cluster.StartWorker(2);
-    ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
-  }
-  const proto::Checkpoint serial = NewestCheckpoint(dir / "serial");
-  const proto::Checkpoint dist = NewestCheckpoint(dir / "dist");
+std::vector<std::string> CommonSets(int total_envs) {
+  return {"train.total_env_steps=" + std::to_string(kIterations * kSteps * total_envs),
+          "a2c.n_steps=" + std::to_string(kSteps), "train.seed=7"};
+}
+
+void RunSerial(const std::filesystem::path& run_dir, int envs) {
+  std::vector<std::string> args = {BinPath("dronerl"),
+                                   "train",
+                                   "--serial",
+                                   "--config",
+                                   ConfigPath("smoke.yaml"),
+                                   "--run-dir",
+                                   run_dir,
+                                   "--set",
+                                   "train.num_envs=" + std::to_string(envs)};
+  for (const auto& s : CommonSets(envs)) args.insert(args.end(), {"--set", s});
+  ChildProcess serial(args, run_dir.string() + ".out");
+  ASSERT_EQ(serial.Wait(60000), 0);
+}
+
+// A learner whose update runs on `learner_threads` threads and two workers of `envs` each.
+void RunDistributed(const std::filesystem::path& run_dir, int envs, int learner_threads) {
+  LocalCluster cluster(run_dir);
+  std::filesystem::create_directories(run_dir);
+  std::vector<std::string> sets = CommonSets(2 * envs);
+  sets.push_back("cluster.min_workers=2");
+  sets.push_back("cluster.learner_threads=" + std::to_string(learner_threads));
+  cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
+  cluster.StartWorker(envs);
+  // The second worker joins after the first has its welcome, so ids (and env offsets)
+  // follow the start order: worker 1 has the first global envs, worker 2 the next.
+  ASSERT_TRUE(testing::WaitFor([&] { return cluster.Status().workers_size() == 1; }, 10000));
+  cluster.StartWorker(envs);
+  ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
+}
+
+void ExpectSameTraining(const proto::Checkpoint& serial, const proto::Checkpoint& dist,
+                        const std::string& what) {
+  SCOPED_TRACE(what);
   EXPECT_EQ(serial.counters().iterations(), kIterations);
   EXPECT_EQ(dist.counters().iterations(), kIterations);
   EXPECT_EQ(dist.counters().env_steps(), serial.counters().env_steps());
@@ -73,6 +87,28 @@ TEST(DistEquivalence, TwoWorkersEndWithSerialModesWeights) {
   // The weights really moved: training happened, so equality is not two copies of the
   // initialisation.
   EXPECT_GT(serial.optimizer().step(), kIterations - 1);
+}
+
+TEST(DistEquivalence, TwoWorkersEndWithSerialModesWeights) {
+  TempDir dir;
+  RunSerial(dir / "serial", 4);
+  RunDistributed(dir / "dist", 2, 0);
+  ExpectSameTraining(NewestCheckpoint(dir / "serial"), NewestCheckpoint(dir / "dist"),
+                     "2 workers x 2 envs");
+}
+
+// 2 workers x 32 envs x 5 steps = 320 rows: five 64-row chunks, so the learner's threads
+// really split the update; T = 1, 2, 3 and 4 all end with serial mode's one-thread bits.
+TEST(DistEquivalence, AnyLearnerThreadCountEndsWithSerialModesWeights) {
+  TempDir dir;
+  RunSerial(dir / "serial", 64);
+  const proto::Checkpoint serial = NewestCheckpoint(dir / "serial");
+  for (int threads = 1; threads <= 4; ++threads) {
+    const std::string name = "dist-" + std::to_string(threads);
+    RunDistributed(dir / name, 32, threads);
+    ExpectSameTraining(serial, NewestCheckpoint(dir / name),
+                       std::to_string(threads) + " learner threads");
+  }
 }
 
 }  // namespace
