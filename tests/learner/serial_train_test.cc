@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "common/agents/policy_agent.h"
@@ -14,6 +15,7 @@
 #include "common/rl/training_progress.h"
 #include "common/sim/env_factory.h"
 #include "learner/serial_trainer.h"
+#include "learner/training_session.h"
 
 namespace dronerl {
 namespace {
@@ -33,6 +35,38 @@ int CountLines(const fs::path& p) {
 }
 
 const std::string kSmoke = std::string(DRONERL_SOURCE_DIR) + "/configs/smoke.yaml";
+
+// A skipped update keeps the weights and their version, but the round the barrier and the
+// broadcasts count still advances: its rollouts are spent, and workers roll once per new
+// round, so a learner whose round stood still would wait for rollouts that never come.
+TEST(SerialTrainTest, ASkippedUpdateKeepsTheWeightsVersionButAdvancesTheRound) {
+  const fs::path dir = FreshDir("skipped_round");
+  const Config config = LoadConfig(kSmoke);
+  TrainingSession session(config, dir.string(), false, 1);
+  Rollout r;
+  r.num_envs = 2;
+  r.n_steps = 3;
+  r.obs_size = session.obs_size();
+  r.obs.assign(static_cast<size_t>(6 * r.obs_size), 0.5f);
+  r.actions.assign(6, 1);
+  r.rewards.assign(6, 1.0f);
+  r.terminated.assign(6, 0);
+  r.truncated.assign(6, 0);
+  r.last_obs.assign(static_cast<size_t>(2 * r.obs_size), 0.25f);
+  session.Update({&r, 1});
+  ASSERT_EQ(session.learner().version(), 1u);
+  ASSERT_EQ(session.version(), 1u);
+  Rollout bad = r;
+  bad.rewards[2] = std::numeric_limits<float>::quiet_NaN();
+  session.Update({&bad, 1});
+  EXPECT_EQ(session.skipped_updates(), 1);
+  EXPECT_EQ(session.learner().version(), 1u);  // the weights did not change
+  EXPECT_EQ(session.version(), 2u);            // the next round's broadcast is new
+  EXPECT_EQ(session.weights().version(), 2u);
+  session.Update({&r, 1});
+  EXPECT_EQ(session.learner().version(), 2u);
+  EXPECT_EQ(session.version(), 3u);
+}
 
 TEST(SerialTrainTest, SmokeConfigTrainsTheDroneAndWritesTheRunDirectory) {
   const fs::path dir = FreshDir("smoke");
