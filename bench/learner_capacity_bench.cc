@@ -266,6 +266,7 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
 
   // 1. One worker core: a collector of envs_per_peer envs with the initial policy.
   std::vector<std::unique_ptr<Env>> envs;
+  envs.reserve(envs_per_peer);
   for (int e = 0; e < envs_per_peer; ++e) envs.push_back(MakeEnv(config));
   const int obs_size = envs[0]->observation_size();
   const int action_count = envs[0]->action_count();
