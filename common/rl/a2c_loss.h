@@ -3,8 +3,8 @@
 //                      - ent_coef * mean(H(pi(.|s))).
 // Advantages and returns are constants (no gradient flows through them), so the actor's terms
 // touch only the actor's parameters and the value term only the critic's: each half has its
-// own forward and backward, which lets the learner run the two networks on two threads with
-// nothing to sum between them. The learner cuts a batch into fixed-size row chunks and turns
+// own forward and backward (the critic's forward comes first, since the advantages need its
+// values). The learner cuts a batch into fixed-size row chunks and turns
 // each into a gradient of its own with ChunkGradient (the data-parallel unit: no sockets, no
 // threads, so a learner shard on another machine could run it as it is); the chunks' gradients
 // are then summed in a fixed order. A2CLossAndGradient is everything over one batch at once.
@@ -31,7 +31,7 @@ struct A2CLossSums {
 };
 
 // One row chunk's activations and scratch (reusable). The actor half uses the actor_* and
-// logit fields, the critic half the others, so two threads may run the halves of one chunk.
+// logit fields, the critic half the others.
 struct A2CLossWorkspace {
   Mlp::Cache actor_cache, critic_cache;
   MatrixRM logits, log_probs, d_logits;
