@@ -329,8 +329,14 @@ void LearnerServer::DropSilentWorkers() {
 void LearnerServer::AdvanceBarrier() {
   const int64_t now = NowMs();
   const uint64_t version = session_.version();
+  if (pool_eval_->pauses_training()) {  // the workers fly the periodic check between iterations:
+    if (barrier_.is_open()) {           // hold their rollouts, but start the clock afterwards
+      barrier_.Open(version, registry_.LiveTrainerIds(), now);
+      barrier_opened_us_ = NowUs();
+    }
+    return;
+  }
   if (!barrier_.is_open()) {
-    if (pool_eval_->pauses_training()) return;  // the workers fly the periodic check
     const auto live = registry_.LiveTrainerIds();
     // Before this process's first update, wait for min_workers so that a fixed set of
     // workers shapes every batch from the start (reproducible runs, no lone first worker).
@@ -384,7 +390,7 @@ void LearnerServer::AdvanceBarrier() {
     session_.HoldBestCandidate();
   session_.MaybeLog();
   const auto live = registry_.LiveTrainerIds();
-  if (!live.empty() && !pool_eval_->pauses_training()) {
+  if (!live.empty()) {
     barrier_.Open(session_.version(), live, now);
     barrier_opened_us_ = NowUs();
   }

@@ -181,9 +181,9 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
       between_job_ = 0;
       if (job.error.empty()) periodic = SuccessRate(job.results);
       spdlog::info(
-          "periodic evaluation (between iterations, job {}): {} routes in {:.2f} s on {} workers, "
-          "{}",
-          job.job_id, job.results.size(), now_s - job.started_s, job.workers_used.size(),
+          "periodic evaluation (between iterations, check {}): {} routes in {:.2f} s on {} "
+          "workers, {}",
+          between_generation_, job.results.size(), now_s - job.started_s, job.workers_used.size(),
           job.error.empty() ? fmt::format("success {:.1f}%", 100.0 * *periodic)
                             : "failed: " + job.error);
     }

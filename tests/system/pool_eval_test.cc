@@ -173,6 +173,35 @@ TEST(PoolEval, AnEvalWorkerDoesNotStallTrainingAndFeedsMetrics) {
   EXPECT_GT(best.weights().params_size(), 0);
 }
 
+// With training workers only, the periodic check flies on them between two iterations (one
+// task each, the barrier closed meanwhile), not in a learner thread beside the barrier, and
+// training carries on after it: nobody lags, metrics.csv gets the rate, best.pb is written.
+TEST(PoolEval, WithoutEvalWorkersTheCheckFliesOnTheTrainersBetweenIterations) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  auto sets = testing::FastClusterSets();
+  sets.insert(sets.end(),
+              {"train.total_env_steps=20000", "eval.every_iters=100",
+               "eval.routes_during_training=20", "train.log_every_s=0.2", "cluster.min_workers=2"});
+  cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
+  cluster.StartWorker(2, "train");
+  cluster.StartWorker(2, "train");
+  ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
+  const std::string log = cluster.LearnerLog();
+  EXPECT_EQ(log.find("lagging"), std::string::npos) << log;
+  EXPECT_NE(log.find("periodic evaluation (between iterations, check 1): 20 routes"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("on 2 workers"), std::string::npos) << log;
+  EXPECT_EQ(log.find("periodic evaluation (in the learner)"), std::string::npos) << log;
+  // 20000 steps / (2 x 2 envs x 5 steps) = 1000 iterations: every check of them ran (none
+  // was still flying at the next), and training went on to the end after each.
+  EXPECT_EQ(log.find("skipped: the previous one still flies"), std::string::npos) << log;
+  EXPECT_NE(log.find("between iterations, check 9)"), std::string::npos) << log;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run/checkpoints/best.pb"));
+}
+
 wire::TaskResult ResultFor(const wire::Task& task, int outcome) {
   wire::TaskResult r;
   r.set_job_id(task.job_id());
