@@ -329,6 +329,13 @@ void LearnerServer::DropSilentWorkers() {
 void LearnerServer::AdvanceBarrier() {
   const int64_t now = NowMs();
   const uint64_t version = session_.version();
+  if (pool_eval_->pauses_training()) {  // the workers fly the periodic check between iterations:
+    if (barrier_.is_open()) {           // hold their rollouts, but start the clock afterwards
+      barrier_.Open(version, registry_.LiveTrainerIds(), now);
+      barrier_opened_us_ = NowUs();
+    }
+    return;
+  }
   if (!barrier_.is_open()) {
     const auto live = registry_.LiveTrainerIds();
     // Before this process's first update, wait for min_workers so that a fixed set of
