@@ -11,7 +11,7 @@
 #   learner, worker -> every common library and proto, never each other
 #   bench   -> all of the above;  tools -> all of the above and bench
 #   tests/<library>/ -> what <library> may include, <library> itself and its own folder;
-#   tests/system/ -> everything tools may include, and its own folder.
+#   tests/system/, tests/fuzz/ -> everything tools may include, and their own folder.
 # Also: no source file sits directly in common/.
 set -uo pipefail
 root=${1:-"$(cd "$(dirname "$0")/.." && pwd)"}
@@ -33,6 +33,7 @@ declare -A allowed=(
   [proto]=""
 )
 allowed[system]="${allowed[tools]} tools"
+allowed[fuzz]="${allowed[system]}"
 
 failures=0
 for f in common/*.h common/*.cc; do

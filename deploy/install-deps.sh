@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
-# Idempotent: installs only what is missing. Run as root (or with sudo).
+# Idempotent: installs only what is missing. Run as root (or with sudo). --fuzz: only what
+# deploy/fuzz.sh adds (Debian's clang 14 and its libFuzzer/sanitizer runtimes).
 set -euo pipefail
+fuzz_packages=(clang libclang-rt-14-dev)
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
@@ -9,6 +11,8 @@ packages=(
   python3 python3-matplotlib python3-zmq
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
 )
+if [ "${1:-}" = "--fuzz" ]; then packages=(build-essential cmake pkg-config "${fuzz_packages[@]}"
+  libprotobuf-dev protobuf-compiler libyaml-cpp-dev libzmq3-dev libspdlog-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -53,6 +53,7 @@ std::string PeerName(const std::string& routing_id) {
 
 constexpr size_t kMaxLoggedPeers = 1024;
 constexpr int kMaxMessagesPerPoll = 256;  // status requests get a turn even under a flood
+constexpr auto kMaxControlTurn = std::chrono::milliseconds(20);  // ... and of big messages
 
 }  // namespace
 
@@ -65,6 +66,14 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
       start_(std::chrono::steady_clock::now()) {
   const auto& c = config_.cluster;
   limits_.max_message_bytes = static_cast<size_t>(c.max_message_mb) << 20;
+  // Bounds from this run's own config: a peer's rollout can hold no more steps, observations
+  // or parameters than a real one, checked before anything is parsed (wire_bounds.h).
+  limits_.max_n_steps = config_.a2c.n_steps;
+  limits_.max_obs_size = session_.obs_size();
+  limits_.max_policy_params =
+      static_cast<int64_t>(ActorCritic::ParamCount(session_.learner().net().shape()));
+  limits_.max_abs_observation = config_.a2c.max_abs_observation;
+  limits_.allow_learner_bodies = false;
   SocketSettings settings;
   settings.linger_ms = 0;
   settings.send_timeout_ms = 100;
@@ -120,6 +129,7 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
                              {status_.handle(), 0, ZMQ_POLLIN, 0}};
   std::string stop_reason;
   while (!stop.load()) {
+    if (security_.failed()) return FailClosed();
     Poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
     if (items[0].revents & ZMQ_POLLIN) HandleControl();
     if (items[1].revents & ZMQ_POLLIN) HandleStatus();
@@ -160,8 +170,24 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
   return 0;
 }
 
+int LearnerServer::FailClosed() {
+  // The ZAP handler admits nobody any more; close every socket so that no peer waits on us,
+  // keep what was trained, and exit non-zero (learner_main returns this).
+  spdlog::error(
+      "security: the ZAP handler stopped ({}): refusing every new connection; the learner "
+      "exits (exit code 3)",
+      security_.failure());
+  control_.close();
+  weights_.close();
+  status_.close();
+  state_ = LearnerState::kDone;
+  session_.SaveCheckpoint();
+  return 3;
+}
+
 void LearnerServer::HandleControl() {
-  for (int n = 0; n < kMaxMessagesPerPoll; ++n) {
+  const auto turn_end = std::chrono::steady_clock::now() + kMaxControlTurn;
+  for (int n = 0; n < kMaxMessagesPerPoll && std::chrono::steady_clock::now() < turn_end; ++n) {
     const ReceiveStatus received = ReceiveMessage(control_, limits_.max_message_bytes, 3, &frames_);
     if (received == ReceiveStatus::kNothing) return;
     if (received != ReceiveStatus::kOk) {
@@ -194,6 +220,11 @@ void LearnerServer::HandleControl() {
     // key that joined on this connection, never for an id a message claims.
     const std::string key = AuthenticatedKey(frames_[1]);
     if (envelope.has_hello()) {
+      if (!security_.MayTrain(frames_[1])) {
+        CountBadMessage(routing_id, "hello from a client key (security.client_keys_file): "
+                                    "clients may ask for status and send evaluation jobs, never train");
+        continue;
+      }
       OnHello(routing_id, envelope.hello(), key);
       continue;
     }
@@ -415,6 +446,7 @@ std::string LearnerServer::StatusJson() const {
   report.set_mean_return(session_.window().mean_return());
   report.set_last_checkpoint(session_.last_checkpoint());
   report.set_bad_messages(bad_messages_);
+  report.set_skipped_updates(static_cast<double>(session_.skipped_updates()));
   report.set_run_dir(run_dir_);
   report.set_uptime_s(WallS());
   *report.mutable_iteration_us() = split_means_;
@@ -439,6 +471,7 @@ std::string LearnerServer::StatusJson() const {
   auto* security = report.mutable_security();
   security->set_enabled(security_.enabled());
   security->set_allowed_keys(static_cast<uint32_t>(security_.allowed_key_count()));
+  security->set_client_keys(static_cast<uint32_t>(security_.client_key_count()));
   security->set_admitted(static_cast<double>(counts.admitted));
   security->set_refused(static_cast<double>(counts.refused()));
   security->set_refused_key(static_cast<double>(counts.refused_key));

@@ -49,7 +49,8 @@ class LearnerServer {
   const LearnerEndpoints& endpoints() const { return endpoints_; }
 
   // Serves and trains until the stop criteria are met (returns 0) or `stop` becomes true
-  // (returns 0 after a final checkpoint). Exceptions from the update propagate.
+  // (returns 0 after a final checkpoint); returns 3 when the ZAP handler has stopped
+  // (security fails closed). Exceptions from the update propagate.
   int Run(const std::atomic<bool>& stop);
 
   // The status as the status socket answers it (JSON).
@@ -60,6 +61,7 @@ class LearnerServer {
 
  private:
   int64_t NowMs() const;
+  int FailClosed();  // the ZAP handler stopped: close every socket, checkpoint, return 3
   void HandleControl();
   void HandleStatus();
   void OnHello(const std::string& routing_id, const wire::Hello& hello, const std::string& key);

@@ -41,6 +41,11 @@ struct A2COptions {
   double adam_beta2 = 0.999;
   double adam_eps = 1e-8;
   bool normalize_advantage = false;  // per batch: (A - mean) / (std + 1e-8)
+  // A rollout holding an observation beyond +-this is a bad message at the learner (counted,
+  // dropped): finite but huge values would poison the observation normaliser for good. The
+  // drone's largest observations are ~100 m (Dx across the town) and 40 m (range sensors),
+  // CartPole's a few units, so 1e4 is far above anything real.
+  double max_abs_observation = 1e4;
 
   template <class V>
   void Visit(V& v) {
@@ -59,6 +64,7 @@ struct A2COptions {
     v.Field("adam_beta2", adam_beta2, InRange(0, 1));
     v.Field("adam_eps", adam_eps, Positive());
     v.Field("normalize_advantage", normalize_advantage);
+    v.Field("max_abs_observation", max_abs_observation, Positive());
   }
 };
 

@@ -1,5 +1,5 @@
-// Options of CURVE security: the learner's key pair and the allow-list of client keys (the
-// `security` config section), and the keys a worker or status client brings on its command line.
+// Options of CURVE security: the learner's key pair and the allow-lists of worker keys and of
+// client keys (the `security` config section), and the keys a worker or status client brings on its command line.
 //
 // With security on, the learner's control and weights sockets are CURVE servers: traffic is
 // encrypted and a ZAP handler admits only public keys on the allow-list. Status is read-only;
@@ -18,7 +18,11 @@ struct SecurityOptions {
   bool enabled = false;                // off: plain TCP (warned about off loopback)
   std::string server_secret_key_file;  // the learner's secret key (from `dronerl keygen`)
   std::string server_public_key_file;  // its public key, checked to match; hand it to workers
-  std::string allowed_keys_file;       // client public keys, one per line (# comments)
+  std::string allowed_keys_file;       // worker public keys, one per line (# comments)
+  // Public keys of status and evaluation clients (`dronerl status`, `dronerl eval --learner`):
+  // admitted on the control and status sockets only, never on weights, and never as a worker
+  // (the learner drops their hello). Optional; a key on both lists is a worker.
+  std::string client_keys_file;
   bool allow_loopback_status = true;   // serve status without keys, on 127.0.0.1 only
 
   template <class V>
@@ -27,6 +31,7 @@ struct SecurityOptions {
     v.Field("server_secret_key_file", server_secret_key_file);
     v.Field("server_public_key_file", server_public_key_file);
     v.Field("allowed_keys_file", allowed_keys_file);
+    v.Field("client_keys_file", client_keys_file);
     v.Field("allow_loopback_status", allow_loopback_status);
   }
 

@@ -2,12 +2,12 @@
 #include "common/net/curve_keys.h"
 
 #include <fcntl.h>
-#include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zmq.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -119,10 +119,14 @@ std::string ReadCurveKeyFile(const std::string& path) {
 }
 
 CurveKeyPair ReadCurveSecretKeyFile(const std::string& path) {
+  // Refused, not warned about: a secret that others can read is a key anyone may already hold.
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0007) != 0)
-    spdlog::warn("secret key file {} is readable by every user (mode {:o}); chmod 600 it", path,
-                 st.st_mode & 0777);
+  if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof(mode), "%04o", static_cast<unsigned>(st.st_mode & 0777));
+    throw std::runtime_error("secret key file " + path + " is readable or writable by group or "
+                             "others (mode " + mode + "); chmod 600 it");
+  }
   const std::string secret = ReadCurveKeyFile(path);
   return {CurvePublicKeyOf(secret), secret};
 }

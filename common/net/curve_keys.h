@@ -40,8 +40,8 @@ CurveKeyPair WriteCurveKeyPair(const std::string& dir, const std::string& name);
 // Reads one key (public or secret) from a key file.
 std::string ReadCurveKeyFile(const std::string& path);
 
-// Reads a secret key file and derives its public key. Warns (spdlog) when every user may read
-// the file (group-readable is Kubernetes' way to share a Secret with a non-root fsGroup).
+// Reads a secret key file and derives its public key. Throws std::runtime_error when the file
+// is readable or writable by group or others (any bit of 0077): chmod 600 it.
 CurveKeyPair ReadCurveSecretKeyFile(const std::string& path);
 
 // The public keys of an allow-list file.

@@ -67,13 +67,21 @@ LearnerSecurity::LearnerSecurity(zmq::context_t& context, const SecurityOptions&
   if (allowed.empty())
     spdlog::warn("security: the allow-list {} is empty: no worker can join",
                  options_.allowed_keys_file);
+  std::set<std::string> clients;
+  if (!options_.client_keys_file.empty()) clients = ReadAllowedKeys(options_.client_keys_file);
+  client_key_count_ = clients.size();
   std::set<std::string> loopback_domains;
   if (options_.allow_loopback_status) loopback_domains.insert(kStatusDomain);
-  authenticator_ =
-      std::make_unique<ZapAuthenticator>(context, std::move(allowed), std::move(loopback_domains));
-  spdlog::info("security: CURVE on, learner public key {}, {} allowed client keys, status {}",
-               keys_.public_key, allowed_key_count_,
-               options_.allow_loopback_status ? "key-less on loopback only" : "needs a key");
+  // Clients ask for status (on the status or the control socket) and send evaluation jobs
+  // (control); they never receive the weights broadcast, and the learner never lets them train.
+  std::set<std::string> client_domains = {DomainOf(LearnerSocket::kControl), kStatusDomain};
+  authenticator_ = std::make_unique<ZapAuthenticator>(
+      context, std::move(allowed), std::move(loopback_domains), std::move(clients),
+      std::move(client_domains));
+  spdlog::info(
+      "security: CURVE on, learner public key {}, {} worker keys, {} client keys, status {}",
+      keys_.public_key, allowed_key_count_, client_key_count_,
+      options_.allow_loopback_status ? "key-less on loopback only" : "needs a key");
 }
 
 void LearnerSecurity::Secure(zmq::socket_t& socket, LearnerSocket role) {
@@ -93,6 +101,18 @@ std::string LearnerSecurity::StatusBindHost(const std::string& bind_host) const 
   return options_.enabled && options_.allow_loopback_status ? "127.0.0.1" : bind_host;
 }
 
+bool LearnerSecurity::failed() const {
+  return authenticator_ && authenticator_->failed();
+}
+
+std::string LearnerSecurity::failure() const {
+  return authenticator_ ? authenticator_->failure() : "";
+}
+
+bool LearnerSecurity::MayTrain(const zmq::message_t& message) const {
+  return !options_.enabled || AuthenticatedRole(message) == kWorkerRole;
+}
+
 ZapAuthenticator::Counts LearnerSecurity::counts() const {
   return authenticator_ ? authenticator_->counts() : ZapAuthenticator::Counts{};
 }
@@ -106,6 +126,7 @@ std::string LearnerSecurity::StatusJson() const {
   const char* access = status_access();
   return std::string("{\"enabled\":") + (options_.enabled ? "true" : "false") +
          ",\"allowed_keys\":" + std::to_string(allowed_key_count_) +
+         ",\"client_keys\":" + std::to_string(client_key_count_) +
          ",\"admitted\":" + std::to_string(c.admitted) +
          ",\"refused\":" + std::to_string(c.refused()) +
          ",\"refused_key\":" + std::to_string(c.refused_key) +

@@ -48,12 +48,20 @@ class LearnerSecurity {
 
   bool enabled() const { return options_.enabled; }
   const std::string& public_key() const { return keys_.public_key; }
-  size_t allowed_key_count() const { return allowed_key_count_; }
+  size_t allowed_key_count() const { return allowed_key_count_; }  // worker keys
+  size_t client_key_count() const { return client_key_count_; }    // status and eval clients
+  // True once the ZAP handler has stopped on an error (it then admits nobody): the learner
+  // must exit. failure() says why.
+  bool failed() const;
+  std::string failure() const;
+  // Whether the sender of `message` (a frame from the control socket) may join as a worker:
+  // always without security; with it, only a key of security.allowed_keys_file.
+  bool MayTrain(const zmq::message_t& message) const;
   // "open" (security off), "loopback" (key-less status on 127.0.0.1) or "curve".
   const char* status_access() const;
   ZapAuthenticator::Counts counts() const;
 
-  // For the status JSON: {"enabled":true,"allowed_keys":N,"admitted":A,"refused":R,
+  // For the status JSON: {"enabled":true,"allowed_keys":N,"client_keys":C,"admitted":A,"refused":R,
   // "refused_key":K,"refused_handshake":H,"status_access":"loopback"|"curve"|"open"}.
   std::string StatusJson() const;
 
@@ -61,6 +69,7 @@ class LearnerSecurity {
   SecurityOptions options_;
   CurveKeyPair keys_;
   size_t allowed_key_count_ = 0;
+  size_t client_key_count_ = 0;
   std::unique_ptr<ZapAuthenticator> authenticator_;
 };
 

@@ -1,6 +1,8 @@
 // Checked decoding of the wire protocol: every bound before any use.
 #include "common/net/wire.h"
 
+#include "common/net/wire_bounds.h"
+
 #include <cmath>
 #include <limits>
 
@@ -11,6 +13,14 @@ template <class Array>
 bool AllFinite(const Array& values) {
   for (float v : values)
     if (!std::isfinite(v)) return false;
+  return true;
+}
+
+// True when every value lies within +-bound (NaN never does).
+template <class Array>
+bool AllWithin(const Array& values, double bound) {
+  for (float v : values)
+    if (!(std::fabs(static_cast<double>(v)) <= bound)) return false;
   return true;
 }
 
@@ -32,12 +42,7 @@ std::string EncodeEnvelope(wire::Envelope& envelope) {
 
 Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
                       wire::Envelope* out) {
-  if (size > limits.max_message_bytes)
-    return Status::InvalidArgument("message of " + std::to_string(size) +
-                                   " bytes exceeds the limit of " +
-                                   std::to_string(limits.max_message_bytes));
-  if (size > static_cast<size_t>(std::numeric_limits<int>::max()))
-    return Status::InvalidArgument("message too large to parse");
+  if (Status bounds = CheckEnvelopeBounds(data, size, limits); !bounds.ok()) return bounds;
   if (!out->ParseFromArray(data, static_cast<int>(size)))
     return Status::InvalidArgument("not a dronerl wire envelope (protobuf parse failed)");
   if (out->protocol_version() != wire::PROTOCOL_VERSION_CURRENT)
@@ -135,6 +140,11 @@ Status CheckRollout(const wire::Rollout& r, const WireLimits& limits,
   if (!AllFinite(r.observations()) || !AllFinite(r.rewards()) || !AllFinite(r.last_obs()) ||
       !AllFinite(r.truncated_obs()))
     return Status::InvalidArgument("rollout holds a non-finite number (NaN or infinity)");
+  const double bound = limits.max_abs_observation;
+  if (!AllWithin(r.observations(), bound) || !AllWithin(r.last_obs(), bound) ||
+      !AllWithin(r.truncated_obs(), bound))
+    return Status::InvalidArgument("rollout holds an observation beyond +-" +
+                                   std::to_string(bound) + " (a2c.max_abs_observation)");
   if (!Finite(r.collect_seconds()) || r.collect_seconds() < 0)
     return Status::InvalidArgument("rollout.collect_seconds must be finite and >= 0");
   if (r.episodes().size() > steps)

@@ -11,19 +11,11 @@
 #include <utility>
 
 #include "common/base/status.h"
+#include "common/net/wire_limits.h"
 #include "common/rl/rollout.h"
 #include "wire.pb.h"
 
 namespace dronerl {
-
-// Bounds that every decode enforces. Defaults are generous for real runs and tight enough
-// that a hostile peer cannot make a process allocate without limit.
-struct WireLimits {
-  size_t max_message_bytes = 64u << 20;  // one envelope, all frames together
-  int max_envs = 4096;                   // per rollout
-  int max_n_steps = 65536;
-  int max_obs_size = 4096;
-};
 
 // The shape a receiver expects of a rollout; a field of 0 is not checked.
 struct RolloutShape {
@@ -36,14 +28,16 @@ struct RolloutShape {
 // Serialises `envelope` after stamping the current protocol version. Never fails.
 std::string EncodeEnvelope(wire::Envelope& envelope);
 
-// Parses `size` bytes into `out`: size limit, protobuf well-formedness, protocol version, a
-// body present, and the body's own checks (a rollout's shape and finiteness, see
+// Parses `size` bytes into `out`: first the pre-parse bounds (common/net/wire_bounds.h: sizes
+// and counts, before anything is materialised), then protobuf well-formedness, protocol
+// version, a body present, and the body's own checks (a rollout's shape and finiteness, see
 // CheckRollout). `out` is unspecified after an error.
 Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits, wire::Envelope* out);
 
 // The structural checks of a wire rollout: dimensions within `limits` and `expected`, every
 // array length equal to what the dimensions declare, flags 0/1, truncation indices valid and
-// increasing, every float finite, episode outcomes valid.
+// increasing, every float finite, observations within limits.max_abs_observation, episode
+// outcomes valid.
 Status CheckRollout(const wire::Rollout& rollout, const WireLimits& limits,
                     const RolloutShape& expected = {});
 

@@ -4,7 +4,9 @@
 #include <spdlog/spdlog.h>
 #include <zmq.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 
 namespace dronerl {
 namespace {
@@ -26,14 +28,30 @@ bool IsLoopback(const std::string& address) {
 
 std::atomic<int> next_monitor_id{0};
 
+// ZMTP metadata (RFC 23): a 1-byte name length, the name, a 4-byte big-endian value length,
+// the value. libzmq attaches it to every message of the admitted connection.
+std::string Metadata(const std::string& name, const std::string& value) {
+  std::string out(1, static_cast<char>(name.size()));
+  out += name;
+  const auto n = static_cast<uint32_t>(value.size());
+  for (int shift = 24; shift >= 0; shift -= 8) out += static_cast<char>((n >> shift) & 0xff);
+  return out + value;
+}
+
 }  // namespace
 
-ZapAuthenticator::ZapAuthenticator(zmq::context_t& context, std::set<std::string> allowed_keys,
-                                   std::set<std::string> loopback_null_domains)
+ZapAuthenticator::ZapAuthenticator(zmq::context_t& context, std::set<std::string> worker_keys,
+                                   std::set<std::string> loopback_null_domains,
+                                   std::set<std::string> client_keys,
+                                   std::set<std::string> client_domains)
     : context_(context),
-      allowed_keys_(std::move(allowed_keys)),
+      worker_keys_(std::move(worker_keys)),
       loopback_null_domains_(std::move(loopback_null_domains)),
+      client_keys_(std::move(client_keys)),
+      client_domains_(std::move(client_domains)),
       handler_(context, zmq::socket_type::rep) {
+  if (const char* after = std::getenv("DRONERL_TEST_ZAP_FAIL_AFTER"))
+    fail_after_ = std::atoll(after);
   handler_.set(zmq::sockopt::linger, 0);
   handler_.bind(kZapEndpoint);  // throws if another handler already owns the context
   thread_ = std::thread([this] { Run(); });
@@ -63,7 +81,13 @@ ZapAuthenticator::Counts ZapAuthenticator::counts() const {
   return {admitted_.load(), refused_key_.load(), refused_handshake_.load()};
 }
 
+std::string ZapAuthenticator::failure() const {
+  std::lock_guard lock(failure_mutex_);
+  return failure_;
+}
+
 void ZapAuthenticator::Run() {
+  std::string error;
   try {
     while (!stop_) {
       {
@@ -79,7 +103,22 @@ void ZapAuthenticator::Run() {
         if (items[i + 1].revents & ZMQ_POLLIN) ReadMonitor(watched_[i]);
     }
   } catch (const zmq::error_t& e) {
-    if (e.num() != ETERM) spdlog::error("security: ZAP handler stopped: {}", e.what());
+    if (e.num() != ETERM) error = e.what();
+  } catch (const std::exception& e) {
+    error = e.what();
+  } catch (...) {
+    error = "unknown exception";
+  }
+  if (!error.empty()) {
+    // Fail closed: the ZAP socket stays bound and unanswered until the destructor, so every
+    // new handshake waits for an answer that never comes instead of being admitted.
+    {
+      std::lock_guard lock(failure_mutex_);
+      failure_ = error;
+    }
+    failed_ = true;
+    spdlog::error("security: ZAP handler stopped: {}; no connection is admitted any more", error);
+    while (!stop_) std::this_thread::sleep_for(std::chrono::milliseconds(kPollMs));
   }
   watched_.clear();
   handler_.close();
@@ -98,9 +137,12 @@ void ZapAuthenticator::Answer() {
   // version, request id, domain, address, routing id, mechanism, credentials...
   const std::string version = text(0), request_id = text(1), domain = text(2), address = text(3),
                     mechanism = text(5), credentials = text(6);
-  std::string user_id, reason;
+  if (fail_after_ >= 0 && answered_ >= fail_after_)
+    throw std::runtime_error("fault injected by DRONERL_TEST_ZAP_FAIL_AFTER");
+  ++answered_;
+  std::string user_id, role, reason;
   const bool admit = version == "1.0" && frames.size() >= 6 &&
-                     Decide(domain, address, mechanism, credentials, &user_id, &reason);
+                     Decide(domain, address, mechanism, credentials, &user_id, &role, &reason);
   if (version != "1.0") reason = "bad ZAP version";
   if (admit) {
     ++admitted_;
@@ -116,17 +158,28 @@ void ZapAuthenticator::Answer() {
   handler_.send(zmq::buffer(code), zmq::send_flags::sndmore);
   handler_.send(zmq::buffer(status), zmq::send_flags::sndmore);
   handler_.send(zmq::buffer(admit ? user_id : std::string()), zmq::send_flags::sndmore);
-  handler_.send(zmq::message_t(), zmq::send_flags::none);  // no metadata
+  handler_.send(zmq::buffer(admit ? Metadata("Role", role) : std::string()),
+                zmq::send_flags::none);
 }
 
 bool ZapAuthenticator::Decide(const std::string& domain, const std::string& address,
                               const std::string& mechanism, const std::string& credentials,
-                              std::string* user_id, std::string* reason) {
+                              std::string* user_id, std::string* role, std::string* reason) {
   if (mechanism == "CURVE") {
     const std::string key = Z85(credentials);
-    if (!key.empty() && allowed_keys_.count(key)) {
+    if (!key.empty() && worker_keys_.count(key)) {
       *user_id = key;
+      *role = kWorkerRole;
       return true;
+    }
+    if (!key.empty() && client_keys_.count(key)) {
+      if (client_domains_.count(domain)) {
+        *user_id = key;
+        *role = "client";
+        return true;
+      }
+      *reason = "a client key (security.client_keys_file) may not connect here";
+      return false;
     }
     *reason = "public key not on the allow-list";
     return false;
@@ -134,6 +187,7 @@ bool ZapAuthenticator::Decide(const std::string& domain, const std::string& addr
   if (mechanism == "NULL" && loopback_null_domains_.count(domain)) {
     if (IsLoopback(address)) {
       *user_id = "loopback";
+      *role = "loopback";
       return true;
     }
     *reason = "key-less access is allowed from loopback only";
@@ -174,6 +228,11 @@ void ZapAuthenticator::LogRefusal(const std::string& who, const std::string& why
 std::string AuthenticatedKey(const zmq::message_t& message) {
   const char* user_id = zmq_msg_gets(message.handle(), "User-Id");
   return user_id ? user_id : "";
+}
+
+std::string AuthenticatedRole(const zmq::message_t& message) {
+  const char* role = zmq_msg_gets(message.handle(), "Role");
+  return role ? role : "";
 }
 
 }  // namespace dronerl

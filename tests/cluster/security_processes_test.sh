@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # CURVE security with real processes on loopback: a learner with security on, one worker with
-# an allowed key, and three intruders (an unknown key, no key, the wrong learner public key).
-# The allowed worker trains; no intruder ever joins, gets weights or adds a rollout; the
-# refusals are counted in status. Status here needs a key too (allow_loopback_status: false):
-# `dronerl status` with the operator's allowed key answers, without a key it does not.
+# an allowed key, and four intruders (an unknown key, no key, the wrong learner public key, and
+# the operator's client key posing as a worker). The allowed worker trains; no intruder ever
+# joins, gets weights or adds a rollout; the refusals are counted in status. Status here needs
+# a key too (allow_loopback_status: false): `dronerl status` with the operator's client key
+# (security.client_keys_file) answers, without a key it does not.
 #   tests/cluster/security_processes_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 SOURCE_DIR=$(cd "$1" && pwd)
@@ -29,7 +30,8 @@ K=$TMP/keys
 for name in learner worker operator intruder impostor; do
   "$BIN_DIR/dronerl" keygen --out "$K" --name "$name" > /dev/null
 done
-grep -hv '^#' "$K/worker.public" "$K/operator.public" > "$K/allowed_keys"
+grep -hv '^#' "$K/worker.public" > "$K/allowed_keys"
+grep -hv '^#' "$K/operator.public" > "$K/client_keys"
 WORKER_KEY=$(grep -v '^#' "$K/worker.public")
 INTRUDER_KEY=$(grep -v '^#' "$K/intruder.public")
 
@@ -38,7 +40,8 @@ CONFIG=$SOURCE_DIR/configs/smoke.yaml
   --set train.max_wall_s=60 --set train.total_env_steps=100000000 \
   --set security.enabled=true --set "security.server_secret_key_file=$K/learner.secret" \
   --set "security.server_public_key_file=$K/learner.public" \
-  --set "security.allowed_keys_file=$K/allowed_keys" --set security.allow_loopback_status=false \
+  --set "security.allowed_keys_file=$K/allowed_keys" --set "security.client_keys_file=$K/client_keys" \
+  --set security.allow_loopback_status=false \
   > "$TMP/learner.log" 2>&1 &
 PIDS+=($!)
 wait_for_file "$TMP/run/endpoints.json" 10 || fail "the learner wrote no endpoints.json"
@@ -55,6 +58,7 @@ worker allowed_eval --role eval --server-public-key "$K/learner.public" --secret
 worker unknown_key --server-public-key "$K/learner.public" --secret-key "$K/intruder.secret"
 worker no_key
 worker wrong_server_key --server-public-key "$K/impostor.public" --secret-key "$K/worker.secret"
+worker client_as_worker --server-public-key "$K/learner.public" --secret-key "$K/operator.secret"
 
 # Wait until training is under way and every kind of refusal has been counted.
 status=""
@@ -80,7 +84,9 @@ python3_json "$status" 'd["security"]["refused_key"] >= 1' || fail "the unknown 
 python3_json "$status" 'd["security"]["refused_handshake"] >= 2' ||
   fail "the no-key and wrong-server-key refusals were not counted"
 grep -qF "refused key $INTRUDER_KEY" "$TMP/learner.log" || fail "the unknown key's refusal was not logged"
-for name in unknown_key no_key wrong_server_key; do
+grep -q "hello from a client key" "$TMP/learner.log" || fail "the client key's hello was not refused"
+python3_json "$status" 'd["security"]["client_keys"] == 1' || fail "status does not count the client key"
+for name in unknown_key no_key wrong_server_key client_as_worker; do
   if grep -q "joined" "$TMP/$name.log"; then fail "intruder $name joined the learner"; fi
 done
 grep -q "joined" "$TMP/allowed.log" || fail "the allowed worker never joined"
@@ -95,4 +101,4 @@ if "$BIN_DIR/dronerl" eval --agent astar --routes eval --count 3 --learner "$CON
   --json "$TMP/eval_nokey.json" > /dev/null 2>&1; then
   fail "eval --learner without a key was answered"
 fi
-echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key and wrong learner key refused and counted; keyed status answers only an allowed key; eval --learner flies with a key, not without"
+echo "PASS: the allowed worker trains (key $WORKER_KEY); unknown key, no key, wrong learner key and a client key posing as a worker refused and counted; keyed status answers a client key, not a key-less client; eval --learner flies with a client key, not without"

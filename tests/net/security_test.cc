@@ -25,7 +25,7 @@ using namespace std::chrono_literals;
 // impostor learner, plus the allow-list naming only the allowed worker.
 struct KeyDir {
   fs::path dir;
-  CurveKeyPair learner, allowed, unknown, impostor;
+  CurveKeyPair learner, allowed, unknown, impostor, client;
   SecurityOptions options;
 
   KeyDir() {
@@ -36,12 +36,15 @@ struct KeyDir {
     allowed = WriteCurveKeyPair(dir, "allowed");
     unknown = WriteCurveKeyPair(dir, "unknown");
     impostor = WriteCurveKeyPair(dir, "impostor");
+    client = WriteCurveKeyPair(dir, "client");
     std::ofstream(dir / "allowed_keys") << "# workers of the test\n"
                                         << allowed.public_key << " allowed-worker\n\n";
+    std::ofstream(dir / "client_keys") << client.public_key << " operator\n";
     options.enabled = true;
     options.server_secret_key_file = (dir / "learner.secret").string();
     options.server_public_key_file = (dir / "learner.public").string();
     options.allowed_keys_file = (dir / "allowed_keys").string();
+    options.client_keys_file = (dir / "client_keys").string();
   }
   ~KeyDir() { fs::remove_all(dir); }
   CurveClientOptions Client(const std::string& name, const std::string& server = "learner") const {
@@ -100,6 +103,24 @@ TEST(SecurityKeysTest, KeygenCommandWritesFilesAndRefusesToOverwrite) {
   EXPECT_EQ(ReadCurveKeyFile((dir / "w1.public").string()), keys.public_key);
   EXPECT_NE(std::system((keygen + " > /dev/null 2>&1").c_str()), 0);
   fs::remove_all(dir);
+}
+
+TEST(SecurityKeysTest, SecretKeyReadableByGroupOrOthersIsRefused) {
+  KeyDir keys;
+  const fs::path secret = keys.dir / "learner.secret";
+  for (const auto mode : {fs::perms::group_read, fs::perms::others_read}) {
+    fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write | mode);
+    try {
+      ReadCurveSecretKeyFile(secret.string());
+      FAIL() << "a secret readable by group or others was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("chmod 600"), std::string::npos) << e.what();
+    }
+    zmq::context_t context;
+    EXPECT_THROW(LearnerSecurity(context, keys.options, "127.0.0.1"), std::runtime_error);
+  }
+  fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_NO_THROW(ReadCurveSecretKeyFile(secret.string()));
 }
 
 TEST(SecurityKeysTest, AllowListReadsKeysNamesAndCommentsAndRejectsGarbage) {
@@ -179,6 +200,8 @@ TEST(SecurityCurveTest, AllowedKeyExchangesMessagesAndIsTheAuthenticatedId) {
   ASSERT_TRUE(control.recv(body));
   EXPECT_EQ(body.to_string(), "hello");
   EXPECT_EQ(AuthenticatedKey(body), keys.allowed.public_key);  // the key, not a claimed id
+  EXPECT_EQ(AuthenticatedRole(body), "worker");
+  EXPECT_TRUE(security.MayTrain(body));
   control.send(routing_id, zmq::send_flags::sndmore);
   control.send(zmq::str_buffer("welcome"), zmq::send_flags::none);
   zmq::message_t reply;
@@ -291,6 +314,85 @@ TEST(SecurityStatusTest, KeyedStatusRefusesKeylessClientsAndAnswersAllowedKeys) 
   EXPECT_FALSE(AskStatus(context, endpoint, CurveClientOptions{}, status));
   EXPECT_GE(security.counts().refused_handshake, 1u);
   EXPECT_TRUE(AskStatus(context, endpoint, keys.Client("allowed"), status));
+}
+
+// A client key (security.client_keys_file) reaches the control socket as role "client", which
+// may not train, and is refused on the weights socket.
+TEST(SecurityRolesTest, ClientKeyReachesControlAsAClientButNeverGetsWeights) {
+  KeyDir keys;
+  zmq::context_t context;
+  LearnerSecurity security(context, keys.options, "127.0.0.1");
+  EXPECT_EQ(security.client_key_count(), 1u);
+  zmq::socket_t control(context, zmq::socket_type::router), weights(context, zmq::socket_type::pub);
+  Configure(control);
+  Configure(weights);
+  security.Secure(control, LearnerSocket::kControl);
+  security.Secure(weights, LearnerSocket::kWeights);
+  const std::string control_endpoint = BindLoopback(control);
+  const std::string weights_endpoint = BindLoopback(weights);
+
+  zmq::socket_t client(context, zmq::socket_type::dealer), sub(context, zmq::socket_type::sub);
+  Configure(client);
+  Configure(sub);
+  SecureClientSocket(client, keys.Client("client"));
+  SecureClientSocket(sub, keys.Client("client"));
+  sub.set(zmq::sockopt::subscribe, "");
+  client.connect(control_endpoint);
+  sub.connect(weights_endpoint);
+  client.send(zmq::str_buffer("hello"), zmq::send_flags::none);
+  zmq::message_t routing_id, body;
+  ASSERT_TRUE(Receive(control, 3000ms, &routing_id));
+  ASSERT_TRUE(control.recv(body));
+  EXPECT_EQ(AuthenticatedKey(body), keys.client.public_key);
+  EXPECT_EQ(AuthenticatedRole(body), "client");
+  EXPECT_FALSE(security.MayTrain(body));
+  ASSERT_TRUE(Eventually([&] { return security.counts().refused_key >= 1; }))
+      << "the client key's subscription to the weights was not refused";
+  zmq::message_t frame;
+  for (int i = 0; i < 10; ++i) {
+    weights.send(zmq::str_buffer("weights v1"), zmq::send_flags::none);
+    EXPECT_FALSE(Receive(sub, 20ms, &frame)) << "a client key got the weights";
+  }
+  // Status, keyed: the client key is answered.
+  keys.options.allow_loopback_status = false;
+  zmq::context_t status_context;
+  LearnerSecurity keyed(status_context, keys.options, "127.0.0.1");
+  zmq::socket_t status(status_context, zmq::socket_type::rep);
+  Configure(status);
+  keyed.Secure(status, LearnerSocket::kStatus);
+  EXPECT_TRUE(AskStatus(status_context, BindLoopback(status), keys.Client("client"), status));
+}
+
+// With the handler failing (as on an internal error) after its first answer, the first client
+// is admitted and every later connection is refused: libzmq never hears an answer again.
+TEST(SecurityFailClosedTest, AStoppedZapHandlerAdmitsNoNewConnection) {
+  KeyDir keys;
+  ::setenv("DRONERL_TEST_ZAP_FAIL_AFTER", "1", 1);
+  zmq::context_t context;
+  LearnerSecurity security(context, keys.options, "127.0.0.1");
+  ::unsetenv("DRONERL_TEST_ZAP_FAIL_AFTER");
+  zmq::socket_t control(context, zmq::socket_type::router);
+  Configure(control);
+  security.Secure(control, LearnerSocket::kControl);
+  const std::string endpoint = BindLoopback(control);
+  auto connect_and_say = [&](zmq::socket_t& peer, const char* text) {
+    Configure(peer);
+    SecureClientSocket(peer, keys.Client("allowed"));
+    peer.connect(endpoint);
+    (void)peer.send(zmq::buffer(std::string(text)), zmq::send_flags::dontwait);
+  };
+  zmq::socket_t first(context, zmq::socket_type::dealer), second(context, zmq::socket_type::dealer);
+  connect_and_say(first, "first");
+  zmq::message_t routing_id, body;
+  ASSERT_TRUE(Receive(control, 3000ms, &routing_id));
+  ASSERT_TRUE(control.recv(body));
+  EXPECT_EQ(body.to_string(), "first");
+  EXPECT_FALSE(security.failed());
+  connect_and_say(second, "second");
+  ASSERT_TRUE(Eventually([&] { return security.failed(); })) << "the fault did not stop ZAP";
+  EXPECT_NE(security.failure().find("DRONERL_TEST_ZAP_FAIL_AFTER"), std::string::npos);
+  EXPECT_FALSE(Receive(control, 1500ms, &routing_id)) << "a connection was admitted after ZAP stopped";
+  EXPECT_EQ(security.counts().admitted, 1u);
 }
 
 }  // namespace

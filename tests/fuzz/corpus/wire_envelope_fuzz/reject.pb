@@ -1,0 +1,2 @@
+R
+unknown worker: say hello

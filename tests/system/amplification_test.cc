@@ -1,0 +1,119 @@
+// Decoding amplification against a real learner process on loopback: 60 MB messages built to
+// make protobuf materialise tens of millions of empty entries (a hello's capabilities, a
+// rollout's episodes, a task result's results) are refused by the pre-parse bounds
+// (common/net/wire_bounds.h). The learner's peak RSS (VmHWM) must rise by less than twice one
+// message, and its status socket must answer every query within 200 ms throughout.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <thread>
+#include <zmq.hpp>
+
+#include "common/net/status_client.h"
+#include "tests/system/dist_harness.h"
+#include "wire.pb.h"
+
+namespace dronerl {
+namespace {
+
+using testing::ConfigPath;
+using testing::LocalCluster;
+using testing::TempDir;
+using testing::WaitFor;
+
+int64_t PeakResidentKb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6));
+  return -1;
+}
+
+std::string Varint(uint64_t v) {
+  std::string out;
+  for (; v >= 0x80; v >>= 7) out += static_cast<char>((v & 0x7f) | 0x80);
+  return out + static_cast<char>(v);
+}
+
+// An envelope whose body (field `body_field`) is `entries` empty length-delimited entries of
+// the body's field `entry_field`: 2 bytes each on the wire.
+std::string Amplifier(int body_field, int entry_field, size_t entries) {
+  const char entry[2] = {static_cast<char>((entry_field << 3) | 2), 0};
+  std::string body;
+  body.reserve(2 * entries);
+  for (size_t i = 0; i < entries; ++i) body.append(entry, 2);
+  return "\x08" + Varint(wire::PROTOCOL_VERSION_CURRENT) +
+         static_cast<char>((body_field << 3) | 2) + Varint(body.size()) + body;
+}
+
+TEST(WireAmplification, SixtyMegabyteAttemptsCostLessThanTwiceTheirSize) {
+  TempDir dir;
+  LocalCluster cluster(dir.str());
+  cluster.StartLearner(ConfigPath("smoke.yaml"),
+                       {"train.max_wall_s=120", "train.total_env_steps=1000000000"});
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().state() != "unreachable"; }, 10000));
+  const pid_t pid = cluster.learner().pid();
+  const int64_t before_kb = PeakResidentKb(pid);
+  ASSERT_GT(before_kb, 0);
+
+  // Status is asked every 20 ms for as long as the attempts go on; the slowest answer counts.
+  std::atomic<bool> done{false};
+  std::atomic<int64_t> slowest_ms{0}, unanswered{0}, answered{0};
+  std::thread prober([&] {
+    while (!done) {
+      const auto start = std::chrono::steady_clock::now();
+      const StatusAnswer answer = QueryStatus(cluster.status_endpoint(), 1000, 1);
+      const int64_t ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                             std::chrono::steady_clock::now() - start)
+                             .count();
+      if (!answer.ok) ++unanswered;
+      ++answered;
+      slowest_ms = std::max<int64_t>(slowest_ms, ms);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+
+  zmq::context_t context(1);
+  zmq::socket_t peer(context, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(cluster.control());
+  constexpr size_t kEntries = 30'000'000;  // 60 MB each
+  const struct {
+    const char* what;
+    int body, entry;
+  } attempts[] = {
+      {"hello capabilities", wire::Envelope::kHelloFieldNumber, 5},
+      {"rollout episodes", wire::Envelope::kRolloutFieldNumber, 13},
+      {"task result results", wire::Envelope::kTaskResultFieldNumber, 3},
+  };
+  uint32_t bad = cluster.Status().bad_messages();
+  size_t message_bytes = 0;
+  for (const auto& attempt : attempts) {
+    const std::string bytes = Amplifier(attempt.body, attempt.entry, kEntries);
+    message_bytes = bytes.size();
+    ASSERT_TRUE(peer.send(zmq::buffer(bytes), zmq::send_flags::none)) << attempt.what;
+    ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() > bad; }, 20000))
+        << attempt.what << " was not counted as a bad message: " << cluster.LearnerLog();
+    bad = cluster.Status().bad_messages();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  done = true;
+  prober.join();
+
+  const int64_t growth_kb = PeakResidentKb(pid) - before_kb;
+  std::cout << "{\"message_mb\": " << message_bytes / 1e6 << ", \"peak_rss_growth_mb\": "
+            << growth_kb / 1e3 << ", \"status_queries\": " << answered
+            << ", \"slowest_status_ms\": " << slowest_ms << "}" << std::endl;
+  EXPECT_LT(growth_kb * 1024, static_cast<int64_t>(2 * message_bytes))
+      << "peak RSS rose by " << growth_kb << " kB for one " << message_bytes << "-byte message";
+  EXPECT_EQ(unanswered, 0);
+  EXPECT_LT(slowest_ms, 200);
+  EXPECT_TRUE(cluster.learner().running());
+  EXPECT_NE(cluster.LearnerLog().find("wire bounds"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dronerl

@@ -1,0 +1,71 @@
+// a2c.max_abs_observation at a real learner process: a joined peer's rollout holding a finite
+// but huge observation is a bad message (counted, dropped, the peer logged once), one within
+// the bound is not; status reports skipped_updates.
+#include <gtest/gtest.h>
+
+#include <zmq.hpp>
+
+#include "common/net/wire.h"
+#include "tests/system/dist_harness.h"
+
+namespace dronerl {
+namespace {
+
+using testing::ConfigPath;
+using testing::LocalCluster;
+using testing::TempDir;
+using testing::WaitFor;
+
+wire::Envelope RolloutWithObservation(float value) {
+  Rollout r;
+  r.num_envs = 2;
+  r.n_steps = 5;
+  r.obs_size = 12;
+  r.obs.assign(2 * 5 * 12, 0.5f);
+  r.obs[7] = value;
+  r.actions.assign(10, 1);
+  r.rewards.assign(10, 0.1f);
+  r.terminated.assign(10, 0);
+  r.truncated.assign(10, 0);
+  r.last_obs.assign(2 * 12, 0.5f);
+  wire::Envelope envelope;
+  RolloutToWire(r, envelope.mutable_rollout());
+  return envelope;
+}
+
+TEST(ObservationBound, HugeObservationsAreBadMessagesAtTheLearner) {
+  TempDir dir;
+  LocalCluster cluster(dir.str());
+  cluster.StartLearner(ConfigPath("smoke.yaml"),
+                       {"train.max_wall_s=60", "a2c.n_steps=5", "a2c.max_abs_observation=1000",
+                        "cluster.min_workers=2"});  // never trains: the peer's rollouts only
+  zmq::context_t context(1);
+  zmq::socket_t peer(context, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(cluster.control());
+  wire::Envelope hello;
+  hello.mutable_hello()->set_host("bound-test");
+  hello.mutable_hello()->set_envs(2);
+  hello.mutable_hello()->set_role(wire::ROLE_TRAIN);
+  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(hello)), zmq::send_flags::none));
+  zmq::message_t welcome;
+  zmq::pollitem_t item{peer.handle(), 0, ZMQ_POLLIN, 0};
+  ASSERT_GT(zmq::poll(&item, 1, std::chrono::milliseconds(5000)), 0) << "no welcome";
+  ASSERT_TRUE(peer.recv(welcome));
+
+  const uint32_t before = cluster.Status().bad_messages();
+  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(999.0f))),
+                        zmq::send_flags::none));
+  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(1e6f))),
+                        zmq::send_flags::none));
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() >= before + 1; }, 5000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const wire::StatusReport status = cluster.Status();
+  EXPECT_EQ(status.bad_messages(), before + 1) << "only the huge observation is bad";
+  EXPECT_EQ(status.skipped_updates(), 0);
+  EXPECT_NE(cluster.LearnerLog().find("a2c.max_abs_observation"), std::string::npos)
+      << cluster.LearnerLog();
+}
+
+}  // namespace
+}  // namespace dronerl
