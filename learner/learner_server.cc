@@ -221,8 +221,9 @@ void LearnerServer::HandleControl() {
     const std::string key = AuthenticatedKey(frames_[1]);
     if (envelope.has_hello()) {
       if (!security_.MayTrain(frames_[1])) {
-        CountBadMessage(routing_id, "hello from a client key (security.client_keys_file): "
-                                    "clients may ask for status and send evaluation jobs, never train");
+        CountBadMessage(routing_id,
+                        "hello from a client key (security.client_keys_file): "
+                        "clients may ask for status and send evaluation jobs, never train");
         continue;
       }
       OnHello(routing_id, envelope.hello(), key);

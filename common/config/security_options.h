@@ -1,5 +1,6 @@
 // Options of CURVE security: the learner's key pair and the allow-lists of worker keys and of
-// client keys (the `security` config section), and the keys a worker or status client brings on its command line.
+// client keys (the `security` config section), and the keys a worker or status client brings on its
+// command line.
 //
 // With security on, the learner's control and weights sockets are CURVE servers: traffic is
 // encrypted and a ZAP handler admits only public keys on the allow-list. Status is read-only;
@@ -23,7 +24,7 @@ struct SecurityOptions {
   // admitted on the control and status sockets only, never on weights, and never as a worker
   // (the learner drops their hello). Optional; a key on both lists is a worker.
   std::string client_keys_file;
-  bool allow_loopback_status = true;   // serve status without keys, on 127.0.0.1 only
+  bool allow_loopback_status = true;  // serve status without keys, on 127.0.0.1 only
 
   template <class V>
   void Visit(V& v) {

@@ -124,8 +124,10 @@ CurveKeyPair ReadCurveSecretKeyFile(const std::string& path) {
   if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof(mode), "%04o", static_cast<unsigned>(st.st_mode & 0777));
-    throw std::runtime_error("secret key file " + path + " is readable or writable by group or "
-                             "others (mode " + mode + "); chmod 600 it");
+    throw std::runtime_error("secret key file " + path +
+                             " is readable or writable by group or "
+                             "others (mode " +
+                             mode + "); chmod 600 it");
   }
   const std::string secret = ReadCurveKeyFile(path);
   return {CurvePublicKeyOf(secret), secret};

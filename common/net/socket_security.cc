@@ -75,9 +75,9 @@ LearnerSecurity::LearnerSecurity(zmq::context_t& context, const SecurityOptions&
   // Clients ask for status (on the status or the control socket) and send evaluation jobs
   // (control); they never receive the weights broadcast, and the learner never lets them train.
   std::set<std::string> client_domains = {DomainOf(LearnerSocket::kControl), kStatusDomain};
-  authenticator_ = std::make_unique<ZapAuthenticator>(
-      context, std::move(allowed), std::move(loopback_domains), std::move(clients),
-      std::move(client_domains));
+  authenticator_ =
+      std::make_unique<ZapAuthenticator>(context, std::move(allowed), std::move(loopback_domains),
+                                         std::move(clients), std::move(client_domains));
   spdlog::info(
       "security: CURVE on, learner public key {}, {} worker keys, {} client keys, status {}",
       keys_.public_key, allowed_key_count_, client_key_count_,

@@ -124,7 +124,7 @@ size_t MaxBodyBytes(const FieldDescriptor* body, const WireLimits& l) {
 struct Node {
   explicit Node(const Descriptor* t) : type(t), counts(t->field_count(), 0) {}
   const Descriptor* type;
-  std::vector<int64_t> counts;                 // by field index
+  std::vector<int64_t> counts;                // by field index
   std::vector<std::unique_ptr<Node>> merged;  // singular message fields, by field index
   int unknown = 0;
 };
@@ -143,14 +143,15 @@ class Scanner {
   static Status Bad(const std::string& what) {
     return Status::InvalidArgument("wire bounds: " + what);
   }
-  static std::string Name(const FieldDescriptor* f) { return f->containing_type()->name() + "." + f->name(); }
+  static std::string Name(const FieldDescriptor* f) {
+    return f->containing_type()->name() + "." + f->name();
+  }
 
   Status Count(Node& node, const FieldDescriptor* f, int64_t n) {
     int64_t& count = node.counts[f->index()];
     count += n;
     const int64_t max = MaxCount(RuleFor(f), limits_);
-    if (count > max)
-      return Bad(Name(f) + " has more than " + std::to_string(max) + " entries");
+    if (count > max) return Bad(Name(f) + " has more than " + std::to_string(max) + " entries");
     return Status::Ok();
   }
 

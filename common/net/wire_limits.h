@@ -12,18 +12,18 @@
 namespace dronerl {
 
 struct WireLimits {
-  size_t max_message_bytes = 64u << 20;   // one envelope, all frames together
+  size_t max_message_bytes = 64u << 20;     // one envelope, all frames together
   size_t max_small_body_bytes = 64u << 10;  // hello, heartbeat, weights request, reject
   size_t max_string_bytes = 1u << 20;       // any string field (config_yaml is the longest)
   int max_envs = 4096;                      // per rollout
   int max_n_steps = 65536;
   int max_obs_size = 4096;
-  int max_capabilities = 16;          // hello.capabilities entries
-  int max_routes = 100000;            // route ids of a task or job, results of one
-  int max_hidden_layers = 64;         // policy architecture
+  int max_capabilities = 16;             // hello.capabilities entries
+  int max_routes = 100000;               // route ids of a task or job, results of one
+  int max_hidden_layers = 64;            // policy architecture
   int64_t max_policy_params = 64 << 20;  // floats of one policy's parameters
-  int max_unknown_fields = 16;        // per message: fields this build does not know
-  int max_repeated_default = 1024;    // any other repeated field that costs more than its bytes
+  int max_unknown_fields = 16;           // per message: fields this build does not know
+  int max_repeated_default = 1024;       // any other repeated field that costs more than its bytes
   // Observations (rollout obs, last_obs, truncated_obs) beyond +-this are a bad message: finite
   // but huge values would poison the learner's observation normaliser (a2c.max_abs_observation).
   double max_abs_observation = std::numeric_limits<double>::infinity();

@@ -158,8 +158,7 @@ void ZapAuthenticator::Answer() {
   handler_.send(zmq::buffer(code), zmq::send_flags::sndmore);
   handler_.send(zmq::buffer(status), zmq::send_flags::sndmore);
   handler_.send(zmq::buffer(admit ? user_id : std::string()), zmq::send_flags::sndmore);
-  handler_.send(zmq::buffer(admit ? Metadata("Role", role) : std::string()),
-                zmq::send_flags::none);
+  handler_.send(zmq::buffer(admit ? Metadata("Role", role) : std::string()), zmq::send_flags::none);
 }
 
 bool ZapAuthenticator::Decide(const std::string& domain, const std::string& address,

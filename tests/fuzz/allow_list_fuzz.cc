@@ -9,7 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    for (const std::string& key : dronerl::ReadAllowedKeys(dronerl::fuzz::WriteInputFile(data, size)))
+    for (const std::string& key :
+         dronerl::ReadAllowedKeys(dronerl::fuzz::WriteInputFile(data, size)))
       if (!dronerl::IsZ85Key(key)) __builtin_trap();
   } catch (const std::runtime_error&) {
   }

@@ -391,7 +391,8 @@ TEST(SecurityFailClosedTest, AStoppedZapHandlerAdmitsNoNewConnection) {
   connect_and_say(second, "second");
   ASSERT_TRUE(Eventually([&] { return security.failed(); })) << "the fault did not stop ZAP";
   EXPECT_NE(security.failure().find("DRONERL_TEST_ZAP_FAIL_AFTER"), std::string::npos);
-  EXPECT_FALSE(Receive(control, 1500ms, &routing_id)) << "a connection was admitted after ZAP stopped";
+  EXPECT_FALSE(Receive(control, 1500ms, &routing_id))
+      << "a connection was admitted after ZAP stopped";
   EXPECT_EQ(security.counts().admitted, 1u);
 }
 

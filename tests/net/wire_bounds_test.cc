@@ -3,13 +3,14 @@
 // bodies, unknown fields, oversized small bodies, learner-only bodies and malformed data are
 // refused before parsing, and real messages of every kind pass. Plus the observation bound
 // (a2c.max_abs_observation) of CheckRollout.
+#include "common/net/wire_bounds.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <string>
 
 #include "common/net/wire.h"
-#include "common/net/wire_bounds.h"
 
 namespace dronerl {
 namespace {
@@ -53,9 +54,9 @@ void ExpectRefused(const Status& status, const std::string& needle) {
 
 TEST(WireBoundsTest, HelloWithMillionsOfEmptyCapabilitiesIsRefusedBeforeParsing) {
   // 2 bytes on the wire each, a 32-byte std::string each once parsed.
-  const std::string hello = Envelope(wire::Envelope::kHelloFieldNumber,
-                                     Tag(1, 2) + Varint(4) + "host" +
-                                         Repeat(Delimited(5, ""), 20000));
+  const std::string hello =
+      Envelope(wire::Envelope::kHelloFieldNumber,
+               Tag(1, 2) + Varint(4) + "host" + Repeat(Delimited(5, ""), 20000));
   ExpectRefused(Bounds(hello), "body of");  // a hello is a small body
   WireLimits roomy;
   roomy.max_small_body_bytes = 1u << 20;
@@ -98,19 +99,19 @@ TEST(WireBoundsTest, PackedVarintsAreCountedByElement) {
 }
 
 TEST(WireBoundsTest, EmptyTaskResultsAndUnknownFieldsAreBounded) {
-  const std::string results = Envelope(wire::Envelope::kTaskResultFieldNumber,
-                                       Repeat(Delimited(3, ""), 100001));
+  const std::string results =
+      Envelope(wire::Envelope::kTaskResultFieldNumber, Repeat(Delimited(3, ""), 100001));
   ExpectRefused(Bounds(results), "TaskResult.results has more than 100000 entries");
   // Unknown fields are kept by protobuf (an UnknownField each): a few pass, many do not.
-  const std::string few = Envelope(wire::Envelope::kHeartbeatFieldNumber,
-                                   Repeat(Tag(99, 0) + Varint(1), 3));
+  const std::string few =
+      Envelope(wire::Envelope::kHeartbeatFieldNumber, Repeat(Tag(99, 0) + Varint(1), 3));
   EXPECT_TRUE(Bounds(few).ok()) << Bounds(few).message();
-  const std::string many = Envelope(wire::Envelope::kHeartbeatFieldNumber,
-                                    Repeat(Tag(99, 0) + Varint(1), 17));
+  const std::string many =
+      Envelope(wire::Envelope::kHeartbeatFieldNumber, Repeat(Tag(99, 0) + Varint(1), 17));
   ExpectRefused(Bounds(many), "Heartbeat has more than 16 unknown fields");
   // A known field with the wrong wire type is an unknown field to protobuf, too.
-  const std::string wrong = Envelope(wire::Envelope::kHelloFieldNumber,
-                                     Repeat(Tag(5, 0) + Varint(1), 17));
+  const std::string wrong =
+      Envelope(wire::Envelope::kHelloFieldNumber, Repeat(Tag(5, 0) + Varint(1), 17));
   ExpectRefused(Bounds(wrong), "Hello has more than 16 unknown fields");
   ExpectRefused(Bounds(Repeat(Tag(77, 0) + Varint(1), 17)), "Envelope has more than 16 unknown");
 }
@@ -129,10 +130,10 @@ TEST(WireBoundsTest, StringsAndSmallBodiesHaveSizeLimits) {
   ExpectRefused(Bounds(big_host), "a hello body of");
   WireLimits tight;
   tight.max_string_bytes = 100;
-  ExpectRefused(Bounds(Envelope(wire::Envelope::kEvalJobFieldNumber,
-                                Delimited(2, std::string(101, 'e'))),
-                       tight),
-                "EvalJob.route_set is longer than 100 bytes");
+  ExpectRefused(
+      Bounds(Envelope(wire::Envelope::kEvalJobFieldNumber, Delimited(2, std::string(101, 'e'))),
+             tight),
+      "EvalJob.route_set is longer than 100 bytes");
 }
 
 TEST(WireBoundsTest, TheLearnerRefusesBodiesOnlyALearnerSends) {

@@ -104,9 +104,10 @@ TEST(WireAmplification, SixtyMegabyteAttemptsCostLessThanTwiceTheirSize) {
   prober.join();
 
   const int64_t growth_kb = PeakResidentKb(pid) - before_kb;
-  std::cout << "{\"message_mb\": " << message_bytes / 1e6 << ", \"peak_rss_growth_mb\": "
-            << growth_kb / 1e3 << ", \"status_queries\": " << answered
-            << ", \"slowest_status_ms\": " << slowest_ms << "}" << std::endl;
+  std::cout << "{\"message_mb\": " << message_bytes / 1e6
+            << ", \"peak_rss_growth_mb\": " << growth_kb / 1e3
+            << ", \"status_queries\": " << answered << ", \"slowest_status_ms\": " << slowest_ms
+            << "}" << std::endl;
   EXPECT_LT(growth_kb * 1024, static_cast<int64_t>(2 * message_bytes))
       << "peak RSS rose by " << growth_kb << " kB for one " << message_bytes << "-byte message";
   EXPECT_EQ(unanswered, 0);

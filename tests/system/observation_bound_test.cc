@@ -56,8 +56,8 @@ TEST(ObservationBound, HugeObservationsAreBadMessagesAtTheLearner) {
   const uint32_t before = cluster.Status().bad_messages();
   ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(999.0f))),
                         zmq::send_flags::none));
-  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(1e6f))),
-                        zmq::send_flags::none));
+  ASSERT_TRUE(
+      peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(1e6f))), zmq::send_flags::none));
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() >= before + 1; }, 5000));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const wire::StatusReport status = cluster.Status();
