@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
 # Idempotent: installs only what is missing. Run as root (or with sudo).
-#   deploy/install-deps.sh [--containers]
+#   deploy/install-deps.sh [--containers | --fuzz]
 # --containers adds what the container tests need (tests/cluster/containers_test.sh,
 # kube_play_test.sh): podman with runc, netavark, aardvark-dns (names on a podman network) and
 # iptables, and debootstrap for the base image (deploy/container-base.sh).
+# --fuzz: only what deploy/fuzz.sh adds (Debian's clang 14 and its libFuzzer/sanitizer runtimes).
 set -euo pipefail
+fuzz_packages=(clang libclang-rt-14-dev)
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
@@ -16,6 +18,8 @@ packages=(
 if [ "${1:-}" = "--containers" ]; then
   packages+=(podman runc netavark aardvark-dns iptables debootstrap)
 fi
+if [ "${1:-}" = "--fuzz" ]; then packages=(build-essential cmake pkg-config "${fuzz_packages[@]}"
+  libprotobuf-dev protobuf-compiler libyaml-cpp-dev libzmq3-dev libspdlog-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

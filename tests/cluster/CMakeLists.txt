@@ -35,3 +35,7 @@ foreach(t IN ITEMS Containers:containers_test KubePlay:kube_play_test)
   set_tests_properties(Cluster${name}Test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 5400
                        RUN_SERIAL TRUE)
 endforeach()
+add_test(NAME ClusterSecurityFailClosedTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_fail_closed_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterSecurityFailClosedTest PROPERTIES TIMEOUT 60)
