@@ -1,8 +1,10 @@
-// EvalScheduler: a FIFO of tasks over all jobs, one task in flight per worker, results filed
-// by route position so that each route is counted once whoever flew it.
+// EvalScheduler: a FIFO of tasks over all jobs, one task in flight per worker with a
+// deadline, results filed by route position so that each route is counted once whoever flew
+// it, and a bounded number of tries per task so that every job ends.
 #include "learner/eval_scheduler.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "common/net/eval_wire.h"
 
@@ -23,36 +25,64 @@ uint64_t EvalScheduler::Submit(EvalJobSpec spec, double now_s) {
     queue_.push_back({id, static_cast<uint32_t>(job.tasks.size())});
     job.tasks.push_back(std::move(positions));
   }
+  job.attempts.assign(job.tasks.size(), 0);
+  job.tried_by.resize(job.tasks.size());
   job.out.spec = std::move(spec);
   if (n == 0) Finish(id);
   return id;
 }
 
+bool EvalScheduler::TaskOpen(const Job& job, uint32_t task_id) const {
+  const auto& positions = job.tasks[task_id];
+  return std::any_of(positions.begin(), positions.end(),
+                     [&](size_t p) { return !job.results[p]; });
+}
+
+std::string EvalScheduler::RoutesOf(const Job& job, uint32_t task_id) const {
+  const auto& positions = job.tasks[task_id];
+  std::vector<int> ids;
+  for (size_t p : positions) ids.push_back(job.out.spec.route_ids[p]);
+  std::string text = job.out.spec.route_set + " routes ";
+  bool contiguous = !ids.empty();
+  for (size_t i = 1; i < ids.size(); ++i) contiguous &= ids[i] == ids[i - 1] + 1;
+  if (contiguous && ids.size() > 1)
+    return text + std::to_string(ids.front()) + "-" + std::to_string(ids.back());
+  for (size_t i = 0; i < ids.size(); ++i) text += (i ? "," : "") + std::to_string(ids[i]);
+  return text;
+}
+
 std::vector<std::pair<uint32_t, wire::Task>> EvalScheduler::Assign(
-    const std::vector<uint32_t>& eligible) {
+    const std::vector<uint32_t>& eligible, double now_s) {
   std::vector<std::pair<uint32_t, wire::Task>> out;
-  for (uint32_t worker : eligible) {
-    if (busy(worker)) continue;
-    // Skip tasks whose every route got a result meanwhile (a lost worker's answer came late).
-    while (!queue_.empty()) {
-      const TaskRef ref = queue_.front();
-      auto job = jobs_.find(ref.job_id);
-      if (job == jobs_.end()) {
-        queue_.pop_front();
-        continue;
-      }
-      const auto& positions = job->second.tasks[ref.task_id];
-      const bool open = std::any_of(positions.begin(), positions.end(),
-                                    [&](size_t p) { return !job->second.results[p]; });
-      if (!open) {
-        queue_.pop_front();
-        continue;
-      }
-      break;
+  // Drop from the front what needs no flight any more (finished jobs; tasks whose every route
+  // got a result meanwhile, e.g. a lost worker's answer came late).
+  auto prune = [&] {
+    for (auto it = queue_.begin(); it != queue_.end();) {
+      auto job = jobs_.find(it->job_id);
+      if (job == jobs_.end() || !TaskOpen(job->second, it->task_id))
+        it = queue_.erase(it);
+      else
+        ++it;
     }
+  };
+  prune();
+  for (uint32_t worker : eligible) {
     if (queue_.empty()) break;
-    const TaskRef ref = queue_.front();
-    queue_.pop_front();
+    if (busy(worker) || overdue_.count(worker)) continue;
+    // The first task this worker has not tried, unless every eligible worker has (then any).
+    auto pick = queue_.end();
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+      const auto& tried = jobs_.at(it->job_id).tried_by[it->task_id];
+      const bool all_tried = std::all_of(eligible.begin(), eligible.end(),
+                                         [&](uint32_t w) { return tried.count(w) > 0; });
+      if (!tried.count(worker) || all_tried) {
+        pick = it;
+        break;
+      }
+    }
+    if (pick == queue_.end()) continue;
+    const TaskRef ref = *pick;
+    queue_.erase(pick);
     Job& job = jobs_.at(ref.job_id);
     wire::Task task;
     task.set_job_id(ref.job_id);
@@ -64,18 +94,60 @@ std::vector<std::pair<uint32_t, wire::Task>> EvalScheduler::Assign(
       *task.mutable_weights() = job.out.spec.weights;
       task.set_weights_version(job.out.spec.weights.version());
     }
-    in_flight_[worker] = ref;
+    ++job.attempts[ref.task_id];
+    job.tried_by[ref.task_id].insert(worker);
+    const double deadline = task_timeout_s_ > 0 ? now_s + task_timeout_s_ : 1e300;
+    in_flight_[worker] = {ref, deadline};
     job.out.workers_used.insert(worker);
     out.emplace_back(worker, std::move(task));
   }
   return out;
 }
 
+void EvalScheduler::Expire(double now_s) {
+  std::vector<std::pair<uint32_t, TaskRef>> late;
+  for (const auto& [worker, flight] : in_flight_)
+    if (now_s >= flight.deadline_s) late.emplace_back(worker, flight.ref);
+  for (const auto& [worker, ref] : late) {
+    in_flight_.erase(worker);
+    overdue_[worker] = ref;  // still flying it, or gone quiet: nothing new until it answers
+    char reason[128];
+    std::snprintf(reason, sizeof reason, "worker %u did not answer within %.0f s", worker,
+                  task_timeout_s_);
+    Retry(ref, reason);
+  }
+}
+
+void EvalScheduler::Retry(const TaskRef& ref, const std::string& reason) {
+  auto it = jobs_.find(ref.job_id);
+  if (it == jobs_.end()) return;
+  Job& job = it->second;
+  if (!TaskOpen(job, ref.task_id)) return;  // its routes have results after all
+  if (job.attempts[ref.task_id] >= max_task_attempts_) {
+    job.out.error = "task " + std::to_string(ref.task_id) + " of job " +
+                    std::to_string(ref.job_id) + " (" + RoutesOf(job, ref.task_id) +
+                    ") failed " + std::to_string(job.attempts[ref.task_id]) +
+                    " times (eval.max_task_attempts); the last: " + reason;
+    Finish(ref.job_id);
+    return;
+  }
+  ++job.out.tasks_retried;
+  queue_.push_front(ref);
+}
+
 Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& result) {
+  bool was_in_flight = false;
+  TaskRef ref{result.job_id(), result.task_id()};
   auto flight = in_flight_.find(worker_id);
-  if (flight != in_flight_.end() && flight->second.job_id == result.job_id() &&
-      flight->second.task_id == result.task_id())
+  if (flight != in_flight_.end() && flight->second.ref.job_id == result.job_id() &&
+      flight->second.ref.task_id == result.task_id()) {
     in_flight_.erase(flight);
+    was_in_flight = true;
+  }
+  auto late = overdue_.find(worker_id);
+  if (late != overdue_.end() && late->second.job_id == result.job_id() &&
+      late->second.task_id == result.task_id())
+    overdue_.erase(late);  // it answered: it may take tasks again
   auto it = jobs_.find(result.job_id());
   if (it == jobs_.end()) return Status::Ok();
   Job& job = it->second;
@@ -83,23 +155,28 @@ Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& resul
     return Status::InvalidArgument("task result for task " + std::to_string(result.task_id()) +
                                    " of job " + std::to_string(result.job_id()) + ", which has " +
                                    std::to_string(job.tasks.size()));
+  const std::string worker = "worker " + std::to_string(worker_id);
   if (!result.error().empty()) {
-    job.out.error = "task " + std::to_string(result.task_id()) + " failed on worker " +
-                    std::to_string(worker_id) + ": " + result.error();
-    Finish(result.job_id());
+    if (was_in_flight) Retry(ref, worker + ": " + result.error());
     return Status::Ok();
   }
+  Status status;
   const auto& positions = job.tasks[result.task_id()];
   if (result.results_size() != static_cast<int>(positions.size()))
-    return Status::InvalidArgument("task result with " + std::to_string(result.results_size()) +
-                                   " routes, the task has " + std::to_string(positions.size()));
-  for (int i = 0; i < result.results_size(); ++i) {
+    status = Status::InvalidArgument("task result with " + std::to_string(result.results_size()) +
+                                     " routes, the task has " + std::to_string(positions.size()));
+  for (int i = 0; status.ok() && i < result.results_size(); ++i) {
     const auto& r = result.results(i);
     if (r.route_id() != job.out.spec.route_ids[positions[i]])
-      return Status::InvalidArgument("task result for route " + std::to_string(r.route_id()) +
-                                     ", the task's route " + std::to_string(i) + " is " +
-                                     std::to_string(job.out.spec.route_ids[positions[i]]));
-    if (const Status s = CheckWireRouteResult(r); !s.ok()) return s.WithContext("task result");
+      status = Status::InvalidArgument(
+          "task result for route " + std::to_string(r.route_id()) + ", the task's route " +
+          std::to_string(i) + " is " + std::to_string(job.out.spec.route_ids[positions[i]]));
+    else
+      status = CheckWireRouteResult(r).WithContext("task result");
+  }
+  if (!status.ok()) {
+    if (was_in_flight) Retry(ref, worker + " sent a result that does not fit: " + status.message());
+    return status;
   }
   for (int i = 0; i < result.results_size(); ++i) {
     auto& slot = job.results[positions[i]];
@@ -115,14 +192,19 @@ Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& resul
 }
 
 void EvalScheduler::OnWorkerLost(uint32_t worker_id) {
+  overdue_.erase(worker_id);
   auto flight = in_flight_.find(worker_id);
   if (flight == in_flight_.end()) return;
-  auto job = jobs_.find(flight->second.job_id);
-  if (job != jobs_.end()) {
-    ++job->second.out.tasks_reassigned;
-    queue_.push_front(flight->second);
-  }
+  const TaskRef ref = flight->second.ref;
   in_flight_.erase(flight);
+  auto job = jobs_.find(ref.job_id);
+  if (job == jobs_.end() || !TaskOpen(job->second, ref.task_id)) return;
+  if (job->second.attempts[ref.task_id] >= max_task_attempts_) {
+    Retry(ref, "worker " + std::to_string(worker_id) + " was lost");  // fails the job
+    return;
+  }
+  ++job->second.out.tasks_reassigned;
+  queue_.push_front(ref);
 }
 
 void EvalScheduler::Finish(uint64_t job_id) {
@@ -130,7 +212,8 @@ void EvalScheduler::Finish(uint64_t job_id) {
   Job& job = it->second;
   if (job.out.error.empty())
     for (auto& r : job.results) job.out.results.push_back(std::move(*r));
-  // Workers still flying this job's tasks stay busy until they answer (or are lost).
+  // Workers still flying this job's tasks stay busy until they answer, are lost, or their
+  // deadline passes.
   finished_.push_back(std::move(job.out));
   jobs_.erase(it);
 }

@@ -1,9 +1,13 @@
 // The learner's evaluation jobs: a job (agent, route set, route ids, weights) is cut into
 // tasks of a few routes -> handed one at a time to eligible workers -> their results are
-// gathered into exactly one result per route. A worker lost mid-task gives its task back to
-// the queue for another worker; a late or duplicate result of a route that already has one is
-// ignored (and counted). Pure bookkeeping: no sockets, no clock; single-threaded (the
-// learner's loop owns it).
+// gathered into exactly one result per route. Every job finishes: a worker lost mid-task, a
+// task past its deadline (task_timeout_s), a task the worker refused or failed (an error
+// result) and a result that does not fit all put the task back at the front of the queue for
+// another worker; after max_task_attempts tries the job fails with an error naming the
+// task's routes. A worker whose task ran late gets no new task until it answers. A late or
+// duplicate result of a route that already has one is ignored (and counted). Pure
+// bookkeeping: no sockets; time comes in from the caller; single-threaded (the learner's
+// loop owns it).
 #pragma once
 
 #include <cstdint>
@@ -33,25 +37,38 @@ struct FinishedEvalJob {
   std::string error;                       // a task failed on a worker: no results
   std::vector<wire::RouteResult> results;  // in spec.route_ids order
   std::set<uint32_t> workers_used;
-  uint32_t tasks_reassigned = 0;
+  uint32_t tasks_reassigned = 0;  // handed to another worker after a loss
+  uint32_t tasks_retried = 0;     // queued again after a time-out, an error or a bad result
   uint32_t duplicates_ignored = 0;
   double started_s = 0.0;
 };
 
 class EvalScheduler {
  public:
-  explicit EvalScheduler(int routes_per_task) : routes_per_task_(routes_per_task) {}
+  // `task_timeout_s` <= 0: no deadline. `max_task_attempts` >= 1.
+  explicit EvalScheduler(int routes_per_task, double task_timeout_s = 0.0,
+                         int max_task_attempts = 3)
+      : routes_per_task_(routes_per_task),
+        task_timeout_s_(task_timeout_s),
+        max_task_attempts_(max_task_attempts) {}
 
   // Queues a job; returns its id (never 0). `now_s` is the caller's clock, for wall times.
   uint64_t Submit(EvalJobSpec spec, double now_s);
 
-  // Hands queued tasks, one per worker, to the idle ones among `eligible`; returns
-  // (worker id, task) pairs for the caller to send.
-  std::vector<std::pair<uint32_t, wire::Task>> Assign(const std::vector<uint32_t>& eligible);
+  // Hands queued tasks, one per worker, to the idle ones among `eligible` (a task goes to a
+  // worker that has not tried it yet while another eligible worker could), with the deadline
+  // `now_s` + task_timeout_s; returns (worker id, task) pairs for the caller to send.
+  std::vector<std::pair<uint32_t, wire::Task>> Assign(const std::vector<uint32_t>& eligible,
+                                                      double now_s);
+
+  // Tasks past their deadline at `now_s` go back to the queue (or fail their job); their
+  // workers get nothing new until they answer.
+  void Expire(double now_s);
 
   // A task result from `worker_id`. Returns Ok or what was wrong with the message (the caller
-  // counts it as a bad message); results of unknown jobs (finished or never existed) are
-  // ignored silently, since a reassigned task's first worker may still answer.
+  // counts it as a bad message; the task is tried again). An error result (the worker refused
+  // or could not run the task) tries it again too. Results of unknown jobs (finished or never
+  // existed) are ignored silently, since a reassigned task's first worker may still answer.
   Status OnResult(uint32_t worker_id, const wire::TaskResult& result);
 
   // `worker_id` is gone: its task in flight goes back to the front of the queue.
@@ -69,19 +86,32 @@ class EvalScheduler {
     uint64_t job_id = 0;
     uint32_t task_id = 0;
   };
+  struct Flight {
+    TaskRef ref;
+    double deadline_s = 0.0;
+  };
   struct Job {
     FinishedEvalJob out;
     std::vector<std::vector<size_t>> tasks;                 // positions in spec.route_ids per task
     std::vector<std::optional<wire::RouteResult>> results;  // by position
+    std::vector<int> attempts;                              // per task: times handed out
+    std::vector<std::set<uint32_t>> tried_by;               // per task: workers it went to
     size_t missing = 0;
   };
   void Finish(uint64_t job_id);
+  // The try of `ref` failed for `reason`: queued again, or its job fails after the last try.
+  void Retry(const TaskRef& ref, const std::string& reason);
+  bool TaskOpen(const Job& job, uint32_t task_id) const;
+  std::string RoutesOf(const Job& job, uint32_t task_id) const;  // "train routes 10-19"
 
   int routes_per_task_;
+  double task_timeout_s_;
+  int max_task_attempts_;
   uint64_t next_job_id_ = 1;
   std::map<uint64_t, Job> jobs_;
   std::deque<TaskRef> queue_;
-  std::map<uint32_t, TaskRef> in_flight_;  // worker id -> its task
+  std::map<uint32_t, Flight> in_flight_;  // worker id -> its task
+  std::map<uint32_t, TaskRef> overdue_;   // workers whose task ran past its deadline
   std::vector<FinishedEvalJob> finished_;
 };
 

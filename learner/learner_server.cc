@@ -10,8 +10,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/base/resident_memory.h"
 #include "common/net/zmq_sockets.h"
 #include "common/rl/checkpoint.h"
+#include "learner/barrier_lag.h"
 
 namespace dronerl {
 
@@ -142,14 +144,14 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
     // periodic check still flying in this process lands first, so best.pb is final here.
     if (auto rate = pool_eval_->TakeLocalResult(/*wait=*/true)) session_.NoteEvalSuccess(*rate);
     state_ = LearnerState::kServing;
-    session_.SaveCheckpoint();
+    (void)session_.SaveCheckpoint();  // a failure is logged and shown in the status
     session_.MaybeLog(/*force=*/true);
     spdlog::info("training stopped ({}); serving evaluation jobs until SIGTERM, checkpoint {}",
                  stop_reason, session_.last_checkpoint());
   }
   if (stop_reason.empty()) stop_reason = "signal";
   state_ = LearnerState::kDone;
-  session_.SaveCheckpoint();
+  const Status saved = session_.SaveCheckpoint();
   session_.MaybeLog(/*force=*/true);
   spdlog::info(
       "learner stopped ({}): {} env steps, {} iterations, {} episodes, {:.1f} s, "
@@ -157,7 +159,8 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
       stop_reason, session_.env_steps(), session_.iterations(), session_.episodes(),
       session_.wall_s(), session_.window().mean_return(), 100.0 * session_.window().success_rate(),
       session_.last_checkpoint());
-  return 0;
+  // The final checkpoint is what a run leaves behind: without it the exit says so.
+  return saved.ok() ? 0 : 1;
 }
 
 void LearnerServer::HandleControl() {
@@ -216,6 +219,8 @@ void LearnerServer::HandleControl() {
     worker->ready = true;  // it speaks after its welcome, so its envs are built
     switch (envelope.body_case()) {
       case wire::Envelope::kHeartbeat:
+        worker->rss_kb = static_cast<int64_t>(
+            std::min<uint64_t>(envelope.heartbeat().rss_kb(), uint64_t{1} << 40));
         break;
       case wire::Envelope::kWeightsRequest:
         SendWeightsTo(routing_id);
@@ -273,6 +278,9 @@ void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout
   const int64_t steps = decoded_.env_steps();
   const auto result = barrier_.Offer(worker.id, std::move(decoded_));
   if (result == RolloutBarrier::OfferResult::kAccepted) {
+    if (NoteDelivered(worker))
+      spdlog::info("worker {} re-enters the barrier (rollout of version {} accepted)", worker.id,
+                   rollout.policy_version());
     worker.env_steps += steps;
     split_sums_.collect += collect_us;
     ++split_sums_.rollouts;
@@ -330,12 +338,11 @@ void LearnerServer::AdvanceBarrier() {
   const int64_t now = NowMs();
   const uint64_t version = session_.version();
   if (!barrier_.is_open()) {
-    const auto live = registry_.LiveTrainerIds();
     // Before this process's first update, wait for min_workers so that a fixed set of
     // workers shapes every batch from the start (reproducible runs, no lone first worker).
     const size_t needed = updated_ ? 1 : static_cast<size_t>(config_.cluster.min_workers);
-    if (live.size() >= needed) {
-      barrier_.Open(version, live, now);
+    if (registry_.LiveTrainerIds().size() >= needed) {
+      barrier_.Open(version, BarrierMembers(registry_), now);
       barrier_opened_us_ = NowUs();
       state_ = LearnerState::kTraining;
     } else {
@@ -350,9 +357,14 @@ void LearnerServer::AdvanceBarrier() {
     return;
   }
   for (uint32_t id : barrier_.pending()) {
-    spdlog::warn("worker {} lagging: no rollout of version {} within {} ms", id, version,
+    spdlog::warn("worker {}: no rollout of version {} within {} ms", id, version,
                  config_.cluster.barrier_timeout_ms);
   }
+  for (uint32_t id :
+       NoteMissedBarrier(registry_, barrier_.pending(), config_.cluster.max_missed_barriers))
+    spdlog::warn("worker {} lagging: {} barriers in a row without an accepted rollout; the "
+                 "barrier no longer waits for it",
+                 id, config_.cluster.max_missed_barriers);
   const int64_t complete_us = NowUs();
   const std::vector<Rollout> batch = barrier_.Take();
   session_.Update(batch);
@@ -382,9 +394,9 @@ void LearnerServer::AdvanceBarrier() {
   if (pool_eval_->AfterIteration(session_.iterations(), session_.weights(), registry_, wall))
     session_.HoldBestCandidate();
   session_.MaybeLog();
-  const auto live = registry_.LiveTrainerIds();
-  if (!live.empty()) {
-    barrier_.Open(session_.version(), live, now);
+  const auto members = BarrierMembers(registry_);
+  if (!members.empty()) {
+    barrier_.Open(session_.version(), members, now);
     barrier_opened_us_ = NowUs();
   }
 }
@@ -414,10 +426,13 @@ std::string LearnerServer::StatusJson() const {
   report.set_success_rate(session_.window().success_rate());
   report.set_mean_return(session_.window().mean_return());
   report.set_last_checkpoint(session_.last_checkpoint());
+  report.set_last_checkpoint_error(session_.last_checkpoint_error());
+  report.set_last_metrics_error(session_.last_metrics_error());
   report.set_bad_messages(bad_messages_);
   report.set_run_dir(run_dir_);
   report.set_uptime_s(WallS());
   *report.mutable_iteration_us() = split_means_;
+  report.set_rss_mib(static_cast<double>(SelfResidentKb()) / 1024.0);
   const int64_t now = NowMs();
   uint32_t alive = 0;
   for (const auto& [id, w] : registry_.workers()) {
@@ -432,6 +447,10 @@ std::string LearnerServer::StatusJson() const {
     s->set_envs(w.envs);
     s->set_pid(w.pid);
     s->set_key(w.key);
+    s->set_lagging(w.lagging);
+    s->set_missed_barriers(w.missed_barriers);
+    s->set_barriers_missed(w.barriers_missed_total);
+    s->set_rss_mib(static_cast<double>(w.rss_kb) / 1024.0);
     alive += w.alive;
   }
   report.set_workers_alive(alive);

@@ -29,7 +29,9 @@ double SuccessRate(const std::vector<wire::RouteResult>& results) {
 }  // namespace
 
 PoolEvaluation::PoolEvaluation(const Config& config, SendFn send)
-    : config_(config), send_(std::move(send)), scheduler_(kRoutesPerTask) {}
+    : config_(config),
+      send_(std::move(send)),
+      scheduler_(kRoutesPerTask, config.eval.task_timeout_s, config.eval.max_task_attempts) {}
 
 PoolEvaluation::~PoolEvaluation() {
   if (local_.joinable()) local_.join();
@@ -147,7 +149,8 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
     if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL)) eligible.push_back(id);
-  for (auto& [worker_id, task] : scheduler_.Assign(eligible)) {
+  scheduler_.Expire(now_s);
+  for (auto& [worker_id, task] : scheduler_.Assign(eligible, now_s)) {
     wire::Envelope envelope;
     *envelope.mutable_task() = std::move(task);
     send_(registry.Find(worker_id)->routing_id, envelope);

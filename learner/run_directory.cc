@@ -32,6 +32,17 @@ RunDirectory::RunDirectory(std::string path, const Config& config, bool resume)
   fs::create_directories(path_ / "checkpoints", ec);
   if (ec)
     throw std::runtime_error("cannot create run directory " + path_.string() + ": " + ec.message());
+  if (const Status s = lock_.Acquire(path_); !s.ok()) throw std::runtime_error(s.message());
+  if (!resume) {
+    // A fresh run beside another run's checkpoints would mix two series (and --resume would
+    // later pick the wrong one): refuse before anything is written.
+    const auto existing = CheckpointStore(checkpoints(), 1).List();
+    if (!existing.empty())
+      throw std::runtime_error("run directory " + path_.string() + " holds another run's " +
+                               "checkpoints (" + existing.front().filename().string() +
+                               ", ...): pass --resume to continue that run, or choose another " +
+                               "--run-dir");
+  }
   const fs::path config_file = path_ / (resume ? "config.resume.yaml" : "config.yaml");
   WriteFileAtomically(config_file, ConfigToYaml(config));
 
@@ -45,6 +56,9 @@ RunDirectory::RunDirectory(std::string path, const Config& config, bool resume)
   logger->set_level(previous_logger_->level());
   logger->flush_on(spdlog::level::info);
   spdlog::set_default_logger(logger);
+  if (lock_.taken_over_from() != 0)
+    spdlog::info("run directory {}: took over the lock of pid {}, which is gone", path_.string(),
+                 lock_.taken_over_from());
 }
 
 RunDirectory::~RunDirectory() {

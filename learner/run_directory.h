@@ -1,5 +1,6 @@
-// A training run's directory: config.yaml (resolved), metrics.csv, train.log, checkpoints/.
-// Creating one also tees the process's log into train.log until it is destroyed.
+// A training run's directory: config.yaml (resolved), metrics.csv, train.log, checkpoints/,
+// and a lock file that keeps it to one learner (learner/run_directory_lock.h). Creating one
+// also tees the process's log into train.log until it is destroyed.
 #pragma once
 
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "common/config/config.h"
+#include "learner/run_directory_lock.h"
 
 namespace spdlog {
 class logger;
@@ -18,7 +20,9 @@ class RunDirectory {
  public:
   // `path` empty -> runs/<UTC timestamp>. Creates the directories; writes config.yaml (unless
   // resuming, which keeps the original beside a config.resume.yaml of this invocation).
-  // Throws std::runtime_error on I/O failure.
+  // Throws std::runtime_error, having written nothing, when another process holds the
+  // directory's lock, or when a fresh run (no `resume`) finds another run's checkpoints there;
+  // and on I/O failure.
   RunDirectory(std::string path, const Config& config, bool resume);
   ~RunDirectory();  // restores the previous default logger
   RunDirectory(const RunDirectory&) = delete;
@@ -30,6 +34,7 @@ class RunDirectory {
 
  private:
   std::filesystem::path path_;
+  RunDirectoryLock lock_;
   std::shared_ptr<spdlog::logger> previous_logger_;
 };
 

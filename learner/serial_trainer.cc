@@ -48,7 +48,7 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
       session.NoteEvalSuccess(report.reached_pct / 100.0);
     }
   }
-  session.SaveCheckpoint();
+  (void)session.SaveCheckpoint();  // a failure is logged; the run's earlier checkpoints stay
   session.MaybeLog(/*force=*/true);
   result.last_checkpoint = session.last_checkpoint();
   result.env_steps = session.env_steps();

@@ -35,6 +35,7 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
     if (!path)
       throw std::runtime_error("--resume: no loadable checkpoint in " + store_.dir().string());
     RestoreCheckpoint(checkpoint, learner_.get(), &counters_, &window_);
+    store_.AdoptSeries(counters_.iterations);
     wall_before_s_ = counters_.wall_s;
     resumed_collector_rng_ = checkpoint.collector_rng();
     last_checkpoint_ = path->string();
@@ -70,7 +71,8 @@ void TrainingSession::Update(std::span<const Rollout> batch) {
   for (const EpisodeSummary& e : block->episodes) window_.Add(e.episode_return, e.outcome);
   counters_.episodes += static_cast<int64_t>(block->episodes.size());
   RefreshWeights();
-  if (counters_.iterations % config_.train.checkpoint_every_iters == 0) SaveCheckpoint();
+  if (counters_.iterations % config_.train.checkpoint_every_iters == 0)
+    (void)SaveCheckpoint();  // a failure is logged and shown in the status
 }
 
 void TrainingSession::MaybeLog(bool force) {
@@ -91,7 +93,13 @@ void TrainingSession::MaybeLog(bool force) {
   row.stats = last_stats_;
   row.eval_success_rate = pending_eval_success_;
   pending_eval_success_ = -1.0;
-  metrics_->Append(row);
+  if (const Status s = metrics_->Append(row); !s.ok()) {
+    if (last_metrics_error_.empty()) spdlog::error("metrics row lost, training goes on: {}", s.message());
+    last_metrics_error_ = s.message();
+  } else if (!last_metrics_error_.empty()) {
+    spdlog::info("metrics.csv writes again (the last error was: {})", last_metrics_error_);
+    last_metrics_error_.clear();
+  }
   const TrainOptions& train = config_.train;
   const double eta = std::min(static_cast<double>(train.total_env_steps - learner_->env_steps()) /
                                   std::max(steps_per_sec_, 1e-9),
@@ -136,17 +144,35 @@ void TrainingSession::NoteEvalSuccess(double rate) {
   candidate->mutable_counters()->set_best_eval_rate(rate);
   try {
     best_checkpoint_ = store_.WriteAs(*candidate, "best.pb").string();
-  } catch (const std::exception& e) {  // best.pb is a convenience: training goes on
-    spdlog::warn("best.pb not written: {}", e.what());
+  } catch (const std::exception& e) {  // a full or read-only disk: training goes on
+    NoteCheckpointError(std::string("best.pb not written: ") + e.what());
     return;
   }
   spdlog::info("best so far: {:.1f}% on the training routes at iteration {} -> {}", 100.0 * rate,
                candidate->counters().iterations(), best_checkpoint_);
 }
 
-void TrainingSession::SaveCheckpoint() {
-  const auto path = store_.Write(MakeCheckpointNow(), counters_.iterations);
-  last_checkpoint_ = path.string();
+Status TrainingSession::SaveCheckpoint() {
+  try {
+    const auto path = store_.Write(MakeCheckpointNow(), counters_.iterations);
+    last_checkpoint_ = path.string();
+  } catch (const std::exception& e) {
+    // A full or read-only disk must not end the run: the previous checkpoints stay, and the
+    // next one retries.
+    NoteCheckpointError(std::string("checkpoint not written: ") + e.what());
+    return Status::IoError(last_checkpoint_error_);
+  }
+  if (!last_checkpoint_error_.empty()) {
+    spdlog::info("checkpoints are written again: {} (the last error was: {})", last_checkpoint_,
+                 last_checkpoint_error_);
+    last_checkpoint_error_.clear();
+  }
+  return Status::Ok();
+}
+
+void TrainingSession::NoteCheckpointError(const std::string& error) {
+  spdlog::error("{}; training goes on", error);
+  last_checkpoint_error_ = error;
 }
 
 }  // namespace dronerl

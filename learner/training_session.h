@@ -70,7 +70,12 @@ class TrainingSession {
   double wall_s() const;  // training wall time, continued across --resume
   double steps_per_sec() const { return steps_per_sec_; }
 
-  void SaveCheckpoint();
+  // Writes checkpoint-<iteration>.pb. A failure (full disk, read-only directory) is logged
+  // and kept as last_checkpoint_error() until the next checkpoint succeeds; training goes on.
+  [[nodiscard]] Status SaveCheckpoint();
+  // The last failed checkpoint or best.pb write, and metrics.csv row; "" after a success.
+  const std::string& last_checkpoint_error() const { return last_checkpoint_error_; }
+  const std::string& last_metrics_error() const { return last_metrics_error_; }
 
   // A periodic evaluation starts on this version: keep its checkpoint until the result.
   void HoldBestCandidate();
@@ -85,6 +90,7 @@ class TrainingSession {
  private:
   void RefreshWeights();
   proto::Checkpoint MakeCheckpointNow();
+  void NoteCheckpointError(const std::string& error);
 
   Config config_;
   RunDirectory run_;
@@ -97,6 +103,8 @@ class TrainingSession {
   std::unique_ptr<MetricsCsv> metrics_;
   std::string config_yaml_;
   std::string last_checkpoint_;
+  std::string last_checkpoint_error_;
+  std::string last_metrics_error_;
   wire::Envelope weights_envelope_;
   Rollout merged_;
   A2CStats last_stats_;

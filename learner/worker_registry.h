@@ -27,6 +27,12 @@ struct WorkerRecord {
   bool alive = true;
   int64_t env_steps = 0;          // steps of its rollouts that the learner used
   uint32_t rollouts_dropped = 0;  // stale or late rollouts discarded
+  // Barrier lag (learner/barrier_lag.h): barriers in a row without an accepted rollout, all
+  // such barriers, and whether the barrier has stopped waiting for it.
+  uint32_t missed_barriers = 0;
+  uint32_t barriers_missed_total = 0;
+  bool lagging = false;
+  int64_t rss_kb = 0;  // resident memory, from its last heartbeat (0: not reported)
   bool trains() const { return role != wire::ROLE_EVAL; }
 };
 

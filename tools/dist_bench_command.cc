@@ -1,12 +1,14 @@
-// `dronerl bench scaling|learner-capacity`: the distributed system's benchmarks (bench/), as
+// `dronerl bench scaling|learner-capacity|silent-peer|chaos`: the distributed system's benchmarks (bench/), as
 // children of `dronerl bench`. Each prints one JSON object.
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/chaos_bench.h"
 #include "bench/learner_capacity_bench.h"
 #include "bench/scaling_bench.h"
+#include "bench/silent_peer_bench.h"
 #include "tools/commands.h"
 
 namespace dronerl {
@@ -48,6 +50,45 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
     cmd->add_flag("--json", *json, "print JSON (the only format)");
     cmd->callback([=] {
       std::cout << ToJson(RunCapacityBench(*o)) << std::endl;
+      *exit_code = 0;
+    });
+  }
+  {
+    auto* cmd = bench.add_subcommand(
+        "silent-peer", "a learner + one worker, without and then beside a peer that never delivers");
+    auto o = std::make_shared<SilentPeerBenchOptions>();
+    auto json = std::make_shared<bool>(false);
+    o->config_path = "configs/default.yaml";
+    cmd->add_option("--config", o->config_path, "YAML config file");
+    cmd->add_option("--set", o->sets, "override a field: section.key=value (repeatable)");
+    cmd->add_option("--seconds", o->seconds, "measured seconds per phase")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--envs", o->envs, "the real worker's envs (default train.num_envs)")
+        ->check(CLI::Range(0, 4096));
+    cmd->add_flag("--json", *json, "print JSON (the only format)");
+    cmd->callback([=] {
+      std::cout << ToJson(RunSilentPeerBench(*o)) << std::endl;
+      *exit_code = 0;
+    });
+  }
+  {
+    auto* cmd = bench.add_subcommand(
+        "chaos", "a learner, 3 training and 1 eval worker under random faults, then recovery");
+    auto o = std::make_shared<ChaosBenchOptions>();
+    auto json = std::make_shared<bool>(false);
+    o->config_path = "configs/default.yaml";
+    cmd->add_option("--config", o->config_path, "YAML config file");
+    cmd->add_option("--set", o->sets, "override a field: section.key=value (repeatable)");
+    cmd->add_option("--minutes", o->minutes, "minutes of faults")->check(CLI::PositiveNumber);
+    cmd->add_option("--recovery-s", o->recovery_s, "fault-free seconds measured at the end")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--warmup-s", o->warmup_s, "fault-free seconds measured before the faults")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--envs", o->envs, "envs per training worker")->check(CLI::Range(1, 4096));
+    cmd->add_option("--seed", o->seed, "seed of the fault schedule");
+    cmd->add_flag("--json", *json, "print JSON (the only format)");
+    cmd->callback([=] {
+      std::cout << ToJson(RunChaosBench(*o)) << std::endl;
       *exit_code = 0;
     });
   }

@@ -7,6 +7,7 @@
 
 #include <thread>
 
+#include "common/base/resident_memory.h"
 #include "common/net/zmq_sockets.h"
 #include "common/sim/env_factory.h"
 
@@ -190,9 +191,17 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
       if (message.has_heartbeat())
         learner_version_ = std::max(learner_version_, message.heartbeat().policy_version());
       if (message.has_weights()) AdoptWeights(message.weights());
-      if (message.has_task() && !tasks_->Start(message.task()))
+      if (message.has_task() && !tasks_->Start(message.task())) {
+        // Say so at once: the learner hands the task to another worker instead of waiting
+        // for its deadline.
         spdlog::warn("worker {}: task {} refused, a task is still running", worker_id_,
                      message.task().task_id());
+        wire::Envelope refusal;
+        refusal.mutable_task_result()->set_job_id(message.task().job_id());
+        refusal.mutable_task_result()->set_task_id(message.task().task_id());
+        refusal.mutable_task_result()->set_error("refused: this worker is still running a task");
+        Send(refusal);
+      }
     }
     if (auto result = tasks_->TakeResult()) {
       wire::Envelope envelope;
@@ -205,6 +214,8 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
     if (now >= next_heartbeat_ms) {
       wire::Envelope heartbeat;
       heartbeat.mutable_heartbeat()->set_policy_version(policy_ ? policy_->version : 0);
+      heartbeat.mutable_heartbeat()->set_rss_kb(static_cast<uint64_t>(std::max<int64_t>(
+          0, SelfResidentKb())));  // the learner's status shows it
       Send(heartbeat);
       next_heartbeat_ms = now + heartbeat_interval_ms_;
     }

@@ -15,6 +15,7 @@ extern "C" void OnStopSignal(int) {
 const std::atomic<bool>& InstallStopSignals() {
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
+  std::signal(SIGHUP, OnStopSignal);  // a closed terminal or a supervisor's hang-up stops cleanly
   std::signal(SIGPIPE, SIG_IGN);
   return g_stop;
 }

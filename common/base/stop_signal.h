@@ -1,4 +1,4 @@
-// SIGINT/SIGTERM as a stop request for a long-running program (the learner, a worker): the
+// SIGINT/SIGTERM/SIGHUP as a stop request for a long-running program (the learner, a worker): the
 // handler only sets a flag the program's loop polls, so shutdown runs on the main thread.
 #pragma once
 

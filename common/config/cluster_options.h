@@ -13,6 +13,9 @@ struct ClusterOptions {
   int weights_port = 0;
   int status_port = 0;
   int barrier_timeout_ms = 5000;
+  // Barriers in a row a training worker may miss (no accepted rollout) before the barrier
+  // stops waiting for it; it re-enters with its next accepted rollout (learner/barrier_lag.h).
+  int max_missed_barriers = 2;
   int heartbeat_interval_ms = 500;
   int heartbeat_liveness = 6;           // missed heartbeats before a peer is dropped
   int worker_start_timeout_ms = 60000;  // a welcomed worker's time to build its envs
@@ -33,6 +36,7 @@ struct ClusterOptions {
     v.Field("weights_port", weights_port, InRange(0, 65535));
     v.Field("status_port", status_port, InRange(0, 65535));
     v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
+    v.Field("max_missed_barriers", max_missed_barriers, InRange(1, 1000000));
     v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
     v.Field("heartbeat_liveness", heartbeat_liveness, Positive());
     v.Field("worker_start_timeout_ms", worker_start_timeout_ms, Positive());

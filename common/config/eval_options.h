@@ -61,6 +61,11 @@ struct EvalOptions {
   int threads = 0;      // 0 = one per core
   int every_iters = 0;  // periodic evaluation during training; 0 = off
   int routes_during_training = 100;
+  // A task of an evaluation job on the pool (10 routes) must answer within this, or it goes
+  // to another worker; after max_task_attempts tries of one task the job fails, naming the
+  // routes (learner/eval_scheduler.h).
+  double task_timeout_s = 120.0;
+  int max_task_attempts = 3;
   AStarOptions astar;
 
   template <class V>
@@ -68,6 +73,8 @@ struct EvalOptions {
     v.Field("threads", threads, NonNegative());
     v.Field("every_iters", every_iters, NonNegative());
     v.Field("routes_during_training", routes_during_training, Positive());
+    v.Field("task_timeout_s", task_timeout_s, Positive());
+    v.Field("max_task_attempts", max_task_attempts, InRange(1, 1000));
     v.Section("astar", astar);
   }
 };

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -46,7 +47,11 @@ int64_t IterationOf(const fs::path& p) {
 }  // namespace
 
 void WriteFileAtomically(const fs::path& path, const std::string& bytes) {
-  const fs::path tmp = path.string() + ".tmp";
+  // A name of its own per write (pid and a process-wide count), so two writers of one path,
+  // in one process or two, never share or remove each other's temporary file.
+  static std::atomic<uint64_t> writes{0};
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                       std::to_string(writes.fetch_add(1));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) Fail("cannot create", tmp);
   size_t written = 0;
@@ -101,12 +106,25 @@ fs::path CheckpointStore::Write(const proto::Checkpoint& checkpoint, int64_t ite
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint-%012lld.pb", static_cast<long long>(iteration));
   const fs::path path = WriteAs(checkpoint, name);
-  const auto all = List();
-  for (size_t i = static_cast<size_t>(keep_); i < all.size(); ++i) {
+  // Prune only this run's series: the files this store wrote or adopted, never a file some
+  // other run left beside them (whatever its iteration).
+  owned_.erase(std::remove(owned_.begin(), owned_.end(), path), owned_.end());
+  owned_.push_back(path);
+  std::sort(owned_.begin(), owned_.end(),
+            [](const fs::path& a, const fs::path& b) { return IterationOf(a) > IterationOf(b); });
+  while (owned_.size() > static_cast<size_t>(keep_)) {
     std::error_code ec;
-    fs::remove(all[i], ec);
+    if (owned_.back() != path) fs::remove(owned_.back(), ec);
+    owned_.pop_back();
   }
   return path;
+}
+
+void CheckpointStore::AdoptSeries(int64_t up_to_iteration) {
+  for (const fs::path& p : List())
+    if (IterationOf(p) <= up_to_iteration &&
+        std::find(owned_.begin(), owned_.end(), p) == owned_.end())
+      owned_.push_back(p);
 }
 
 std::vector<fs::path> CheckpointStore::List() const {

@@ -25,13 +25,19 @@ class CheckpointStore {
 
   const std::filesystem::path& dir() const { return dir_; }
 
-  // Writes checkpoint-<iteration>.pb atomically, then deletes all but the newest `keep`.
+  // Writes checkpoint-<iteration>.pb atomically, then deletes all but the newest `keep` of
+  // this run's series (the files this store wrote, and those adopted by AdoptSeries): a file
+  // another run left in the directory is never deleted.
   // Refuses (std::invalid_argument) weights that are not all finite; throws
   // std::runtime_error on an I/O failure (the previous checkpoints are untouched).
   std::filesystem::path Write(const proto::Checkpoint& checkpoint, int64_t iteration);
 
   // Writes `filename` (e.g. "best.pb") in the directory atomically, outside the kept series.
   std::filesystem::path WriteAs(const proto::Checkpoint& checkpoint, const std::string& filename);
+
+  // A resumed run's series: the files up to `up_to_iteration` (the checkpoint it resumed
+  // from) join the files this store may prune.
+  void AdoptSeries(int64_t up_to_iteration);
 
   // Checkpoint files, newest (highest iteration) first.
   std::vector<std::filesystem::path> List() const;
@@ -45,6 +51,7 @@ class CheckpointStore {
  private:
   std::filesystem::path dir_;
   int keep_;
+  std::vector<std::filesystem::path> owned_;  // this run's series
 };
 
 // Reads and verifies one checkpoint file: Ok and `out` filled, or why not (NotFound "cannot

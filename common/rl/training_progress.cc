@@ -1,8 +1,14 @@
 // EpisodeWindow and MetricsCsv.
 #include "common/rl/training_progress.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace dronerl {
@@ -30,14 +36,38 @@ double EpisodeWindow::success_rate() const {
   return static_cast<double>(reached) / static_cast<double>(outcomes_.size());
 }
 
-MetricsCsv::MetricsCsv(const std::filesystem::path& path) {
-  const bool fresh = !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0;
-  out_.open(path, std::ios::app);
-  if (!out_) throw std::runtime_error("cannot open " + path.string());
-  if (fresh) out_ << kHeader << "\n" << std::flush;
+MetricsCsv::MetricsCsv(const std::filesystem::path& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) == 0 && st.st_size == 0) {
+    if (const Status s = WriteLine(std::string(kHeader) + "\n"); !s.ok())
+      throw std::runtime_error(s.message());
+  }
 }
 
-void MetricsCsv::Append(const MetricsRow& r) {
+MetricsCsv::~MetricsCsv() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status MetricsCsv::WriteLine(const std::string& text) {
+  struct stat st {};
+  const off_t before = ::fstat(fd_, &st) == 0 ? st.st_size : -1;
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      if (written > 0 && before >= 0) (void)::ftruncate(fd_, before);  // no half rows
+      return Status::IoError("cannot write " + path_.string() + ": " + std::strerror(error));
+    }
+    written += static_cast<size_t>(n);
+  }
+  return Status::Ok();
+}
+
+Status MetricsCsv::Append(const MetricsRow& r) {
   char line[512];
   std::snprintf(line, sizeof line, "%lld,%.3f,%.1f,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                 static_cast<long long>(r.env_steps), r.wall_s, r.steps_per_sec, r.mean_return,
@@ -52,7 +82,7 @@ void MetricsCsv::Append(const MetricsRow& r) {
   } else {
     text += ",\n";
   }
-  out_ << text << std::flush;
+  return WriteLine(text);
 }
 
 std::string FormatDuration(double seconds) {

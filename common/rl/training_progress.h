@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
+#include "common/base/status.h"
 #include "common/rl/a2c_learner.h"
 #include "common/sim/env.h"
 
@@ -42,8 +42,9 @@ struct MetricsRow {
   double eval_success_rate = -1.0;  // periodic evaluation finished since the last row; < 0: none
 };
 
-// metrics.csv: a header on creation, appended to on resume. Flushed per row so a crash loses
-// at most the row being written.
+// metrics.csv: a header on creation, appended to on resume. Each row is one write(2) to the
+// file, so a crash loses at most the row being written; a row the disk refuses (full, gone
+// read-only) is cut back off, so the file never holds half a row.
 class MetricsCsv {
  public:
   static constexpr const char* kHeader =
@@ -51,10 +52,16 @@ class MetricsCsv {
       "grad_norm,learning_rate,eval_success_rate";
   // Throws std::runtime_error when the file cannot be opened.
   explicit MetricsCsv(const std::filesystem::path& path);
-  void Append(const MetricsRow& row);
+  ~MetricsCsv();
+  MetricsCsv(const MetricsCsv&) = delete;
+  MetricsCsv& operator=(const MetricsCsv&) = delete;
+  // IoError naming the file when the row could not be written (that row is lost).
+  [[nodiscard]] Status Append(const MetricsRow& row);
 
  private:
-  std::ofstream out_;
+  [[nodiscard]] Status WriteLine(const std::string& text);
+  std::filesystem::path path_;
+  int fd_ = -1;
 };
 
 // "1h02m", "3m20s", "12s".

@@ -33,10 +33,22 @@ struct FirstContact : btCollisionWorld::ContactResultCallback {
   }
 };
 
+// Bullet's default configuration preallocates pools of 4096 contact manifolds and 4096
+// collision algorithms (4.4 MB per world, most of it touched), sized for physics scenes with
+// thousands of touching pairs. A query world here holds one probe at a time against a few
+// obstacles, so small pools do; Bullet falls back to the heap past them. With one world per
+// env this was 64 MiB of a 16-env worker's 82 MiB.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
 }  // namespace
 
 CollisionWorld::CollisionWorld(const Town& town)
-    : configuration_(std::make_unique<btDefaultCollisionConfiguration>()),
+    : configuration_(std::make_unique<btDefaultCollisionConfiguration>(SmallPools())),
       dispatcher_(std::make_unique<btCollisionDispatcher>(configuration_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
       world_(std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(),

@@ -191,11 +191,11 @@ TEST(EvalScheduler, EachRouteOnceThroughLossAndDuplicates) {
   spec.agent = "astar";
   spec.route_ids = {5, 6, 7, 8, 9, 10, 11};  // tasks of 3, 3, 1
   const uint64_t job = scheduler.Submit(spec, 0.0);
-  auto assigned = scheduler.Assign({1, 2});
+  auto assigned = scheduler.Assign({1, 2}, 0.0);
   ASSERT_EQ(assigned.size(), 2u);
   EXPECT_EQ(assigned[0].second.route_ids_size(), 3);
   scheduler.OnWorkerLost(1);  // its task goes back to the front
-  auto again = scheduler.Assign({2, 3});
+  auto again = scheduler.Assign({2, 3}, 0.0);
   ASSERT_EQ(again.size(), 1u);  // worker 2 is still busy
   EXPECT_EQ(again[0].first, 3u);
   EXPECT_EQ(again[0].second.task_id(), assigned[0].second.task_id());
@@ -203,7 +203,7 @@ TEST(EvalScheduler, EachRouteOnceThroughLossAndDuplicates) {
   EXPECT_TRUE(scheduler.OnResult(3, ResultFor(again[0].second, 2)).ok());
   // The lost worker answers late after all: ignored and counted, not double-counted.
   EXPECT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 4)).ok());
-  auto last = scheduler.Assign({1});
+  auto last = scheduler.Assign({1}, 0.0);
   ASSERT_EQ(last.size(), 1u);
   wire::TaskResult wrong = ResultFor(last[0].second, 1);
   wrong.mutable_results(0)->set_route_id(99);

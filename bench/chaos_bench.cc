@@ -1,0 +1,308 @@
+// RunChaosBench: warm-up (rate before faults) -> a random fault every 2-5 s for `minutes`,
+// each healed a few seconds later (restart, SIGCONT, peer gone) -> a fault-free recovery
+// window (rate after) -> checkpoints verified, eval jobs counted from the learner's log.
+#include "bench/chaos_bench.h"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <zmq.hpp>
+
+#include "bench/bench_scratch.h"
+#include "bench/learner_process.h"
+#include "bench/wire_peers.h"
+#include "common/base/resident_memory.h"
+#include "common/config/config.h"
+#include "common/rl/checkpoint.h"
+
+namespace dronerl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// One process of the cluster and its RSS baseline (taken 10 s after each start, so a
+// restarted process is measured against itself).
+struct Slot {
+  std::string name;
+  std::string role;  // "train", "eval"; "" for the learner
+  ChildProcess* process = nullptr;
+  Clock::time_point started = Clock::now();
+  int64_t base_kb = -1;
+  void Restarted() {
+    started = Clock::now();
+    base_kb = -1;
+  }
+  void Sample() {
+    if (base_kb < 0 && SecondsSince(started) >= 10.0 && process && process->running())
+      base_kb = ResidentKbOf(process->pid());
+  }
+};
+
+// A peer on the control socket that sends a few messages over the size limit.
+void SendOversized(const std::string& control, size_t bytes) {
+  zmq::context_t context(1);
+  zmq::socket_t socket(context, zmq::socket_type::dealer);
+  socket.set(zmq::sockopt::linger, 500);
+  socket.set(zmq::sockopt::sndtimeo, 1000);
+  socket.connect(control);
+  const std::string big(bytes, 'o');
+  for (int i = 0; i < 3; ++i) (void)socket.send(zmq::buffer(big), zmq::send_flags::none);
+}
+
+}  // namespace
+
+ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
+  const std::string bin = o.bin_dir.empty() ? ProgramDir() : o.bin_dir;
+  ScratchDir scratch;
+  const std::string run_dir = (scratch.path / "run").string();
+  std::vector<std::string> sets = {"train.total_env_steps=100000000000",
+                                   "train.max_wall_s=100000",
+                                   "train.log_every_s=2",
+                                   "train.checkpoint_every_iters=500",
+                                   "cluster.heartbeat_interval_ms=100",
+                                   "cluster.heartbeat_liveness=5",
+                                   "cluster.barrier_timeout_ms=1000",
+                                   "cluster.max_message_mb=4",
+                                   "cluster.min_workers=3",
+                                   "eval.every_iters=300",
+                                   "eval.routes_during_training=20",
+                                   "eval.task_timeout_s=20"};
+  sets.insert(sets.end(), o.sets.begin(), o.sets.end());
+  const Config config = LoadConfig(o.config_path, sets);
+  ChaosBenchResult r;
+  r.minutes = o.minutes;
+  r.recovery_s = o.recovery_s;
+  r.checkpoint_every_iters = config.train.checkpoint_every_iters;
+  std::mt19937 rng(o.seed);
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+
+  LearnerProcess learner = StartLearnerProcess(bin, o.config_path, sets, run_dir);
+  // Restarts listen on the same control port, as a restarted service would.
+  std::vector<std::string> resume_sets = sets;
+  resume_sets.push_back("cluster.control_port=" +
+                        learner.control.substr(learner.control.rfind(':') + 1));
+  const std::string control = learner.control;
+  std::vector<std::unique_ptr<ChildProcess>> workers;
+  std::vector<Slot> slots = {{"learner", "", &learner.process}};
+  for (int i = 0; i < 4; ++i) {
+    const std::string role = i < 3 ? "train" : "eval";
+    workers.push_back(std::make_unique<ChildProcess>(StartWorkerProcess(
+        bin, control, o.envs, role, run_dir + "/worker-" + std::to_string(i) + ".out")));
+    slots.push_back({"worker-" + std::to_string(i) + "-" + role, role, workers.back().get()});
+  }
+  auto status = [&](wire::StatusReport* report) {
+    return QueryLearnerStatus(learner.status, report);
+  };
+  auto rate_over = [&](double seconds) {
+    wire::StatusReport a, b;
+    for (int i = 0; i < 50 && !status(&a); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto t0 = Clock::now();
+    while (SecondsSince(t0) < seconds) {
+      for (auto& s : slots) s.Sample();
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    if (!status(&b)) throw std::runtime_error("the learner stopped answering");
+    return (b.env_steps() - a.env_steps()) / SecondsSince(t0);
+  };
+
+  wire::StatusReport report;
+  const auto warm_deadline = Clock::now() + std::chrono::seconds(120);
+  while (!(status(&report) && report.iteration() >= 20)) {
+    if (Clock::now() > warm_deadline) throw std::runtime_error("the cluster never trained");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  r.steps_per_sec_before = rate_over(o.warmup_s);
+
+  // Faults, each with its cure due at a time.
+  struct Cure {
+    Clock::time_point at;
+    std::function<void()> apply;
+  };
+  std::vector<Cure> cures;
+  std::vector<std::unique_ptr<WirePeer>> peers;
+  auto last_learner_kill = Clock::now() - std::chrono::seconds(30);
+  const auto fault_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(60.0 * o.minutes));
+  auto next_fault = Clock::now();
+  auto cure_due = [&](bool all) {
+    for (auto it = cures.begin(); it != cures.end();) {
+      if (all || Clock::now() >= it->at) {
+        it->apply();
+        it = cures.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
+  auto later = [](double s) {
+    return Clock::now() +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
+  while (Clock::now() < fault_end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (auto& s : slots) s.Sample();
+    cure_due(false);
+    if (Clock::now() < next_fault) continue;
+    next_fault = later(uniform(2.0, 5.0));
+    const int kind = static_cast<int>(uniform(0, 8));
+    const size_t w = static_cast<size_t>(uniform(0, 4));  // a worker slot (3 = the eval one)
+    ChildProcess& victim = *workers[w];
+    switch (kind) {
+      case 0:
+      case 1: {  // kill -9 a worker, restart it a second later
+        if (!victim.running()) continue;
+        victim.Signal(SIGKILL);
+        (void)victim.Wait(2000);
+        ++r.worker_kills;
+        cures.push_back({later(1.0), [&, w] {
+                           *workers[w] = StartWorkerProcess(
+                               bin, control, o.envs, slots[w + 1].role,
+                               run_dir + "/worker-" + std::to_string(w) + ".out");
+                           slots[w + 1].Restarted();
+                         }});
+        break;
+      }
+      case 2: {  // freeze a worker for 1-3 s
+        if (!victim.running()) continue;
+        victim.Signal(SIGSTOP);
+        ++r.worker_stops;
+        cures.push_back({later(uniform(1.0, 3.0)), [&, w] { workers[w]->Signal(SIGCONT); }});
+        break;
+      }
+      case 3:
+        peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kGarbage));
+        ++r.garbage_peers;
+        break;
+      case 4:
+        SendOversized(control, (static_cast<size_t>(config.cluster.max_message_mb) << 20) * 3 / 2);
+        ++r.oversized_peers;
+        break;
+      case 5:
+        peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kSilent, 2,
+                                                   config.a2c.n_steps));
+        ++r.silent_peers;
+        break;
+      case 6:
+        peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kRejected, 2,
+                                                   config.a2c.n_steps));
+        ++r.rejected_peers;
+        break;
+      case 7: {  // kill -9 the learner (at most every 30 s), then --resume at once
+        if (SecondsSince(last_learner_kill) < 30.0) continue;
+        wire::StatusReport before;
+        const bool seen = status(&before);
+        learner.process.Signal(SIGKILL);
+        (void)learner.process.Wait(5000);
+        last_learner_kill = Clock::now();
+        ++r.learner_kills;
+        const size_t log_at = ReadAll(run_dir + "/learner.out").size();
+        LearnerProcess resumed = StartLearnerProcess(bin, o.config_path, resume_sets, run_dir,
+                                                     /*resume=*/true);
+        learner.process = std::move(resumed.process);
+        learner.status = resumed.status;
+        slots[0].Restarted();
+        // "resumed from FILE: N env steps, iteration K"
+        const std::string log = ReadAll(run_dir + "/learner.out").substr(log_at);
+        const auto at = log.find("env steps, iteration ");
+        if (seen && at != std::string::npos) {
+          const long resumed_iteration = std::atol(log.c_str() + at + 21);
+          r.lost_iterations_max =
+              std::max(r.lost_iterations_max, static_cast<long>(before.iteration()) -
+                                                  resumed_iteration);
+        }
+        break;
+      }
+    }
+    ++r.faults_injected;
+    if (peers.size() > 3) peers.erase(peers.begin());  // the oldest peer leaves
+  }
+  cure_due(/*all=*/true);
+  peers.clear();
+  // Let the learner drop the peers and the workers rejoin, then measure.
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  r.steps_per_sec_recovered = rate_over(o.recovery_s);
+  r.throughput_recovered_pct = 100.0 * r.steps_per_sec_recovered / r.steps_per_sec_before;
+  for (auto& s : slots) {
+    if (s.base_kb < 0 || !s.process->running()) continue;
+    const double growth = static_cast<double>(ResidentKbOf(s.process->pid()) - s.base_kb) / 1024;
+    if (growth > r.rss_growth_mib || r.rss_growth_worst.empty()) {
+      r.rss_growth_mib = growth;
+      r.rss_growth_worst = s.name;
+    }
+  }
+  for (auto& w : workers) w->Stop(3000);
+  learner.process.Stop(10000);
+
+  int loadable = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(fs::path(run_dir) / "checkpoints", ec)) {
+    if (entry.path().extension() != ".pb") continue;
+    ++r.checkpoints_checked;
+    proto::Checkpoint checkpoint;
+    loadable += ReadCheckpointFile(entry.path(), &checkpoint).ok();
+  }
+  r.checkpoints_loadable_pct =
+      r.checkpoints_checked ? 100.0 * loadable / r.checkpoints_checked : 0.0;
+  std::istringstream log(ReadAll(run_dir + "/learner.out"));
+  for (std::string line; std::getline(log, line);) {
+    if (line.find("periodic evaluation (") == std::string::npos) continue;
+    if (line.find("failed") != std::string::npos)
+      ++r.eval_jobs_failed;
+    else if (line.find("success") != std::string::npos)
+      ++r.eval_jobs_completed;
+  }
+  const int jobs = r.eval_jobs_completed + r.eval_jobs_failed;
+  r.eval_jobs_completed_pct = jobs ? 100.0 * r.eval_jobs_completed / jobs : 0.0;
+  return r;
+}
+
+std::string ToJson(const ChaosBenchResult& r) {
+  char buf[1536];
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"bench\": \"chaos\", \"minutes\": %.2f, \"faults_injected\": %d, \"faults\": "
+      "{\"worker_kill9\": %d, \"worker_sigstop\": %d, \"garbage_peer\": %d, "
+      "\"oversized_peer\": %d, \"silent_peer\": %d, \"rejected_peer\": %d, "
+      "\"learner_kill9_resume\": %d, \"cut_link\": 0}, \"steps_per_sec_before\": %.0f, "
+      "\"steps_per_sec_recovered\": %.0f, \"recovery_window_s\": %.0f, "
+      "\"throughput_recovered_pct\": %.1f, \"rss_growth_mib\": %.2f, "
+      "\"rss_growth_worst\": \"%s\", \"checkpoints_checked\": %d, "
+      "\"checkpoints_loadable_pct\": %.1f, \"lost_iterations_max\": %ld, "
+      "\"checkpoint_every_iters\": %d, \"eval_jobs_completed\": %d, \"eval_jobs_failed\": %d, "
+      "\"eval_jobs_completed_pct\": %.1f}",
+      r.minutes, r.faults_injected, r.worker_kills, r.worker_stops, r.garbage_peers,
+      r.oversized_peers, r.silent_peers, r.rejected_peers, r.learner_kills,
+      r.steps_per_sec_before, r.steps_per_sec_recovered, r.recovery_s,
+      r.throughput_recovered_pct, r.rss_growth_mib, r.rss_growth_worst.c_str(),
+      r.checkpoints_checked, r.checkpoints_loadable_pct, r.lost_iterations_max,
+      r.checkpoint_every_iters, r.eval_jobs_completed, r.eval_jobs_failed,
+      r.eval_jobs_completed_pct);
+  return buf;
+}
+
+}  // namespace dronerl

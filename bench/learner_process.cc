@@ -1,0 +1,51 @@
+// StartLearnerProcess: fork+exec, then poll endpoints.json until the learner listens.
+#include "bench/learner_process.h"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "common/net/status_client.h"
+
+namespace dronerl {
+
+LearnerProcess StartLearnerProcess(const std::string& bin, const std::string& config_path,
+                                   const std::vector<std::string>& sets,
+                                   const std::string& run_dir, bool resume) {
+  std::filesystem::create_directories(run_dir);
+  std::error_code ignored;
+  std::filesystem::remove(std::filesystem::path(run_dir) / "endpoints.json", ignored);
+  std::vector<std::string> args = {bin + "/dronerl-learner", "--config", config_path, "--run-dir",
+                                   run_dir};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  if (resume) args.push_back("--resume");
+  LearnerProcess learner;
+  learner.process = ChildProcess(args, run_dir + "/learner.out");
+  std::string error;
+  for (int i = 0; i < 1500 && learner.control.empty(); ++i) {
+    if (!learner.process.running())
+      throw std::runtime_error("the learner exited at start (see " + run_dir + "/learner.out)");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    learner.control = EndpointFromRunDir(run_dir, "control", &error);
+    learner.status = EndpointFromRunDir(run_dir, "status", &error);
+  }
+  if (learner.control.empty() || learner.status.empty())
+    throw std::runtime_error("the learner did not listen: " + error);
+  return learner;
+}
+
+ChildProcess StartWorkerProcess(const std::string& bin, const std::string& control, int envs,
+                                const std::string& role, const std::string& log_path) {
+  return ChildProcess({bin + "/dronerl-worker", "--learner", control, "--envs",
+                       std::to_string(envs), "--role", role},
+                      log_path);
+}
+
+bool QueryLearnerStatus(const std::string& endpoint, wire::StatusReport* report) {
+  const StatusAnswer answer = QueryStatus(endpoint, 2000, 2);
+  std::string error;
+  return answer.ok && ParseStatusJson(answer.json, report, &error);
+}
+
+}  // namespace dronerl
