@@ -203,13 +203,13 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
         ++r.oversized_peers;
         break;
       case 5:
-        peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kSilent, 2,
-                                                   config.a2c.n_steps));
+        peers.push_back(
+            std::make_unique<WirePeer>(control, PeerMode::kSilent, 2, config.a2c.n_steps));
         ++r.silent_peers;
         break;
       case 6:
-        peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kRejected, 2,
-                                                   config.a2c.n_steps));
+        peers.push_back(
+            std::make_unique<WirePeer>(control, PeerMode::kRejected, 2, config.a2c.n_steps));
         ++r.rejected_peers;
         break;
       case 7: {  // kill -9 the learner (at most every 30 s), then --resume at once
@@ -231,9 +231,8 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
         const auto at = log.find("env steps, iteration ");
         if (seen && at != std::string::npos) {
           const long resumed_iteration = std::atol(log.c_str() + at + 21);
-          r.lost_iterations_max =
-              std::max(r.lost_iterations_max, static_cast<long>(before.iteration()) -
-                                                  resumed_iteration);
+          r.lost_iterations_max = std::max(
+              r.lost_iterations_max, static_cast<long>(before.iteration()) - resumed_iteration);
         }
         break;
       }
@@ -296,11 +295,10 @@ std::string ToJson(const ChaosBenchResult& r) {
       "\"checkpoint_every_iters\": %d, \"eval_jobs_completed\": %d, \"eval_jobs_failed\": %d, "
       "\"eval_jobs_completed_pct\": %.1f}",
       r.minutes, r.faults_injected, r.worker_kills, r.worker_stops, r.garbage_peers,
-      r.oversized_peers, r.silent_peers, r.rejected_peers, r.learner_kills,
-      r.steps_per_sec_before, r.steps_per_sec_recovered, r.recovery_s,
-      r.throughput_recovered_pct, r.rss_growth_mib, r.rss_growth_worst.c_str(),
-      r.checkpoints_checked, r.checkpoints_loadable_pct, r.lost_iterations_max,
-      r.checkpoint_every_iters, r.eval_jobs_completed, r.eval_jobs_failed,
+      r.oversized_peers, r.silent_peers, r.rejected_peers, r.learner_kills, r.steps_per_sec_before,
+      r.steps_per_sec_recovered, r.recovery_s, r.throughput_recovered_pct, r.rss_growth_mib,
+      r.rss_growth_worst.c_str(), r.checkpoints_checked, r.checkpoints_loadable_pct,
+      r.lost_iterations_max, r.checkpoint_every_iters, r.eval_jobs_completed, r.eval_jobs_failed,
       r.eval_jobs_completed_pct);
   return buf;
 }

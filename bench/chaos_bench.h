@@ -24,8 +24,8 @@ struct ChaosBenchOptions {
 
 struct ChaosBenchResult {
   int faults_injected = 0;
-  int worker_kills = 0, worker_stops = 0, garbage_peers = 0, oversized_peers = 0,
-      silent_peers = 0, rejected_peers = 0, learner_kills = 0;
+  int worker_kills = 0, worker_stops = 0, garbage_peers = 0, oversized_peers = 0, silent_peers = 0,
+      rejected_peers = 0, learner_kills = 0;
   double steps_per_sec_before = 0;
   double steps_per_sec_recovered = 0;
   double throughput_recovered_pct = 0;

@@ -11,8 +11,8 @@
 namespace dronerl {
 
 LearnerProcess StartLearnerProcess(const std::string& bin, const std::string& config_path,
-                                   const std::vector<std::string>& sets,
-                                   const std::string& run_dir, bool resume) {
+                                   const std::vector<std::string>& sets, const std::string& run_dir,
+                                   bool resume) {
   std::filesystem::create_directories(run_dir);
   std::error_code ignored;
   std::filesystem::remove(std::filesystem::path(run_dir) / "endpoints.json", ignored);

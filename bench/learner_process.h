@@ -20,8 +20,8 @@ struct LearnerProcess {
 // `sets`, its output appended to RUN_DIR/learner.out, and waits up to 30 s for its
 // endpoints. Throws std::runtime_error when it exits or never listens.
 LearnerProcess StartLearnerProcess(const std::string& bin, const std::string& config_path,
-                                   const std::vector<std::string>& sets,
-                                   const std::string& run_dir, bool resume = false);
+                                   const std::vector<std::string>& sets, const std::string& run_dir,
+                                   bool resume = false);
 
 // `bin`/dronerl-worker on `control`, output appended to `log_path`.
 ChildProcess StartWorkerProcess(const std::string& bin, const std::string& control, int envs,

@@ -45,12 +45,12 @@ SilentPeerBenchResult RunSilentPeerBench(const SilentPeerBenchOptions& o) {
   r.barrier_timeout_ms = config.cluster.barrier_timeout_ms;
   r.max_missed_barriers = config.cluster.max_missed_barriers;
   std::vector<std::string> sets = o.sets;
-  const double wall = 4 * o.seconds + 3.0 * r.barrier_timeout_ms * r.max_missed_barriers / 1000 +
-                      120;
-  sets.insert(sets.end(),
-              {"train.total_env_steps=100000000000", "train.max_wall_s=" + std::to_string(wall),
-               "train.checkpoint_every_iters=100000000", "train.log_every_s=1000",
-               "eval.every_iters=0"});
+  const double wall =
+      4 * o.seconds + 3.0 * r.barrier_timeout_ms * r.max_missed_barriers / 1000 + 120;
+  sets.insert(
+      sets.end(),
+      {"train.total_env_steps=100000000000", "train.max_wall_s=" + std::to_string(wall),
+       "train.checkpoint_every_iters=100000000", "train.log_every_s=1000", "eval.every_iters=0"});
   const std::string run_dir = (scratch.path / "run").string();
   LearnerProcess learner = StartLearnerProcess(bin, o.config_path, sets, run_dir);
   ChildProcess worker =
@@ -77,7 +77,8 @@ SilentPeerBenchResult RunSilentPeerBench(const SilentPeerBenchOptions& o) {
   }
   r.seconds_to_lag = std::chrono::duration<double>(Clock::now() - joined).count();
   r.steps_per_sec_with = MeasureRate(learner.status, o.seconds);
-  for (const auto& w : StatusOrThrow(learner.status).workers()) {
+  const wire::StatusReport last = StatusOrThrow(learner.status);
+  for (const auto& w : last.workers()) {
     if (w.host() != "wire-peer") continue;
     r.peer_lagging = w.lagging();
     r.peer_missed_barriers = w.barriers_missed();

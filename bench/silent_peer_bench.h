@@ -20,8 +20,8 @@ struct SilentPeerBenchOptions {
 struct SilentPeerBenchResult {
   double steps_per_sec_without = 0;
   double steps_per_sec_with = 0;
-  double ratio = 0;            // with / without
-  double seconds_to_lag = 0;   // peer's hello -> status shows it lagging
+  double ratio = 0;           // with / without
+  double seconds_to_lag = 0;  // peer's hello -> status shows it lagging
   int barrier_timeout_ms = 0;
   int max_missed_barriers = 0;
   unsigned peer_missed_barriers = 0;  // in all, as the status counts them

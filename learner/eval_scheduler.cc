@@ -34,8 +34,7 @@ uint64_t EvalScheduler::Submit(EvalJobSpec spec, double now_s) {
 
 bool EvalScheduler::TaskOpen(const Job& job, uint32_t task_id) const {
   const auto& positions = job.tasks[task_id];
-  return std::any_of(positions.begin(), positions.end(),
-                     [&](size_t p) { return !job.results[p]; });
+  return std::any_of(positions.begin(), positions.end(), [&](size_t p) { return !job.results[p]; });
 }
 
 std::string EvalScheduler::RoutesOf(const Job& job, uint32_t task_id) const {
@@ -125,8 +124,8 @@ void EvalScheduler::Retry(const TaskRef& ref, const std::string& reason) {
   if (!TaskOpen(job, ref.task_id)) return;  // its routes have results after all
   if (job.attempts[ref.task_id] >= max_task_attempts_) {
     job.out.error = "task " + std::to_string(ref.task_id) + " of job " +
-                    std::to_string(ref.job_id) + " (" + RoutesOf(job, ref.task_id) +
-                    ") failed " + std::to_string(job.attempts[ref.task_id]) +
+                    std::to_string(ref.job_id) + " (" + RoutesOf(job, ref.task_id) + ") failed " +
+                    std::to_string(job.attempts[ref.task_id]) +
                     " times (eval.max_task_attempts); the last: " + reason;
     Finish(ref.job_id);
     return;
@@ -168,9 +167,9 @@ Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& resul
   for (int i = 0; status.ok() && i < result.results_size(); ++i) {
     const auto& r = result.results(i);
     if (r.route_id() != job.out.spec.route_ids[positions[i]])
-      status = Status::InvalidArgument(
-          "task result for route " + std::to_string(r.route_id()) + ", the task's route " +
-          std::to_string(i) + " is " + std::to_string(job.out.spec.route_ids[positions[i]]));
+      status = Status::InvalidArgument("task result for route " + std::to_string(r.route_id()) +
+                                       ", the task's route " + std::to_string(i) + " is " +
+                                       std::to_string(job.out.spec.route_ids[positions[i]]));
     else
       status = CheckWireRouteResult(r).WithContext("task result");
   }

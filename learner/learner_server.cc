@@ -362,9 +362,10 @@ void LearnerServer::AdvanceBarrier() {
   }
   for (uint32_t id :
        NoteMissedBarrier(registry_, barrier_.pending(), config_.cluster.max_missed_barriers))
-    spdlog::warn("worker {} lagging: {} barriers in a row without an accepted rollout; the "
-                 "barrier no longer waits for it",
-                 id, config_.cluster.max_missed_barriers);
+    spdlog::warn(
+        "worker {} lagging: {} barriers in a row without an accepted rollout; the "
+        "barrier no longer waits for it",
+        id, config_.cluster.max_missed_barriers);
   const int64_t complete_us = NowUs();
   const std::vector<Rollout> batch = barrier_.Take();
   session_.Update(batch);

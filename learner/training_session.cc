@@ -94,7 +94,8 @@ void TrainingSession::MaybeLog(bool force) {
   row.eval_success_rate = pending_eval_success_;
   pending_eval_success_ = -1.0;
   if (const Status s = metrics_->Append(row); !s.ok()) {
-    if (last_metrics_error_.empty()) spdlog::error("metrics row lost, training goes on: {}", s.message());
+    if (last_metrics_error_.empty())
+      spdlog::error("metrics row lost, training goes on: {}", s.message());
     last_metrics_error_ = s.message();
   } else if (!last_metrics_error_.empty()) {
     spdlog::info("metrics.csv writes again (the last error was: {})", last_metrics_error_);

@@ -1,5 +1,5 @@
-// `dronerl bench scaling|learner-capacity|silent-peer|chaos`: the distributed system's benchmarks (bench/), as
-// children of `dronerl bench`. Each prints one JSON object.
+// `dronerl bench scaling|learner-capacity|silent-peer|chaos`: the distributed system's benchmarks
+// (bench/), as children of `dronerl bench`. Each prints one JSON object.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -55,7 +55,8 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
   }
   {
     auto* cmd = bench.add_subcommand(
-        "silent-peer", "a learner + one worker, without and then beside a peer that never delivers");
+        "silent-peer",
+        "a learner + one worker, without and then beside a peer that never delivers");
     auto o = std::make_shared<SilentPeerBenchOptions>();
     auto json = std::make_shared<bool>(false);
     o->config_path = "configs/default.yaml";

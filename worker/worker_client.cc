@@ -214,8 +214,8 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
     if (now >= next_heartbeat_ms) {
       wire::Envelope heartbeat;
       heartbeat.mutable_heartbeat()->set_policy_version(policy_ ? policy_->version : 0);
-      heartbeat.mutable_heartbeat()->set_rss_kb(static_cast<uint64_t>(std::max<int64_t>(
-          0, SelfResidentKb())));  // the learner's status shows it
+      heartbeat.mutable_heartbeat()->set_rss_kb(static_cast<uint64_t>(
+          std::max<int64_t>(0, SelfResidentKb())));  // the learner's status shows it
       Send(heartbeat);
       next_heartbeat_ms = now + heartbeat_interval_ms_;
     }

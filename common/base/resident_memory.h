@@ -1,8 +1,9 @@
 // The resident memory (RSS) of a process, from Linux's /proc, for the status and benchmarks.
 #pragma once
 
-#include <cstdint>
 #include <sys/types.h>
+
+#include <cstdint>
 
 namespace dronerl {
 

@@ -38,7 +38,8 @@ double EpisodeWindow::success_rate() const {
 
 MetricsCsv::MetricsCsv(const std::filesystem::path& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd_, &st) == 0 && st.st_size == 0) {
     if (const Status s = WriteLine(std::string(kHeader) + "\n"); !s.ok())

@@ -1,9 +1,10 @@
 // Barrier membership: a worker that misses cluster.max_missed_barriers barriers in a row
 // leaves the barrier, stays live, and re-enters with its next accepted rollout; when every
 // live trainer lags, the barrier waits for all of them rather than for nobody.
+#include "learner/barrier_lag.h"
+
 #include <gtest/gtest.h>
 
-#include "learner/barrier_lag.h"
 #include "learner/rollout_barrier.h"
 
 namespace dronerl {

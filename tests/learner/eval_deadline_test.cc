@@ -53,14 +53,15 @@ TEST(EvalDeadline, ALateTaskGoesToAnotherWorkerAndTheLateOneWaitsUntilItAnswers)
   EXPECT_EQ(second[0].second.task_id(), first[0].second.task_id());
   // The late worker answers after all: its routes count, and it may take tasks again.
   EXPECT_TRUE(scheduler.OnResult(1, ResultFor(first[0].second, 2)).ok());
+  // The job ended with that answer: the second worker's, for a finished job, is ignored.
   EXPECT_TRUE(scheduler.OnResult(2, ResultFor(second[0].second, 3)).ok());
   const auto done = scheduler.TakeFinished();
   ASSERT_EQ(done.size(), 1u);
   EXPECT_TRUE(done[0].error.empty()) << done[0].error;
   ASSERT_EQ(done[0].results.size(), 3u);
   EXPECT_EQ(done[0].results[0].outcome(), 2);
-  EXPECT_EQ(done[0].duplicates_ignored, 3u);
   EXPECT_EQ(done[0].tasks_retried, 1u);
+  EXPECT_TRUE(scheduler.idle());
   scheduler.Submit(Routes({4}), 6.0);
   EXPECT_EQ(scheduler.Assign({1}, 6.0).size(), 1u);
 }

@@ -1,6 +1,8 @@
 // One learner per run directory: the lock refuses a second holder naming the first's pid and
 // takes over a dead holder's file; a fresh run refuses a directory with another run's
 // checkpoints, writing nothing; a resumed run prunes only its own series.
+#include "learner/run_directory.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 
 #include "common/config/config.h"
 #include "common/rl/checkpoint.h"
-#include "learner/run_directory.h"
 #include "learner/run_directory_lock.h"
 #include "learner/serial_trainer.h"
 

@@ -105,16 +105,15 @@ TEST(DistHardening, ASecondLearnerOnARunDirectoryInUseExitsNamingTheHolder) {
   const std::string config = ReadFile(dir / "config.yaml");
   const auto mtime = std::filesystem::last_write_time(dir / "endpoints.json");
   const auto start = std::chrono::steady_clock::now();
-  ChildProcess second({BinPath("dronerl-learner"), "--config", ConfigPath("smoke.yaml"),
-                       "--run-dir", dir.str()},
-                      dir / "second.out");
+  ChildProcess second(
+      {BinPath("dronerl-learner"), "--config", ConfigPath("smoke.yaml"), "--run-dir", dir.str()},
+      dir / "second.out");
   const auto code = second.Wait(5000);
   ASSERT_TRUE(code.has_value()) << "the second learner still runs after 5 s";
   EXPECT_NE(*code, 0);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
   const std::string out = ReadFile(dir / "second.out");
-  EXPECT_NE(out.find("in use by pid " + std::to_string(cluster.learner().pid())),
-            std::string::npos)
+  EXPECT_NE(out.find("in use by pid " + std::to_string(cluster.learner().pid())), std::string::npos)
       << out;
   EXPECT_EQ(ReadFile(dir / "endpoints.json"), endpoints);
   EXPECT_EQ(ReadFile(dir / "config.yaml"), config);
@@ -190,9 +189,18 @@ TEST(DistHardening, AFullDiskIsShownInTheStatusAndTrainingGoesOn) {
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() > iteration + 60; }, 10000))
       << "training stopped on a full disk";
   EXPECT_TRUE(cluster.learner().running());
-  ASSERT_TRUE(WaitFor([&] { return !cluster.Status().last_metrics_error().empty(); }, 5000));
+  // Each refused checkpoint frees its temporary file's blocks, so keep the disk full until a
+  // metrics row is refused too.
+  int fillers = 0;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        FillDisk(run + "/filler-" + std::to_string(++fillers));
+        return !cluster.Status().last_metrics_error().empty();
+      },
+      10000));
   // Space again: the next checkpoint and metrics row succeed and clear the errors.
   std::filesystem::remove(run + "/filler");
+  for (int i = 1; i <= fillers; ++i) std::filesystem::remove(run + "/filler-" + std::to_string(i));
   ASSERT_TRUE(WaitFor(
       [&] {
         s = cluster.Status();
