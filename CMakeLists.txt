@@ -16,6 +16,10 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # std::sqrt and friends need not set errno (nothing reads it), which lets loops over them
 # vectorise (the optimizer step is one).
 add_compile_options(-fno-math-errno)
+# The libraries also go into the Python module (a shared object), so everything is position
+# independent; -fno-semantic-interposition keeps calls inside a library direct and inlinable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 # -DDRONERL_MARCH=native lets Eigen use the machine's AVX2/AVX-512 (the A2C update ~2.5x faster
 # than the SSE2 baseline); deploy/build.sh builds native, the container image x86-64-v3.
 # Results stay bit-identical between serial and distributed training either way: inference is
@@ -68,4 +72,5 @@ add_subdirectory(learner)
 add_subdirectory(worker)
 add_subdirectory(bench)
 add_subdirectory(tools)
+add_subdirectory(python)
 add_subdirectory(tests)

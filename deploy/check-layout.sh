@@ -10,6 +10,7 @@
 #   net     -> base config sim nn plan rl agents proto
 #   learner, worker -> every common library and proto, never each other
 #   bench   -> all of the above;  tools -> all of the above and bench
+#   python  -> all of the above and bench, never tools (the Python module)
 #   tests/<library>/ -> what <library> may include, <library> itself and its own folder;
 #   tests/system/ -> everything tools may include, and its own folder.
 # Also: no source file sits directly in common/.
@@ -30,6 +31,7 @@ declare -A allowed=(
   [worker]="base config sim nn plan rl agents net proto"
   [bench]="base config sim nn plan rl agents net proto learner worker"
   [tools]="base config sim nn plan rl agents net proto learner worker bench"
+  [python]="base config sim nn plan rl agents net proto learner worker bench"
   [proto]=""
 )
 allowed[system]="${allowed[tools]} tools"
@@ -45,7 +47,7 @@ done
 rules=$(for lib in "${!allowed[@]}"; do echo "$lib=${allowed[$lib]}"; done)
 # One pass over every include line: file:line:text -> a violation line per bad include.
 violations=$(
-  find common learner worker tools bench proto tests -type f \( -name '*.h' -o -name '*.cc' \) \
+  find common learner worker tools bench proto python tests -type f \( -name '*.h' -o -name '*.cc' \) \
     2>/dev/null | sort | xargs -r grep -nHE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' |
     awk -v rules="$rules" '
       BEGIN {
@@ -68,7 +70,8 @@ violations=$(
         split(inc, p, "/")
         if (p[1] == "common" && length(p) >= 3) return p[2]
         if (p[1] == "tests" && length(p) >= 3) return "tests/" p[2]
-        if (p[1] == "learner" || p[1] == "worker" || p[1] == "tools" || p[1] == "bench") return p[1]
+        if (p[1] == "learner" || p[1] == "worker" || p[1] == "tools" || p[1] == "bench" ||
+            p[1] == "python") return p[1]
         return "?"
       }
       {

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
 # Idempotent: installs only what is missing. Run as root (or with sudo).
+# DRONERL_WITH_TORCH=1 also installs python3-torch (~570 MB with its dependencies) for the
+# README's PyTorch example; without it, that example's test skips.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
@@ -8,7 +10,10 @@ packages=(
   libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib python3-zmq
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
+  libcpp-httplib-dev prometheus
 )
+if [ "${DRONERL_WITH_TORCH:-0}" = 1 ]; then packages+=(python3-torch); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

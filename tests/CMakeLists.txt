@@ -30,6 +30,7 @@ foreach(t net learner tools system)
 endforeach()
 
 add_subdirectory(cluster)
+add_subdirectory(python)
 
 # The layout's dependency rule is checked, and the checker itself is tested on planted faults.
 add_test(NAME LayoutCheckTest

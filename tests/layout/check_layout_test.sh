@@ -16,7 +16,7 @@ echo "ok: the tree passes"
 plant() {
   local file=$1 text=$2 expected=$3 copy="$scratch/tree"
   rm -rf "$copy" && mkdir -p "$copy"
-  (cd "$src" && tar -c common learner worker tools bench proto tests) | tar -x -C "$copy"
+  (cd "$src" && tar -c common learner worker tools bench proto python tests) | tar -x -C "$copy"
   mkdir -p "$(dirname "$copy/$file")"
   echo "$text" >>"$copy/$file"
   local out rc=0
@@ -42,6 +42,8 @@ plant common/plan/grid_planner.cc '#include "common/sim/world.h"' "plan may not 
 plant learner/learner_server.cc '#include "worker/worker_client.h"' "learner may not include worker"
 plant worker/worker_client.cc '#include "learner/learner_server.h"' "worker may not include learner"
 plant common/net/wire.cc '#include "tools/commands.h"' "net may not include tools"
+plant python/gym_env.cc '#include "tools/commands.h"' "python may not include tools"
+plant common/rl/rollout.h '#include "python/gym_env.h"' "rl may not include python"
 plant tests/plan/grid_planner_test.cc '#include "common/sim/town.h"' "plan may not include sim"
 plant tests/rl/a2c_test.cc '#include "tests/sim/test_scenes.h"' "a helper of another test folder"
 plant common/stray.h '// a file outside every library' "common/stray.h: a source file directly in common/"

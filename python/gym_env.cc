@@ -1,0 +1,80 @@
+// GymEnv: episode seeds from a splitmix64 stream, routes through the shared World.
+#include "python/gym_env.h"
+
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "common/agents/route_eval.h"
+#include "common/sim/env_factory.h"
+
+namespace dronerl {
+
+GymEnv::GymEnv(const Config& config) : config_(config), env_(MakeEnv(config_)) {
+  drone_ = dynamic_cast<DroneEnv*>(env_.get());
+}
+
+ObservationBounds GymEnv::bounds() const {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  ObservationBounds b{std::vector<float>(observation_size(), -kInf),
+                      std::vector<float>(observation_size(), kInf)};
+  if (drone_ != nullptr) {
+    const auto& sensors = config_.env.sensors;
+    for (int i : {kObsFront, kObsBottom}) {
+      b.low[i] = static_cast<float>(sensors.range_min_m);
+      b.high[i] = static_cast<float>(sensors.range_max_m);
+    }
+  }
+  return b;
+}
+
+// splitmix64: every episode seed a fresh 64-bit draw of one stream.
+uint64_t GymEnv::NextEpisodeSeed() {
+  if (!seeded_) {
+    std::random_device entropy;
+    rng_state_ = (static_cast<uint64_t>(entropy()) << 32) ^ entropy();
+    seeded_ = true;
+  }
+  uint64_t z = (rng_state_ += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+void GymEnv::Reset(std::optional<uint64_t> seed, const RouteChoice* route, std::span<float> obs) {
+  if (seed) {
+    rng_state_ = *seed;
+    seeded_ = true;
+  }
+  if (route == nullptr) {
+    env_->Reset(NextEpisodeSeed(), obs);
+  } else {
+    if (drone_ == nullptr)
+      throw std::invalid_argument("options['route'] needs the drone env; this env is " +
+                                  config_.env.kind);
+    if (route->route_set != "eval" && route->route_set != "train")
+      throw std::invalid_argument("options['route_set'] must be 'eval' or 'train', not '" +
+                                  route->route_set + "'");
+    const auto& routes = drone_->world().routes(route->route_set);
+    if (route->route < 0 || route->route >= static_cast<int>(routes.size()))
+      throw std::invalid_argument("options['route'] = " + std::to_string(route->route) +
+                                  " is outside the " + route->route_set + " set's " +
+                                  std::to_string(routes.size()) + " routes");
+    drone_->Reset(routes[route->route], RouteNoiseSeed(route->route_set, route->route), obs);
+  }
+  running_ = true;
+}
+
+StepResult GymEnv::Step(int action, std::span<float> obs) {
+  if (action < 0 || action >= action_count())
+    throw std::invalid_argument("action " + std::to_string(action) + " is outside [0, " +
+                                std::to_string(action_count()) + ")");
+  if (!running_)
+    throw std::logic_error("step() needs reset() first: the episode " +
+                           std::string(seeded_ ? "has ended" : "was never started"));
+  const StepResult r = env_->Step(action, obs);
+  if (r.done()) running_ = false;
+  return r;
+}
+
+}  // namespace dronerl

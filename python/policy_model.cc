@@ -1,0 +1,39 @@
+// PolicyModel: RunningNorm::Normalize then ActorCritic::Logits (Mlp::InferRows), as
+// PolicyAgent does, a batch at a time.
+#include "python/policy_model.h"
+
+#include <stdexcept>
+#include <vector>
+
+#include "common/rl/checkpoint.h"
+
+namespace dronerl {
+
+PolicyModel PolicyModel::Load(const std::string& checkpoint_path) {
+  proto::Checkpoint checkpoint;
+  if (const Status s = ReadCheckpointFile(checkpoint_path, &checkpoint); !s.ok())
+    throw std::invalid_argument("checkpoint " + checkpoint_path + ": " + s.message());
+  auto policy = std::make_shared<PolicySnapshot>();
+  if (const Status s = FromProto(checkpoint.weights(), policy.get()); !s.ok())
+    throw std::invalid_argument("checkpoint " + checkpoint_path + ": " + s.message());
+  PolicyModel model;
+  model.policy_ = std::move(policy);
+  model.config_yaml_ = checkpoint.config_yaml();
+  return model;
+}
+
+void PolicyModel::Logits(const float* obs, int rows, float* logits) const {
+  const size_t width = observation_size();
+  std::vector<float> normalised(static_cast<size_t>(rows) * width);
+  policy_->norm.Normalize({obs, normalised.size()}, normalised);
+  policy_->net.actor().InferRows(policy_->net.params(), normalised.data(), width, rows, logits);
+}
+
+void PolicyModel::Act(const float* obs, int rows, int64_t* actions) const {
+  const size_t count = action_count();
+  std::vector<float> logits(static_cast<size_t>(rows) * count);
+  Logits(obs, rows, logits.data());
+  for (int r = 0; r < rows; ++r) actions[r] = GreedyAction({logits.data() + r * count, count});
+}
+
+}  // namespace dronerl

@@ -1,0 +1,35 @@
+// A checkpoint's greedy policy for Python (dronerl.Policy): raw observations -> the
+// checkpoint's normaliser -> the actor's row-exact logits -> the most probable action, the
+// same arithmetic as the C++ PolicyAgent, so the actions are the ones `dronerl eval` flies.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "common/rl/policy_weights.h"
+
+namespace dronerl {
+
+class PolicyModel {
+ public:
+  // Reads and verifies a checkpoint file; std::invalid_argument with the reason otherwise.
+  static PolicyModel Load(const std::string& checkpoint_path);
+
+  int observation_size() const { return policy_->net.shape().obs_size; }
+  int action_count() const { return policy_->net.shape().action_count; }
+  uint64_t version() const { return policy_->version; }
+  const std::string& config_yaml() const { return config_yaml_; }
+  const PolicySnapshot& snapshot() const { return *policy_; }
+
+  // obs [rows][observation_size()] raw; logits [rows][action_count()], actions [rows].
+  // Thread-safe (no shared scratch).
+  void Logits(const float* obs, int rows, float* logits) const;
+  void Act(const float* obs, int rows, int64_t* actions) const;
+
+ private:
+  std::shared_ptr<const PolicySnapshot> policy_;
+  std::string config_yaml_;  // the run's config, saved in the checkpoint
+};
+
+}  // namespace dronerl
