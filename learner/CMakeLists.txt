@@ -2,6 +2,9 @@
 # rollout barrier, the worker registry, the evaluation scheduler, pool evaluation, the training
 # session that serial mode shares, the run directory.
 # May depend on: every common/ library and proto; never on worker/.
-dronerl_folder_library(learner dronerl_net CLI11::CLI11)
+# The metrics endpoint's HTTP server is Debian's cpp-httplib (a shared library, via pkg-config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+dronerl_folder_library(learner dronerl_net CLI11::CLI11 PkgConfig::HTTPLIB)
 add_executable(dronerl-learner learner_main.cc)
 target_link_libraries(dronerl-learner PRIVATE learner)

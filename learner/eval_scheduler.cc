@@ -109,6 +109,7 @@ Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& resul
     }
     slot = result.results(i);
     --job.missing;
+    progressed_.insert(result.job_id());
   }
   if (job.missing == 0) Finish(result.job_id());
   return Status::Ok();
@@ -133,6 +134,19 @@ void EvalScheduler::Finish(uint64_t job_id) {
   // Workers still flying this job's tasks stay busy until they answer (or are lost).
   finished_.push_back(std::move(job.out));
   jobs_.erase(it);
+}
+
+std::vector<EvalScheduler::Progress> EvalScheduler::TakeProgress() {
+  std::vector<Progress> out;
+  for (uint64_t id : progressed_) {
+    auto it = jobs_.find(id);
+    if (it == jobs_.end()) continue;  // finished: its result says the rest
+    const Job& job = it->second;
+    const auto total = static_cast<uint32_t>(job.results.size());
+    out.push_back({id, job.out.spec.client, total - static_cast<uint32_t>(job.missing), total});
+  }
+  progressed_.clear();
+  return out;
 }
 
 std::vector<FinishedEvalJob> EvalScheduler::TakeFinished() {

@@ -60,6 +60,14 @@ class EvalScheduler {
   // Jobs that have every result (or failed), once each.
   std::vector<FinishedEvalJob> TakeFinished();
 
+  // Unfinished jobs that gained results since the last call: routes done of total.
+  struct Progress {
+    uint64_t job_id = 0;
+    std::string client;
+    uint32_t routes_done = 0, routes_total = 0;
+  };
+  std::vector<Progress> TakeProgress();
+
   bool idle() const { return jobs_.empty(); }
   bool busy(uint32_t worker_id) const { return in_flight_.count(worker_id) > 0; }
   size_t queued_tasks() const { return queue_.size(); }
@@ -83,6 +91,7 @@ class EvalScheduler {
   std::deque<TaskRef> queue_;
   std::map<uint32_t, TaskRef> in_flight_;  // worker id -> its task
   std::vector<FinishedEvalJob> finished_;
+  std::set<uint64_t> progressed_;  // jobs with new results since TakeProgress
 };
 
 }  // namespace dronerl

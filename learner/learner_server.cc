@@ -85,12 +85,22 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   endpoints_.control = BindTcp(control_, c.bind_host, c.control_port);
   endpoints_.weights = BindTcp(weights_, c.bind_host, c.weights_port);
   endpoints_.status = BindTcp(status_, security_.StatusBindHost(c.bind_host), c.status_port);
+  if (c.metrics_port >= 0) {
+    const std::string host = !c.metrics_bind_host.empty() ? c.metrics_bind_host
+                             : config_.security.enabled   ? "127.0.0.1"
+                                                          : c.bind_host;
+    if (host != "127.0.0.1" && host != "localhost")
+      spdlog::warn("metrics on {}: plain HTTP, readable by anyone who reaches that address", host);
+    metrics_ = std::make_unique<MetricsServer>(host, c.metrics_port);
+    endpoints_.metrics = metrics_->url();
+  }
 
   WriteFileAtomically(session_.run_dir() / "endpoints.json",
                       "{\"control\": \"" + endpoints_.control + "\", \"weights\": \"" +
-                          endpoints_.weights + "\", \"status\": \"" + endpoints_.status + "\"}\n");
+                          endpoints_.weights + "\", \"status\": \"" + endpoints_.status +
+                          "\", \"metrics\": \"" + endpoints_.metrics + "\"}\n");
   std::cout << "learner control " << endpoints_.control << " weights " << endpoints_.weights
-            << " status " << endpoints_.status << std::endl;
+            << " status " << endpoints_.status << " metrics " << endpoints_.metrics << std::endl;
 
   EncodeWeights();
   barrier_ = RolloutBarrier(session_.version());
@@ -126,6 +136,7 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
     if (NowMs() >= next_heartbeat_ms_) {
       SendHeartbeats();
       DropSilentWorkers();
+      if (metrics_) metrics_->Publish(StatusMessage());
       next_heartbeat_ms_ = NowMs() + c.heartbeat_interval_ms;
     }
     const bool training = state_ != LearnerState::kServing;
@@ -404,6 +415,15 @@ std::string LearnerServer::StatusReply(std::string_view request) const {
 }
 
 std::string LearnerServer::StatusJson() const {
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(StatusMessage(), &json, options);
+  return json;
+}
+
+wire::StatusReport LearnerServer::StatusMessage() const {
   wire::StatusReport report;
   report.set_state(LearnerStateName(state_));
   report.set_iteration(static_cast<uint32_t>(session_.iterations()));
@@ -444,12 +464,7 @@ std::string LearnerServer::StatusJson() const {
   security->set_refused_key(static_cast<double>(counts.refused_key));
   security->set_refused_handshake(static_cast<double>(counts.refused_handshake));
   security->set_status_access(security_.status_access());
-  google::protobuf::util::JsonPrintOptions options;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  std::string json;
-  (void)google::protobuf::util::MessageToJsonString(report, &json, options);
-  return json;
+  return report;
 }
 
 void LearnerServer::CountBadMessage(const std::string& peer, const std::string& problem) {

@@ -16,6 +16,7 @@
 #include "common/config/config.h"
 #include "common/net/socket_security.h"
 #include "common/net/wire.h"
+#include "learner/metrics_server.h"
 #include "learner/pool_evaluation.h"
 #include "learner/rollout_barrier.h"
 #include "learner/training_session.h"
@@ -27,6 +28,7 @@ struct LearnerEndpoints {
   std::string control;
   std::string weights;
   std::string status;
+  std::string metrics;  // http://HOST:PORT/metrics, "" when cluster.metrics_port is -1
 };
 
 // Where the learner is, as status reports it.
@@ -52,8 +54,9 @@ class LearnerServer {
   // (returns 0 after a final checkpoint). Exceptions from the update propagate.
   int Run(const std::atomic<bool>& stop);
 
-  // The status as the status socket answers it (JSON).
+  // The status as the status socket answers it (JSON), and as a message (for /metrics).
   std::string StatusJson() const;
+  wire::StatusReport StatusMessage() const;
 
   // The answer to one status-socket request: the JSON for "status", else a JSON error.
   std::string StatusReply(std::string_view request) const;
@@ -88,6 +91,7 @@ class LearnerServer {
   zmq::socket_t weights_;
   zmq::socket_t status_;
   LearnerEndpoints endpoints_;
+  std::unique_ptr<MetricsServer> metrics_;  // its own thread; fed a status snapshot
   // The encoded Weights envelope of the current version, shared with libzmq while it sends.
   std::shared_ptr<const std::string> weights_message_;
 

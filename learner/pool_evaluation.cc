@@ -152,6 +152,15 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
     *envelope.mutable_task() = std::move(task);
     send_(registry.Find(worker_id)->routing_id, envelope);
   }
+  for (const auto& p : scheduler_.TakeProgress()) {
+    if (p.client.empty()) continue;  // the learner's own periodic evaluation
+    wire::Envelope progress;
+    auto* body = progress.mutable_eval_job_progress();
+    body->set_job_id(p.job_id);
+    body->set_routes_done(p.routes_done);
+    body->set_routes_total(p.routes_total);
+    send_(p.client, progress);
+  }
   for (FinishedEvalJob& job : scheduler_.TakeFinished()) {
     const double wall = now_s - job.started_s;
     if (job.job_id == periodic_job_) {

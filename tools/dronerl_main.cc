@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   dronerl::AddBenchCommand(app, &exit_code);
   dronerl::AddKeygenCommand(app, &exit_code);
   dronerl::AddConfigCommand(app, &exit_code);
+  dronerl::AddExportCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -29,6 +29,7 @@
 #include "common/sim/env_factory.h"
 #include "tools/commands.h"
 #include "tools/pool_eval_client.h"
+#include "tools/progress_line.h"
 #include "tools/route_traces.h"
 #include "worker/task_runner.h"
 
@@ -126,8 +127,12 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       job.set_route_set(f->routes);
       for (int id : ids) job.add_route_ids(id);
       if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
+      ProgressLine progress("eval " + f->agent + " (pool)", "routes", count);
       PoolEvalAnswer answer =
-          RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
+          RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000),
+                            [&](uint32_t done, uint32_t) { progress.Update(done); });
+      progress.Update(count);
+      progress.Finish();
       results = std::move(answer.results);
       config = ParseConfig(answer.config_yaml, "the learner's config");  // the world flown
       spdlog::info("pool: {} workers, {} tasks reassigned, {} duplicate results ignored",
@@ -137,10 +142,15 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     if (f->learner.empty()) {
       // Refuses a policy that does not fit the drone, before threads.
       if (!astar) PolicyAgent probe(policy);
-      results = FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
-        if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-        return std::make_unique<PolicyAgent>(policy);
-      });
+      ProgressLine progress("eval " + f->agent, "routes", count);
+      results = FlyRoutes(
+          world, f->routes, ids, threads,
+          [&]() -> std::unique_ptr<RouteAgent> {
+            if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
+            return std::make_unique<PolicyAgent>(policy);
+          },
+          [&](size_t done) { progress.Update(static_cast<long long>(done)); });
+      progress.Finish();
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -11,8 +11,9 @@
 
 namespace dronerl {
 
-PoolEvalAnswer RunPoolEvaluation(const std::string& control_endpoint, const wire::EvalJob& job,
-                                 int timeout_ms) {
+PoolEvalAnswer RunPoolEvaluation(
+    const std::string& control_endpoint, const wire::EvalJob& job, int timeout_ms,
+    const std::function<void(uint32_t done, uint32_t total)>& on_progress) {
   zmq::context_t context(1);
   SocketSettings settings;
   settings.linger_ms = 0;
@@ -38,6 +39,9 @@ PoolEvalAnswer RunPoolEvaluation(const std::string& control_endpoint, const wire
     wire::Envelope reply;
     const Status status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits, &reply);
     if (!status.ok()) throw std::runtime_error("bad answer from the learner: " + status.message());
+    if (reply.has_eval_job_progress() && on_progress)
+      on_progress(reply.eval_job_progress().routes_done(),
+                  reply.eval_job_progress().routes_total());
     if (!reply.has_eval_job_result()) continue;
     const auto& r = reply.eval_job_result();
     if (!r.error().empty()) throw std::runtime_error("the learner refused the job: " + r.error());

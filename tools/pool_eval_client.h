@@ -3,6 +3,8 @@
 // Any thread; no state.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,8 +24,10 @@ struct PoolEvalAnswer {
 
 // Sends `job` to `control_endpoint` (tcp://HOST:PORT) and waits up to `timeout_ms` for its
 // result. Throws std::runtime_error with one clear line on a time-out, a refusal or a
-// malformed answer.
-PoolEvalAnswer RunPoolEvaluation(const std::string& control_endpoint, const wire::EvalJob& job,
-                                 int timeout_ms);
+// malformed answer. `on_progress` (optional) gets the routes done and the total as the
+// learner reports them.
+PoolEvalAnswer RunPoolEvaluation(
+    const std::string& control_endpoint, const wire::EvalJob& job, int timeout_ms,
+    const std::function<void(uint32_t done, uint32_t total)>& on_progress = {});
 
 }  // namespace dronerl

@@ -17,7 +17,8 @@ uint64_t RouteNoiseSeed(const std::string& set, int index) {
 
 std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std::string& set,
                                    std::span<const int> ids, int threads,
-                                   const std::function<std::unique_ptr<RouteAgent>()>& make_agent) {
+                                   const std::function<std::unique_ptr<RouteAgent>()>& make_agent,
+                                   const std::function<void(size_t done)>& on_progress) {
   const auto& routes = world->routes(set);
   for (int id : ids)
     if (id < 0 || static_cast<size_t>(id) >= routes.size())
@@ -29,6 +30,8 @@ std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
+  size_t done = 0;
+  std::mutex progress_mutex;
   auto run = [&] {
     try {
       DroneEnv env(world);
@@ -36,6 +39,10 @@ std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std
       for (size_t i; (i = next.fetch_add(1)) < ids.size();) {
         results[i] = agent->Fly(env, routes[ids[i]], RouteNoiseSeed(set, ids[i]));
         results[i].route = ids[i];
+        if (on_progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          on_progress(++done);
+        }
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(failure_mutex);

@@ -12,6 +12,11 @@ struct ClusterOptions {
   int control_port = 0;  // 0 = pick a free port
   int weights_port = 0;
   int status_port = 0;
+  // Prometheus GET /metrics over plain HTTP: 0 = a free port, -1 = off. It binds where status
+  // does (bind_host; 127.0.0.1 with security on, as HTTP carries no CURVE) unless
+  // metrics_bind_host names another address.
+  int metrics_port = 0;
+  std::string metrics_bind_host;
   int barrier_timeout_ms = 5000;
   int heartbeat_interval_ms = 500;
   int heartbeat_liveness = 6;           // missed heartbeats before a peer is dropped
@@ -32,6 +37,8 @@ struct ClusterOptions {
     v.Field("control_port", control_port, InRange(0, 65535));
     v.Field("weights_port", weights_port, InRange(0, 65535));
     v.Field("status_port", status_port, InRange(0, 65535));
+    v.Field("metrics_port", metrics_port, InRange(-1, 65535));
+    v.Field("metrics_bind_host", metrics_bind_host);
     v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
     v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
     v.Field("heartbeat_liveness", heartbeat_liveness, Positive());

@@ -18,3 +18,7 @@ add_test(NAME ClusterMultiHostTest
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(ClusterMultiHostTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150
                      RUN_SERIAL TRUE)
+add_test(NAME ClusterPrometheusScrapeTest
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_scrape_test.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterPrometheusScrapeTest PROPERTIES TIMEOUT 180)

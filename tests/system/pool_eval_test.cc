@@ -83,6 +83,15 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
                                dir / (agent + "_local.csv")});
     ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
     ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadFile(dir / "local.out");
+    // Progress lines (not a terminal: one per tenth of the way), from the learner's
+    // EvalJobProgress messages for the pool, from the flying threads locally.
+    const std::string pool_out = ReadFile(dir / "pool.out"),
+                      local_out = ReadFile(dir / "local.out");
+    const std::string all = count + "/" + count + " routes";
+    EXPECT_NE(pool_out.find("eval " + agent + " (pool): " + all), std::string::npos) << pool_out;
+    if (agent == "policy")  // tasks of 10 routes: 10 and 20 of 24 arrive before the result
+      EXPECT_NE(pool_out.find("eval policy (pool): 10/24 routes"), std::string::npos) << pool_out;
+    EXPECT_NE(local_out.find("eval " + agent + ": " + all), std::string::npos) << local_out;
     const std::string pool_csv = ReadFile(dir / (agent + "_pool.csv"));
     EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), std::stoi(count)) << agent;
     EXPECT_EQ(pool_csv, ReadFile(dir / (agent + "_local.csv"))) << agent;
@@ -183,6 +192,32 @@ wire::TaskResult ResultFor(const wire::Task& task, int outcome) {
     route->set_outcome(outcome);
   }
   return r;
+}
+
+TEST(EvalScheduler, ReportsProgressOfUnfinishedJobs) {
+  EvalScheduler scheduler(2);
+  EvalJobSpec spec;
+  spec.agent = "astar";
+  spec.client = "client-1";
+  spec.route_ids = {1, 2, 3, 4, 5};  // tasks of 2, 2, 1
+  const uint64_t job = scheduler.Submit(spec, 0.0);
+  EXPECT_TRUE(scheduler.TakeProgress().empty());
+  auto assigned = scheduler.Assign({1, 2, 3});
+  ASSERT_EQ(assigned.size(), 3u);
+  ASSERT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 1)).ok());
+  auto progress = scheduler.TakeProgress();
+  ASSERT_EQ(progress.size(), 1u);
+  EXPECT_EQ(progress[0].job_id, job);
+  EXPECT_EQ(progress[0].client, "client-1");
+  EXPECT_EQ(progress[0].routes_done, 2u);
+  EXPECT_EQ(progress[0].routes_total, 5u);
+  EXPECT_TRUE(scheduler.TakeProgress().empty());                              // nothing new
+  ASSERT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 1)).ok());  // a duplicate
+  EXPECT_TRUE(scheduler.TakeProgress().empty());
+  ASSERT_TRUE(scheduler.OnResult(2, ResultFor(assigned[1].second, 1)).ok());
+  ASSERT_TRUE(scheduler.OnResult(3, ResultFor(assigned[2].second, 1)).ok());
+  EXPECT_TRUE(scheduler.TakeProgress().empty());  // finished: the result says the rest
+  EXPECT_EQ(scheduler.TakeFinished().size(), 1u);
 }
 
 TEST(EvalScheduler, EachRouteOnceThroughLossAndDuplicates) {

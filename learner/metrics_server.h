@@ -1,0 +1,34 @@
+// The learner's Prometheus endpoint: GET /metrics over HTTP (Debian's cpp-httplib), served
+// from its own thread out of the last status snapshot the learner published. The learner's
+// loop only copies a snapshot in (Publish, a mutex held for a protobuf copy); a slow or
+// hostile scraper ties up this thread, never the learner.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/net/wire.h"
+
+namespace dronerl {
+
+class MetricsServer {
+ public:
+  // Binds host:port (0 = a free port) and starts serving. Throws std::runtime_error naming
+  // the address when it cannot bind.
+  MetricsServer(const std::string& host, int port);
+  ~MetricsServer();  // stops the thread
+  MetricsServer(const MetricsServer&) = delete;
+  MetricsServer& operator=(const MetricsServer&) = delete;
+
+  const std::string& url() const;  // http://HOST:PORT/metrics
+  int port() const;
+
+  // The status the next scrapes render.
+  void Publish(const wire::StatusReport& report);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dronerl

@@ -1,0 +1,180 @@
+// ExportPolicyC: the constants as C99 hex-float literals (exact), one function per layer kind.
+#include "tools/policy_c_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "common/nn/mlp.h"
+
+namespace dronerl {
+namespace {
+
+// %a prints the float's exact value; the f suffix keeps the literal a float.
+std::string FloatLiteral(float v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%af", static_cast<double>(v));
+  return buf;
+}
+
+void Array(std::ostringstream& out, const char* name, const float* v, size_t n) {
+  out << "static const float " << name << "[" << n << "] = {";
+  for (size_t i = 0; i < n; ++i) {
+    if (i % 6 == 0) out << "\n   ";
+    out << " " << FloatLiteral(v[i]) << (i + 1 < n ? "," : "");
+  }
+  out << "\n};\n";
+}
+
+// Eigen's generic_fast_tanh_float as common/nn/affine_rows.cc writes it.
+constexpr const char* kTanh =
+    R"(/* tanh as the C++ inference computes it: Eigen's fast float tanh (odd/even minimax
+   polynomials), clamped at +-7.9 where the float result is +-1 anyway, and x itself near 0. */
+static float dronerl_tanh(float v) {
+  const float clamp = 7.90531110763549805f;
+  const float x = v < -clamp ? -clamp : (clamp < v ? clamp : v);
+  const float x2 = x * x;
+  float p = x2 * -2.76076847742355e-16f + 2.00018790482477e-13f;
+  float q;
+  p = x2 * p + -8.60467152213735e-11f;
+  p = x2 * p + 5.12229709037114e-08f;
+  p = x2 * p + 1.48572235717979e-05f;
+  p = x2 * p + 6.37261928875436e-04f;
+  p = x2 * p + 4.89352455891786e-03f;
+  p = x * p;
+  q = x2 * 1.19825839466702e-06f + 1.18534705686654e-04f;
+  q = x2 * q + 2.26843463243900e-03f;
+  q = x2 * q + 4.89352518554385e-03f;
+  return fabsf(v) < 0.0004f ? v : p / q;
+}
+)";
+
+// y[j] = b[j] + x[0] w[0][j] + x[1] w[1][j] + ..., added left to right (affine_rows.h).
+constexpr const char* kAffine =
+    R"(/* y = x W + b, W [in][out] row-major; each output summed from its bias, left to right. */
+static void dronerl_affine(const float *x, int in, const float *w, const float *b, int out,
+                           float *y) {
+  int j, k;
+  for (j = 0; j < out; ++j) {
+    float acc = b[j];
+    for (k = 0; k < in; ++k) acc += x[k] * w[k * out + j];
+    y[j] = acc;
+  }
+}
+)";
+
+}  // namespace
+
+ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin) {
+  const NetworkShape& shape = policy.net.shape();
+  const Mlp& actor = policy.net.actor();
+  const auto params = policy.net.params();
+  const bool tanh = shape.activation == Activation::kTanh;
+  const auto& layers = actor.layers();
+  const int obs = shape.obs_size, actions = shape.action_count;
+
+  int widest = obs;
+  long long weights = 0, macs = 0, activations = 0;
+  for (size_t l = 0; l < layers.size(); ++l) {
+    widest = std::max(widest, layers[l].out);
+    weights += static_cast<long long>(layers[l].in) * layers[l].out + layers[l].out;
+    macs += static_cast<long long>(layers[l].in) * layers[l].out;
+    if (l + 1 < layers.size()) activations += layers[l].out;
+  }
+  const bool norm = policy.norm.enabled();
+  ExportedC e;
+  e.const_bytes = 4 * (weights + (norm ? 2 * obs + 1 : 0));
+  // A multiply and an add per weight; ~23 per tanh (13 polynomial multiply-adds, a divide,
+  // clamps), 1 per relu; 4 per normalised input; a compare per action.
+  e.flops_per_decision =
+      2 * macs + activations * (tanh ? 23 : 1) + (norm ? 4 * obs : 0) + (actions - 1);
+
+  std::ostringstream h;
+  h << "/* dronerl policy, exported by `dronerl export --format c` from " << origin << ".\n"
+    << " * Network: " << shape.ToString() << ", policy version " << policy.version << ".\n"
+    << " * C99, float only, no allocation, nothing beyond <math.h>; observation normaliser\n"
+    << " * folded in (pass raw observations, in the order of the dronerl README).\n"
+    << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"
+    << " *   plus the code (about 1 KB at -O2). Stack: " << 2 * widest * 4 + obs * 4 << " bytes.\n"
+    << " * Per decision: " << e.flops_per_decision << " flops (" << macs << " multiply-adds, "
+    << activations << (tanh ? " tanh" : " relu") << ").\n"
+    << " * Bit-exact with the C++ policy under IEEE single precision without fused\n"
+    << " * multiply-add contraction (-ffp-contract=off; ISO C modes such as -std=c99 default\n"
+    << " * to it in GCC) and without x87 excess precision (FLT_EVAL_METHOD 0). */\n"
+    << "#ifndef DRONERL_POLICY_H\n#define DRONERL_POLICY_H\n\n"
+    << "#define DRONERL_OBS_SIZE " << obs << "\n#define DRONERL_ACTION_COUNT " << actions
+    << "\n#define DRONERL_POLICY_CONST_BYTES " << e.const_bytes << "\n#define DRONERL_POLICY_FLOPS "
+    << e.flops_per_decision << "\n\n"
+    << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
+    << "/* The greedy action (0 .. DRONERL_ACTION_COUNT-1) for a raw observation. */\n"
+    << "int dronerl_policy_act(const float obs[DRONERL_OBS_SIZE]);\n\n"
+    << "/* The actor's logits[DRONERL_ACTION_COUNT] for a raw obs[DRONERL_OBS_SIZE]. */\n"
+    << "void dronerl_policy_logits(const float *obs, float *logits);\n\n"
+    << "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DRONERL_POLICY_H */\n";
+
+  std::ostringstream c;
+  c << "/* dronerl policy (" << shape.ToString() << "), from " << origin
+    << ": see policy.h. Generated; do not edit. */\n"
+    << "#include \"policy.h\"\n\n#include <math.h>\n\n";
+  if (norm) {
+    std::vector<float> offset(obs), scale(obs);
+    for (int i = 0; i < obs; ++i) {
+      // RunningNorm's cached float offset and scale, computed as it computes them.
+      offset[i] = static_cast<float>(policy.norm.mean()[i]);
+      scale[i] =
+          static_cast<float>(1.0 / std::sqrt(policy.norm.var()[i] + RunningNorm::kVarEpsilon));
+    }
+    c << "/* The observation normaliser: clamp((raw - offset) * scale, -clip, clip). */\n";
+    Array(c, "kNormOffset", offset.data(), obs);
+    Array(c, "kNormScale", scale.data(), obs);
+    c << "static const float kNormClip = " << FloatLiteral(static_cast<float>(policy.norm.clip()))
+      << ";\n\n";
+  }
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const auto& layer = layers[l];
+    c << "/* Layer " << l << ": " << layer.in << " -> " << layer.out << ". */\n";
+    Array(c, ("kW" + std::to_string(l)).c_str(), params.data() + layer.weight_offset,
+          static_cast<size_t>(layer.in) * layer.out);
+    Array(c, ("kB" + std::to_string(l)).c_str(), params.data() + layer.bias_offset, layer.out);
+    c << "\n";
+  }
+  c << kAffine << "\n";
+  if (tanh) c << kTanh << "\n";
+  c << "void dronerl_policy_logits(const float *obs, float *logits) {\n"
+    << "  float a[" << widest << "], b[" << widest << "];\n  int i;\n";
+  if (norm) {
+    c << "  for (i = 0; i < DRONERL_OBS_SIZE; ++i) {\n"
+      << "    const float v = (obs[i] - kNormOffset[i]) * kNormScale[i];\n"
+      << "    a[i] = v < -kNormClip ? -kNormClip : (kNormClip < v ? kNormClip : v);\n  }\n";
+  } else {
+    c << "  for (i = 0; i < DRONERL_OBS_SIZE; ++i) a[i] = obs[i];\n";
+  }
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const auto& layer = layers[l];
+    const bool last = l + 1 == layers.size();
+    const char* in = l % 2 == 0 ? "a" : "b";
+    const char* out = last ? "logits" : (l % 2 == 0 ? "b" : "a");
+    c << "  dronerl_affine(" << in << ", " << layer.in << ", kW" << l << ", kB" << l << ", "
+      << layer.out << ", " << out << ");\n";
+    if (!last)
+      c << "  for (i = 0; i < " << layer.out << "; ++i) " << out << "[i] = "
+        << (tanh ? std::string("dronerl_tanh(") + out + "[i])"
+                 : std::string(out) + "[i] > 0.0f ? " + out + "[i] : 0.0f")
+        << ";\n";
+  }
+  c << "}\n\n"
+    << "int dronerl_policy_act(const float obs[DRONERL_OBS_SIZE]) {\n"
+    << "  float logits[DRONERL_ACTION_COUNT];\n  int best = 0, i;\n"
+    << "  dronerl_policy_logits(obs, logits);\n"
+    << "  for (i = 1; i < DRONERL_ACTION_COUNT; ++i)\n"
+    << "    if (logits[i] > logits[best]) best = i; /* the first largest, as the C++ */\n"
+    << "  return best;\n}\n";
+  e.header = h.str();
+  e.source = c.str();
+  return e;
+}
+
+}  // namespace dronerl
