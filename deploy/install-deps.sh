@@ -6,6 +6,8 @@
 # kube_play_test.sh): podman with runc, netavark, aardvark-dns (names on a podman network) and
 # iptables, and debootstrap for the base image (deploy/container-base.sh).
 # --fuzz: only what deploy/fuzz.sh adds (Debian's clang 14 and its libFuzzer/sanitizer runtimes).
+# DRONERL_WITH_TORCH=1 also installs python3-torch (~570 MB with its dependencies) for the
+# README's PyTorch example; without it, that example's test skips.
 set -euo pipefail
 fuzz_packages=(clang libclang-rt-14-dev)
 packages=(
@@ -14,12 +16,15 @@ packages=(
   libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib python3-zmq
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
+  libcpp-httplib-dev prometheus
 )
 if [ "${1:-}" = "--containers" ]; then
   packages+=(podman runc netavark aardvark-dns iptables debootstrap)
 fi
 if [ "${1:-}" = "--fuzz" ]; then packages=(build-essential cmake pkg-config "${fuzz_packages[@]}"
   libprotobuf-dev protobuf-compiler libyaml-cpp-dev libzmq3-dev libspdlog-dev); fi
+if [ "${DRONERL_WITH_TORCH:-0}" = 1 ]; then packages+=(python3-torch); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -12,6 +12,11 @@ struct ClusterOptions {
   int control_port = 0;  // 0 = pick a free port
   int weights_port = 0;
   int status_port = 0;
+  // Prometheus GET /metrics over plain HTTP: 0 = a free port, -1 = off. It binds where status
+  // does (bind_host; 127.0.0.1 with security on, as HTTP carries no CURVE) unless
+  // metrics_bind_host names another address.
+  int metrics_port = 0;
+  std::string metrics_bind_host;
   int barrier_timeout_ms = 5000;
   // Barriers in a row a training worker may miss (no accepted rollout) before the barrier
   // stops waiting for it; it re-enters with its next accepted rollout (learner/barrier_lag.h).
@@ -35,6 +40,8 @@ struct ClusterOptions {
     v.Field("control_port", control_port, InRange(0, 65535));
     v.Field("weights_port", weights_port, InRange(0, 65535));
     v.Field("status_port", status_port, InRange(0, 65535));
+    v.Field("metrics_port", metrics_port, InRange(-1, 65535));
+    v.Field("metrics_bind_host", metrics_bind_host);
     v.Field("barrier_timeout_ms", barrier_timeout_ms, Positive());
     v.Field("max_missed_barriers", max_missed_barriers, InRange(1, 1000000));
     v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
