@@ -170,7 +170,10 @@ TEST(DistHardening, AFullDiskIsShownInTheStatusAndTrainingGoesOn) {
   if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << disk.error();
   LocalCluster cluster(run);
   auto sets = EndlessSets();
-  sets.insert(sets.end(), {"train.checkpoint_every_iters=20", "train.keep_checkpoints=1"});
+  // Rows every 0.1 s: a full disk still takes a row into the file's last page, so a refusal
+  // comes once that page is full (about 40 rows).
+  sets.insert(sets.end(), {"train.checkpoint_every_iters=20", "train.keep_checkpoints=1",
+                           "train.log_every_s=0.1"});
   cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
   cluster.StartWorker(2);
   ASSERT_TRUE(WaitFor([&] { return !cluster.Status().last_checkpoint().empty(); }, 20000));
@@ -197,7 +200,7 @@ TEST(DistHardening, AFullDiskIsShownInTheStatusAndTrainingGoesOn) {
         FillDisk(run + "/filler-" + std::to_string(++fillers));
         return !cluster.Status().last_metrics_error().empty();
       },
-      10000));
+      20000));
   // Space again: the next checkpoint and metrics row succeed and clear the errors.
   std::filesystem::remove(run + "/filler");
   for (int i = 1; i <= fillers; ++i) std::filesystem::remove(run + "/filler-" + std::to_string(i));
@@ -208,8 +211,9 @@ TEST(DistHardening, AFullDiskIsShownInTheStatusAndTrainingGoesOn) {
       },
       10000))
       << s.last_checkpoint_error() << " / " << s.last_metrics_error();
+  // The newest checkpoint loads (the one the status named may be pruned by now: keep 1).
   proto::Checkpoint checkpoint;
-  EXPECT_TRUE(ReadCheckpointFile(s.last_checkpoint(), &checkpoint).ok()) << s.last_checkpoint();
+  EXPECT_TRUE(CheckpointStore(run + "/checkpoints", 1).LoadNewest(nullptr, &checkpoint));
   // metrics.csv holds only whole rows (a refused row is cut back off).
   std::ifstream metrics(run + "/metrics.csv");
   std::string line;
