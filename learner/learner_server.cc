@@ -61,7 +61,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
     : config_(config),
       session_(config, run_dir, resume),
       run_dir_(session_.run_dir().string()),
-      context_(1),
+      context_(2),  // two I/O threads: status answers never queue behind a big message
       security_(context_, config.security, config.cluster.bind_host),
       start_(std::chrono::steady_clock::now()) {
   const auto& c = config_.cluster;
@@ -91,6 +91,11 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   security_.Secure(control_, LearnerSocket::kControl);
   security_.Secure(weights_, LearnerSocket::kWeights);
   security_.Secure(status_, LearnerSocket::kStatus);
+  // Status on I/O thread 2, the peers' traffic on thread 1: while thread 1 reads a 60 MB
+  // message from a peer, status still answers within milliseconds.
+  control_.set(zmq::sockopt::affinity, uint64_t{1});
+  weights_.set(zmq::sockopt::affinity, uint64_t{1});
+  status_.set(zmq::sockopt::affinity, uint64_t{2});
   endpoints_.control = BindTcp(control_, c.bind_host, c.control_port);
   endpoints_.weights = BindTcp(weights_, c.bind_host, c.weights_port);
   endpoints_.status = BindTcp(status_, security_.StatusBindHost(c.bind_host), c.status_port);

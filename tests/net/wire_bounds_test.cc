@@ -56,7 +56,7 @@ TEST(WireBoundsTest, HelloWithMillionsOfEmptyCapabilitiesIsRefusedBeforeParsing)
   // 2 bytes on the wire each, a 32-byte std::string each once parsed.
   const std::string hello =
       Envelope(wire::Envelope::kHelloFieldNumber,
-               Tag(1, 2) + Varint(4) + "host" + Repeat(Delimited(5, ""), 20000));
+               Tag(1, 2) + Varint(4) + "host" + Repeat(Delimited(5, ""), 40000));
   ExpectRefused(Bounds(hello), "body of");  // a hello is a small body
   WireLimits roomy;
   roomy.max_small_body_bytes = 1u << 20;
@@ -150,7 +150,7 @@ TEST(WireBoundsTest, TheLearnerRefusesBodiesOnlyALearnerSends) {
 TEST(WireBoundsTest, MalformedDataIsRefused) {
   ExpectRefused(Bounds(std::string("\x0a\x05\x01", 3)), "truncated");  // body longer than data
   ExpectRefused(Bounds(Tag(3, 3)), "groups");
-  ExpectRefused(Bounds(std::string("\x08\x02\x00", 3)), "malformed wire data");  // tag 0
+  ExpectRefused(Bounds(std::string("\x08\x02\x00\x08\x02", 5)), "malformed wire data");  // tag 0
   EXPECT_TRUE(Bounds("").ok());  // empty: DecodeEnvelope then says "without a body"
 }
 
@@ -165,7 +165,7 @@ TEST(WireBoundsTest, RealMessagesPass) {
   r.terminated.assign(6, 0);
   r.truncated.assign(6, 0);
   r.last_obs.assign(8, 2.0f);
-  r.episodes.push_back({Outcome::kReached, 10.0, 3, 0.3, 2.0});
+  r.episodes.push_back({Outcome::kSuccess, 10.0, 3, 0.3, 2.0});
   wire::Envelope rollout;
   RolloutToWire(r, rollout.mutable_rollout());
   const std::string bytes = EncodeEnvelope(rollout);

@@ -54,10 +54,9 @@ TEST(ObservationBound, HugeObservationsAreBadMessagesAtTheLearner) {
   ASSERT_TRUE(peer.recv(welcome));
 
   const uint32_t before = cluster.Status().bad_messages();
-  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(999.0f))),
-                        zmq::send_flags::none));
-  ASSERT_TRUE(
-      peer.send(zmq::buffer(EncodeEnvelope(RolloutWithObservation(1e6f))), zmq::send_flags::none));
+  wire::Envelope within = RolloutWithObservation(999.0f), beyond = RolloutWithObservation(1e6f);
+  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(within)), zmq::send_flags::none));
+  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(beyond)), zmq::send_flags::none));
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() >= before + 1; }, 5000));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const wire::StatusReport status = cluster.Status();
