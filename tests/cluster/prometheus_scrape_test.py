@@ -49,7 +49,8 @@ def wait_for(what, timeout_s, probe):
         except (OSError, ValueError, KeyError):
             pass
         time.sleep(0.25)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+    logs = {n: open(os.path.join(scratch, n)).read()[-1500:] for n in os.listdir(scratch) if n.endswith(".log")}
+    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}; logs: {logs}")
 
 
 def get(url, timeout=2):
@@ -87,7 +88,7 @@ try:
            f"--web.listen-address=127.0.0.1:{web}"], "prometheus.log")
     api = f"http://127.0.0.1:{web}"
     steps = wait_for("dronerl_env_steps_total > 0 in Prometheus", 90,
-                     lambda: query(api, "dronerl_env_steps_total > 0"))
+                     scraped)
     print(f"ok: Prometheus has dronerl_env_steps_total = {steps[0]['value'][1]}")
     up = query(api, 'up{job="dronerl-learner"}')
     assert up and up[0]["value"][1] == "1", up

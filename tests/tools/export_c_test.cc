@@ -38,7 +38,7 @@ struct ExportedPolicy {
   LogitsFn logits = nullptr;
 };
 
-int Run(const std::string& command) {
+int RunQuietly(const std::string& command) {
   return std::system((command + " > /dev/null 2>&1").c_str());
 }
 
@@ -95,7 +95,7 @@ std::string ExportCTest::checkpoint_;
 
 TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
   const fs::path out = dir_ / "c";
-  ASSERT_EQ(Run(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " + checkpoint_ +
+  ASSERT_EQ(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " + checkpoint_ +
                 " --format c --out " + out.string()),
             0);
   ASSERT_TRUE(fs::exists(out / "policy.h") && fs::exists(out / "policy.c"));
@@ -113,10 +113,10 @@ TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
   EXPECT_EQ(includes, "#include \"policy.h\"\n#include <math.h>\n");
 
   const std::string flags = "gcc -std=c99 -Wall -Wextra -Werror -O2 ";
-  ASSERT_EQ(Run(flags + "-c " + (out / "policy.c").string() + " -o " + (out / "policy.o").string()),
+  ASSERT_EQ(RunQuietly(flags + "-c " + (out / "policy.c").string() + " -o " + (out / "policy.o").string()),
             0)
       << "policy.c does not compile cleanly with " << flags;
-  ASSERT_EQ(Run(flags + "-fPIC -shared " + (out / "policy.c").string() + " -o " +
+  ASSERT_EQ(RunQuietly(flags + "-fPIC -shared " + (out / "policy.c").string() + " -o " +
                 (out / "libpolicy.so").string() + " -lm"),
             0);
   void* library = dlopen((out / "libpolicy.so").c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -192,7 +192,7 @@ TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
 }
 
 TEST_F(ExportCTest, RefusesAMissingCheckpoint) {
-  EXPECT_NE(Run(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
+  EXPECT_NE(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
                 (dir_ / "missing.pb").string() + " --format c --out " + (dir_ / "x").string()),
             0);
   EXPECT_FALSE(fs::exists(dir_ / "x" / "policy.c"));

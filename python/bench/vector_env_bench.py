@@ -2,7 +2,7 @@
 """VectorEnv's throughput from Python against the C++ env bench's own, in one process on one
 core, printed as one JSON object (a benchmark, not a test):
 
-    PYTHONPATH=build/python python3 python/bench_vector_env.py [--envs 32] [--seconds 4]
+    PYTHONPATH=build/python python3 python/bench/vector_env_bench.py [--envs 32] [--seconds 4]
 
 Python steps `--envs` drone envs with random actions (drawn beforehand, as a policy's would
 arrive) through VectorEnv.step, timed in slices of 50 calls; between its rounds the C++ bench
