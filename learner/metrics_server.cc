@@ -28,6 +28,12 @@ MetricsServer::MetricsServer(const std::string& host, int port) : impl_(std::mak
   s.set_read_timeout(2, 0);
   s.set_write_timeout(2, 0);
   s.set_keep_alive_max_count(100);
+  // httplib's default also sets SO_REUSEPORT, which would let a second learner share the port
+  // silently; SO_REUSEADDR alone still allows a quick restart.
+  s.set_socket_options([](httplib::socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   s.Get("/metrics", [this](const httplib::Request&, httplib::Response& response) {
     wire::StatusReport report;
     {

@@ -3,8 +3,8 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 
 namespace dronerl {
@@ -14,8 +14,8 @@ std::string Number(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "+Inf" : "-Inf";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;  // the shortest exact form
+  return std::string(buf, end);
 }
 
 // Label values escape backslash, double quote and newline.

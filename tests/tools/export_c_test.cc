@@ -95,8 +95,8 @@ std::string ExportCTest::checkpoint_;
 
 TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
   const fs::path out = dir_ / "c";
-  ASSERT_EQ(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " + checkpoint_ +
-                " --format c --out " + out.string()),
+  ASSERT_EQ(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
+                       checkpoint_ + " --format c --out " + out.string()),
             0);
   ASSERT_TRUE(fs::exists(out / "policy.h") && fs::exists(out / "policy.c"));
   std::stringstream header;
@@ -113,11 +113,12 @@ TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
   EXPECT_EQ(includes, "#include \"policy.h\"\n#include <math.h>\n");
 
   const std::string flags = "gcc -std=c99 -Wall -Wextra -Werror -O2 ";
-  ASSERT_EQ(RunQuietly(flags + "-c " + (out / "policy.c").string() + " -o " + (out / "policy.o").string()),
+  ASSERT_EQ(RunQuietly(flags + "-c " + (out / "policy.c").string() + " -o " +
+                       (out / "policy.o").string()),
             0)
       << "policy.c does not compile cleanly with " << flags;
   ASSERT_EQ(RunQuietly(flags + "-fPIC -shared " + (out / "policy.c").string() + " -o " +
-                (out / "libpolicy.so").string() + " -lm"),
+                       (out / "libpolicy.so").string() + " -lm"),
             0);
   void* library = dlopen((out / "libpolicy.so").c_str(), RTLD_NOW | RTLD_LOCAL);
   ASSERT_NE(library, nullptr) << dlerror();
@@ -192,9 +193,10 @@ TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
 }
 
 TEST_F(ExportCTest, RefusesAMissingCheckpoint) {
-  EXPECT_NE(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
-                (dir_ / "missing.pb").string() + " --format c --out " + (dir_ / "x").string()),
-            0);
+  EXPECT_NE(
+      RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
+                 (dir_ / "missing.pb").string() + " --format c --out " + (dir_ / "x").string()),
+      0);
   EXPECT_FALSE(fs::exists(dir_ / "x" / "policy.c"));
 }
 
