@@ -30,7 +30,7 @@ MetricsServer::MetricsServer(const std::string& host, int port) : impl_(std::mak
   s.set_keep_alive_max_count(100);
   // httplib's default also sets SO_REUSEPORT, which would let a second learner share the port
   // silently; SO_REUSEADDR alone still allows a quick restart.
-  s.set_socket_options([](httplib::socket_t sock) {
+  s.set_socket_options([](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });

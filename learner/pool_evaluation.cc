@@ -175,7 +175,8 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
     std::vector<uint32_t> all;
     for (const auto& [id, w] : registry.workers())
       if (w.alive && w.ready && !scheduler_.busy(id)) all.push_back(id);
-    for (auto& [worker_id, task] : between_.Assign(all)) {
+    between_.Expire(now_s);
+    for (auto& [worker_id, task] : between_.Assign(all, now_s)) {
       wire::Envelope envelope;
       task.set_job_id(BetweenTag() | task.job_id());
       *envelope.mutable_task() = std::move(task);
