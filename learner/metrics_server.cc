@@ -4,6 +4,7 @@
 
 #include <httplib.h>
 
+#include <chrono>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -48,6 +49,10 @@ MetricsServer::MetricsServer(const std::string& host, int port) : impl_(std::mak
     throw std::runtime_error("metrics: cannot bind http://" + host + ":" + std::to_string(port));
   impl_->url = "http://" + host + ":" + std::to_string(impl_->port) + "/metrics";
   impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+  // Serving before returning: a stop() that came before the thread's listen would be lost,
+  // and the destructor's join would wait forever.
+  for (int ms = 0; !impl_->server.is_running() && ms < 5000; ++ms)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 MetricsServer::~MetricsServer() {

@@ -11,6 +11,7 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 
 set(DRONERL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "where the Python package lands")
+set(DRONERL_PYTHON ${Python_EXECUTABLE} CACHE INTERNAL "the Python the module is built for")
 file(GLOB py_core_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER py_core_srcs EXCLUDE REGEX "module\\.cc$")
 # The C++ side (no Python in it), also linked by tests; module.cc only binds it.

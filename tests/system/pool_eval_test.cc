@@ -271,7 +271,7 @@ TEST(EvalScheduler, ReportsProgressOfUnfinishedJobs) {
   spec.route_ids = {1, 2, 3, 4, 5};  // tasks of 2, 2, 1
   const uint64_t job = scheduler.Submit(spec, 0.0);
   EXPECT_TRUE(scheduler.TakeProgress().empty());
-  auto assigned = scheduler.Assign({1, 2, 3});
+  auto assigned = scheduler.Assign({1, 2, 3}, 0.0);
   ASSERT_EQ(assigned.size(), 3u);
   ASSERT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 1)).ok());
   auto progress = scheduler.TakeProgress();
