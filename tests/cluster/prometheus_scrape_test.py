@@ -87,6 +87,12 @@ try:
     start([prometheus, f"--config.file={scratch}/prometheus.yml", f"--storage.tsdb.path={scratch}/tsdb",
            f"--web.listen-address=127.0.0.1:{web}"], "prometheus.log")
     api = f"http://127.0.0.1:{web}"
+
+    def scraped():
+        if procs[-1].poll() is not None:  # e.g. its port was taken meanwhile
+            raise AssertionError("prometheus exited: " + open(os.path.join(scratch, "prometheus.log")).read()[-2000:])
+        return query(api, "dronerl_env_steps_total > 0")
+
     steps = wait_for("dronerl_env_steps_total > 0 in Prometheus", 90,
                      scraped)
     print(f"ok: Prometheus has dronerl_env_steps_total = {steps[0]['value'][1]}")
