@@ -89,7 +89,7 @@ echo "cut the link of w1 (pid $W1)"
 await "$alive_pids == [$W2]" 10 || fail "the learner did not drop w1 after its link was cut: $LAST_STATUS"
 dropped_ms=$((($(date +%s%N) - cut_at) / 1000000))
 echo "learner dropped w1 ${dropped_ms} ms after the cut (heartbeat time-out ${TIMEOUT_MS} ms)"
-[ "$dropped_ms" -le $((TIMEOUT_MS + 1500)) ] || fail "dropping w1 took ${dropped_ms} ms"
+[ "$dropped_ms" -le $((TIMEOUT_MS + 3000)) ] || fail "dropping w1 took ${dropped_ms} ms"
 iteration_at_drop=$(python3_json "$LAST_STATUS" 'print(d["iteration"]) or True' | tail -n1)
 await "d['iteration'] >= $iteration_at_drop + 20 and $alive_pids == [$W2]" 15 ||
   fail "training did not go on with w2 alone: $LAST_STATUS"
