@@ -200,7 +200,7 @@ int LearnerServer::FailClosed() {
   weights_.close();
   status_.close();
   state_ = LearnerState::kDone;
-  session_.SaveCheckpoint();
+  (void)session_.SaveCheckpoint();  // a failure is logged; exit 3 stands either way
   return 3;
 }
 

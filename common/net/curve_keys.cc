@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <zmq.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace dronerl {
 namespace {
@@ -118,16 +120,29 @@ std::string ReadCurveKeyFile(const std::string& path) {
   return key;
 }
 
+bool SecretKeyModeIsPrivate(const struct stat& st) {
+  const unsigned mode = st.st_mode & 0777;
+  if ((mode & 0077) == 0) return true;
+  // Kubernetes' Secret volumes with an fsGroup: root owns the file, the pod's group may read
+  // it (0440), and the pod runs as a non-root member of that group. Group-read is then how
+  // this process reads its own key, as PostgreSQL accepts for a root-owned key (0640).
+  if (st.st_uid != 0 || ::geteuid() == 0 || (mode & 0037) != 0) return false;
+  if (st.st_gid == ::getegid()) return true;
+  std::vector<gid_t> groups(static_cast<size_t>(std::max(0, ::getgroups(0, nullptr))));
+  const int n = ::getgroups(static_cast<int>(groups.size()), groups.data());
+  return std::find(groups.begin(), groups.begin() + std::max(0, n), st.st_gid) !=
+         groups.begin() + std::max(0, n);
+}
+
 CurveKeyPair ReadCurveSecretKeyFile(const std::string& path) {
   // Refused, not warned about: a secret that others can read is a key anyone may already hold.
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && (st.st_mode & 0077) != 0) {
+  if (::stat(path.c_str(), &st) == 0 && !SecretKeyModeIsPrivate(st)) {
     char mode[8];
     std::snprintf(mode, sizeof(mode), "%04o", static_cast<unsigned>(st.st_mode & 0777));
     throw std::runtime_error("secret key file " + path +
-                             " is readable or writable by group or "
-                             "others (mode " +
-                             mode + "); chmod 600 it");
+                             " is readable or writable by group or others (mode " + mode +
+                             "); chmod 600 it");
   }
   const std::string secret = ReadCurveKeyFile(path);
   return {CurvePublicKeyOf(secret), secret};

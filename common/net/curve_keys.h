@@ -8,6 +8,8 @@
 // and the line on bad input; these are start-up errors, caught in main() and printed as one line.
 #pragma once
 
+#include <sys/stat.h>
+
 #include <set>
 #include <string>
 
@@ -40,8 +42,13 @@ CurveKeyPair WriteCurveKeyPair(const std::string& dir, const std::string& name);
 // Reads one key (public or secret) from a key file.
 std::string ReadCurveKeyFile(const std::string& path);
 
-// Reads a secret key file and derives its public key. Throws std::runtime_error when the file
-// is readable or writable by group or others (any bit of 0077): chmod 600 it.
+// Whether a secret key file's owner and mode keep it private: no bit of 0077, or (Kubernetes'
+// Secret volume with an fsGroup) owned by root, group-readable only (0440, 0640), and read by
+// a non-root process in that group.
+bool SecretKeyModeIsPrivate(const struct stat& st);
+
+// Reads a secret key file and derives its public key. Throws std::runtime_error when
+// SecretKeyModeIsPrivate says no: chmod 600 it.
 CurveKeyPair ReadCurveSecretKeyFile(const std::string& path);
 
 // The public keys of an allow-list file.

@@ -16,7 +16,8 @@
 #   host port).
 # - Secret volumes: kube play 4.3 writes a Secret's data into the pod's volume still
 #   base64-encoded (and ignores items and defaultMode). The test plays the pods with
-#   --start=false, decodes the files podman wrote, then starts the pods.
+#   --start=false, decodes the files podman wrote, gives them Kubernetes' owner and mode
+#   (root:fsGroup, 0440), then starts the pods.
 # - Scaling: a second play of a Deployment fails on its pods' names, so the growth is the
 #   same worker Deployment played again as dronerl-worker-scaled with the added replica.
 # Skips (77) without DRONERL_SLOW_TESTS=1, where podman cannot run, or without kubectl.
@@ -103,8 +104,11 @@ fix_secret_volume() {
     [ -f "$f" ] || fail "the Secret's volume has no $key"
     if cmp -s "$f" "$KEYS/$key"; then continue; fi  # a podman that decodes
     [ "$(cat "$f")" = "$(base64 -w0 "$KEYS/$key")" ] || fail "the Secret's volume holds an unknown $key"
-    base64 -d "$f" > "$f.new" && chmod 0644 "$f.new" && mv "$f.new" "$f"
+    base64 -d "$f" > "$f.new" && mv "$f.new" "$f"
   done
+  # As Kubernetes makes a Secret volume's files with defaultMode 0440 and fsGroup 10001 (which
+  # kube play 4.3 ignores): root:10001, 0440. The non-root pods read them through the group.
+  chown 0:10001 "$dir"/* && chmod 0440 "$dir"/*
 }
 play() {  # YAML file, then kube play flags
   local file=$1

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
+#include <grp.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -121,6 +124,47 @@ TEST(SecurityKeysTest, SecretKeyReadableByGroupOrOthersIsRefused) {
   }
   fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write);
   EXPECT_NO_THROW(ReadCurveSecretKeyFile(secret.string()));
+}
+
+// Kubernetes mounts a Secret with an fsGroup as root:fsGroup 0440 for a non-root pod: that
+// reads. The same mode owned by anyone but root, or with group write, does not.
+TEST(SecurityKeysTest, RootOwnedGroupReadableSecretIsReadByANonRootMemberOfTheGroup) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make root-owned files and drop to a user";
+  KeyDir keys;
+  fs::permissions(keys.dir, fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
+  const fs::path secret = keys.dir / "learner.secret";
+  constexpr uid_t kPodUser = 10001;
+  constexpr gid_t kFsGroup = 10001;
+  // Runs ReadCurveSecretKeyFile as the pod's user in a child; returns whether it read the key.
+  const auto read_as_pod = [&](uid_t owner, gid_t group, fs::perms mode) {
+    EXPECT_EQ(::chown(secret.c_str(), owner, group), 0);
+    fs::permissions(secret, mode);
+    const pid_t child = ::fork();
+    if (child == 0) {
+      if (::setgroups(0, nullptr) != 0 || ::setgid(kFsGroup) != 0 || ::setuid(kPodUser) != 0)
+        ::_exit(2);
+      try {
+        ReadCurveSecretKeyFile(secret.string());
+        ::_exit(0);
+      } catch (const std::runtime_error&) {
+        ::_exit(1);
+      }
+    }
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 2) << "could not drop to the user";
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  };
+  const auto r = fs::perms::owner_read, g = fs::perms::group_read;
+  EXPECT_TRUE(read_as_pod(0, kFsGroup, r | g));
+  EXPECT_TRUE(read_as_pod(kPodUser, kFsGroup, r));
+  EXPECT_FALSE(read_as_pod(kPodUser + 1, kFsGroup, r | g)) << "not root's: group-read refused";
+  EXPECT_FALSE(read_as_pod(0, kFsGroup, r | g | fs::perms::group_write));
+  EXPECT_FALSE(read_as_pod(0, kFsGroup, r | g | fs::perms::others_read));
+  EXPECT_FALSE(read_as_pod(0, kFsGroup + 1, r | g)) << "a group the user is not in";
+  // As root (the owner reads it anyway), group bits only serve others: refused.
+  EXPECT_EQ(::chown(secret.c_str(), 0, kFsGroup), 0);
+  EXPECT_THROW(ReadCurveSecretKeyFile(secret.string()), std::runtime_error);
 }
 
 TEST(SecurityKeysTest, AllowListReadsKeysNamesAndCommentsAndRejectsGarbage) {
