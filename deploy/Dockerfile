@@ -8,12 +8,13 @@ FROM debian:12 AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev \
       libprotobuf-dev protobuf-compiler libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev \
+      libcpp-httplib-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-# tests/ is not in the context (.dockerignore): the image builds no test.
+# tests/ is not in the context (.dockerignore): the image builds no test, nor the Python module.
 RUN mkdir -p tests && echo "# no tests in the image" > tests/CMakeLists.txt \
-    && cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRONERL_MARCH=x86-64-v3 \
+    && cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRONERL_MARCH=x86-64-v3 -DDRONERL_PYTHON=OFF \
     && cmake --build build -j"$(nproc)" --target dronerl dronerl-learner dronerl-worker \
     && strip --strip-debug build/bin/dronerl build/bin/dronerl-learner build/bin/dronerl-worker
 
@@ -21,7 +22,8 @@ FROM debian:12-slim
 # /var/lib/dronerl/run, the run directory's mount point, belongs to the user, so that a fresh
 # named volume mounted there does too (podman copies the owner up; Kubernetes uses fsGroup).
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libzmq5 libprotobuf32 libbullet3.24 libspdlog1.10 libfmt9 libyaml-cpp0.7 tini \
+      libzmq5 libprotobuf32 libbullet3.24 libspdlog1.10 libfmt9 libyaml-cpp0.7 libcpp-httplib0.11 \
+      tini \
     && rm -rf /var/lib/apt/lists/* \
     && groupadd --gid 10001 dronerl \
     && useradd --uid 10001 --gid 10001 --no-create-home --home-dir /var/lib/dronerl dronerl \
@@ -30,8 +32,9 @@ COPY --from=build /src/build/bin/dronerl /src/build/bin/dronerl-learner /src/bui
 COPY --from=build /src/configs /usr/share/dronerl/configs
 USER 10001:10001
 WORKDIR /var/lib/dronerl
-# control (ROUTER), weights (PUB), status (REP): the ports of deploy/k8s/configmap.yaml
-EXPOSE 5555 5556 5557
+# control (ROUTER), weights (PUB), status (REP), metrics (HTTP): the ports of
+# deploy/k8s/configmap.yaml
+EXPOSE 5555 5556 5557 9464
 # tini is PID 1: it forwards SIGTERM to the program and reaps zombies. The program is the
 # command: dronerl (the default), dronerl-learner or dronerl-worker, with their flags.
 ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin

@@ -30,7 +30,9 @@ foreach(t net learner tools system)
 endforeach()
 
 add_subdirectory(cluster)
-add_subdirectory(python)
+if(DRONERL_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The layout's dependency rule is checked, and the checker itself is tested on planted faults.
 add_test(NAME LayoutCheckTest

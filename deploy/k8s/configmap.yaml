@@ -17,6 +17,10 @@ data:
       control_port: 5555
       weights_port: 5556
       status_port: 5557
+      # GET /metrics for Prometheus (learner.yaml's annotations); on all addresses, since its
+      # scraper is another pod. It is read-only and carries no key material.
+      metrics_port: 9464
+      metrics_bind_host: 0.0.0.0
     security:
       enabled: true
       server_secret_key_file: /etc/dronerl/keys/learner.secret

@@ -57,6 +57,7 @@ spec:
             - {name: control, containerPort: 5555, protocol: TCP}
             - {name: weights, containerPort: 5556, protocol: TCP}
             - {name: status, containerPort: 5557, protocol: TCP}
+            - {name: metrics, containerPort: 9464, protocol: TCP}
           resources:
             requests: {cpu: "2", memory: 2Gi}
             limits: {memory: 4Gi}

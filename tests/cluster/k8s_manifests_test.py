@@ -56,7 +56,18 @@ ports = {"control": cluster["control_port"], "weights": cluster["weights_port"],
 learner_container = learner["spec"]["template"]["spec"]["containers"][0]
 container_ports = {p["name"]: p["containerPort"] for p in learner_container["ports"]}
 service_ports = {p["name"]: (p["port"], p["targetPort"]) for p in service["spec"]["ports"]}
-check(container_ports == ports, f"learner containerPorts {container_ports} != config {ports}")
+zmq_container_ports = {k: v for k, v in container_ports.items() if k != "metrics"}
+check(zmq_container_ports == ports, f"learner containerPorts {zmq_container_ports} != config {ports}")
+# Prometheus's pod discovery scrapes the annotated port: the learner serves /metrics there, on
+# an address other pods reach.
+annotations = learner["spec"]["template"]["metadata"].get("annotations", {})
+metrics_port = cluster.get("metrics_port", 0)
+check(annotations.get("prometheus.io/scrape") == "true", "the learner pod is not annotated for scraping")
+check(str(metrics_port) == annotations.get("prometheus.io/port") == str(container_ports.get("metrics")),
+      f"metrics port: config {metrics_port}, annotation {annotations.get('prometheus.io/port')}, "
+      f"containerPort {container_ports.get('metrics')} must agree")
+check(cluster.get("metrics_bind_host") == "0.0.0.0",
+      "cluster.metrics_bind_host must be 0.0.0.0 for the scraper's pod to reach /metrics")
 for name, port in ports.items():
     check(service_ports.get(name) == (port, name),
           f"Service port {name} is {service_ports.get(name)}, want ({port}, '{name}')")
@@ -125,8 +136,32 @@ for program in ("dronerl-learner", "dronerl-worker"):
     check(program in dockerfile, f"the image does not contain {program}")
     check(any(program in " ".join(c["command"] + c["args"]) for c in (learner_container, worker_container)),
           f"no container runs {program}")
-for port in ports.values():
+for port in list(ports.values()) + [metrics_port]:
     check(re.search(rf"^EXPOSE .*\b{port}\b", dockerfile, re.M) is not None, f"image does not EXPOSE {port}")
+# The image's build stage has every C++ library package the build needs (install-deps.sh's),
+# and its runtime stage the runtime package of each shared library the programs link.
+install_deps = open(os.path.join(SOURCE, "deploy", "install-deps.sh")).read()
+packages = re.search(r"^packages=\((.*?)^\)", install_deps, re.M | re.S).group(1).split()
+build_stage, runtime_stage = dockerfile.split("\nFROM debian:12-slim", 1)
+for package in packages:
+    if re.fullmatch(r"(lib\S+-dev|cppzmq-dev|protobuf-compiler)", package):
+        check(re.search(rf"\b{re.escape(package)}\b", build_stage) is not None,
+              f"the Dockerfile's build stage lacks {package} (deploy/install-deps.sh has it)")
+programs = [os.path.join(BIN, p) for p in ("dronerl", "dronerl-learner", "dronerl-worker")]
+if all(os.access(p, os.X_OK) for p in programs):
+    for program in programs:  # the libraries it names itself (NEEDED); apt brings their own
+        needed = re.findall(r"\(NEEDED\).*\[(.+)\]",
+                            subprocess.run(["readelf", "-d", program], capture_output=True, text=True).stdout)
+        where = dict(re.findall(r"^\s*(\S+) => (/\S+)", subprocess.run(["ldd", program], capture_output=True,
+                                                                       text=True).stdout, re.M))
+        for lib in needed:
+            owner = subprocess.run(["dpkg", "-S", os.path.realpath(where.get(lib, lib))],
+                                   capture_output=True, text=True)
+            package = owner.stdout.split(":")[0] if owner.returncode == 0 else None
+            if package is None or package.startswith(("libc6", "libgcc-s", "libstdc++")):
+                continue  # in every Debian image
+            check(re.search(rf"\b{re.escape(package)}\b", runtime_stage) is not None,
+                  f"the image's runtime stage lacks {package} ({lib}, needed by {os.path.basename(program)})")
 
 # The ConfigMap's config is a valid dronerl config: the real validator says so (key files are
 # only read at learner start-up, so their absence here is fine).
