@@ -20,6 +20,7 @@
 
 #include "bench/bench_scratch.h"
 #include "bench/learner_process.h"
+#include "bench/netns_link.h"
 #include "bench/wire_peers.h"
 #include "common/base/resident_memory.h"
 #include "common/config/config.h"
@@ -75,6 +76,10 @@ void SendOversized(const std::string& control, size_t bytes) {
 
 ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
   const std::string bin = o.bin_dir.empty() ? ProgramDir() : o.bin_dir;
+  // First, before any thread or socket: it moves this process into the cluster's namespace.
+  std::unique_ptr<NetnsLink> link;
+  if (o.cut_links) link = std::make_unique<NetnsLink>();
+  const bool links = link && link->available();
   ScratchDir scratch;
   const std::string run_dir = (scratch.path / "run").string();
   std::vector<std::string> sets = {"train.total_env_steps=100000000000",
@@ -89,9 +94,27 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
                                    "eval.every_iters=300",
                                    "eval.routes_during_training=20",
                                    "eval.task_timeout_s=20"};
+  // In the cluster's own namespace (nothing but loopback and the link), for the linked worker.
+  if (links) sets.push_back("cluster.bind_host=0.0.0.0");
   sets.insert(sets.end(), o.sets.begin(), o.sets.end());
   const Config config = LoadConfig(o.config_path, sets);
+  // The schedule draws from these kinds (indices into kChaosFaultNames); a worker kill counts
+  // twice, the commonest fault of a real cluster.
+  std::vector<int> kinds;
+  for (int k = 0; k < static_cast<int>(kChaosFaultNames.size()); ++k) {
+    const bool wanted = o.faults.empty() || std::find(o.faults.begin(), o.faults.end(),
+                                                      kChaosFaultNames[k]) != o.faults.end();
+    if (!wanted || (kChaosFaultNames[k] == "cut_link" && !links)) continue;
+    kinds.insert(kinds.end(), k == 0 ? 2 : 1, k);
+  }
+  for (const std::string& f : o.faults)
+    if (std::find(kChaosFaultNames.begin(), kChaosFaultNames.end(), f) == kChaosFaultNames.end())
+      throw std::runtime_error("unknown fault '" + f + "'");
+  if (kinds.empty())
+    throw std::runtime_error("no fault kind left to inject" +
+                             (links ? std::string() : " (cut_link: " + link->reason() + ")"));
   ChaosBenchResult r;
+  r.cut_links_unavailable = !o.cut_links ? "not asked for" : links ? "" : link->reason();
   r.minutes = o.minutes;
   r.recovery_s = o.recovery_s;
   r.checkpoint_every_iters = config.train.checkpoint_every_iters;
@@ -106,13 +129,23 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
   resume_sets.push_back("cluster.control_port=" +
                         learner.control.substr(learner.control.rfind(':') + 1));
   const std::string control = learner.control;
+  // Worker 2 (a trainer) is the one behind the link: it dials the cluster's veth address.
+  constexpr size_t kLinked = 2;
+  auto start_worker = [&](size_t i) {
+    const std::string role = i < 3 ? "train" : "eval";
+    const std::string log = run_dir + "/worker-" + std::to_string(i) + ".out";
+    if (!links || i != kLinked) return StartWorkerProcess(bin, control, o.envs, role, log);
+    const std::string port = control.substr(control.rfind(':') + 1);
+    return StartWorkerProcess(
+        bin, "tcp://" + std::string(NetnsLink::kClusterAddress) + ":" + port, o.envs, role, log,
+        [&](const std::vector<std::string>& argv) { return link->Wrap(argv); });
+  };
   std::vector<std::unique_ptr<ChildProcess>> workers;
   std::vector<Slot> slots = {{"learner", "", &learner.process}};
-  for (int i = 0; i < 4; ++i) {
-    const std::string role = i < 3 ? "train" : "eval";
-    workers.push_back(std::make_unique<ChildProcess>(StartWorkerProcess(
-        bin, control, o.envs, role, run_dir + "/worker-" + std::to_string(i) + ".out")));
-    slots.push_back({"worker-" + std::to_string(i) + "-" + role, role, workers.back().get()});
+  for (size_t i = 0; i < 4; ++i) {
+    workers.push_back(std::make_unique<ChildProcess>(start_worker(i)));
+    slots.push_back({"worker-" + std::to_string(i) + (i < 3 ? "-train" : "-eval"),
+                     i < 3 ? "train" : "eval", workers.back().get()});
   }
   auto status = [&](wire::StatusReport* report) {
     return QueryLearnerStatus(learner.status, report);
@@ -169,50 +202,47 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
     cure_due(false);
     if (Clock::now() < next_fault) continue;
     next_fault = later(uniform(2.0, 5.0));
-    const int kind = static_cast<int>(uniform(0, 8));
+    const int kind = kinds[static_cast<size_t>(uniform(0, static_cast<double>(kinds.size())))];
     const size_t w = static_cast<size_t>(uniform(0, 4));  // a worker slot (3 = the eval one)
     ChildProcess& victim = *workers[w];
     switch (kind) {
-      case 0:
-      case 1: {  // kill -9 a worker, restart it a second later
+      case 0: {  // kill -9 a worker, restart it a second later
         if (!victim.running()) continue;
         victim.Signal(SIGKILL);
         (void)victim.Wait(2000);
         ++r.worker_kills;
         cures.push_back({later(1.0), [&, w] {
-                           *workers[w] = StartWorkerProcess(
-                               bin, control, o.envs, slots[w + 1].role,
-                               run_dir + "/worker-" + std::to_string(w) + ".out");
+                           *workers[w] = start_worker(w);
                            slots[w + 1].Restarted();
                          }});
         break;
       }
-      case 2: {  // freeze a worker for 1-3 s
+      case 1: {  // freeze a worker for 1-3 s
         if (!victim.running()) continue;
         victim.Signal(SIGSTOP);
         ++r.worker_stops;
         cures.push_back({later(uniform(1.0, 3.0)), [&, w] { workers[w]->Signal(SIGCONT); }});
         break;
       }
-      case 3:
+      case 2:
         peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kGarbage));
         ++r.garbage_peers;
         break;
-      case 4:
+      case 3:
         SendOversized(control, (static_cast<size_t>(config.cluster.max_message_mb) << 20) * 3 / 2);
         ++r.oversized_peers;
         break;
-      case 5:
+      case 4:
         peers.push_back(
             std::make_unique<WirePeer>(control, PeerMode::kSilent, 2, config.a2c.n_steps));
         ++r.silent_peers;
         break;
-      case 6:
+      case 5:
         peers.push_back(
             std::make_unique<WirePeer>(control, PeerMode::kRejected, 2, config.a2c.n_steps));
         ++r.rejected_peers;
         break;
-      case 7: {  // kill -9 the learner (at most every 30 s), then --resume at once
+      case 6: {  // kill -9 the learner (at most every 30 s), then --resume at once
         if (SecondsSince(last_learner_kill) < 30.0) continue;
         wire::StatusReport before;
         const bool seen = status(&before);
@@ -234,6 +264,12 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
           r.lost_iterations_max = std::max(
               r.lost_iterations_max, static_cast<long>(before.iteration()) - resumed_iteration);
         }
+        break;
+      }
+      case 7: {  // cut the linked worker's link for longer than the heartbeat time-out
+        link->Cut();
+        ++r.cut_links;
+        cures.push_back({later(uniform(1.5, 4.0)), [&] { link->Restore(); }});
         break;
       }
     }
@@ -275,6 +311,10 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
     else if (line.find("success") != std::string::npos)
       ++r.eval_jobs_completed;
   }
+  // Each cut is longer than the heartbeat time-out: the linked worker notices and rejoins.
+  std::istringstream linked(ReadAll(run_dir + "/worker-" + std::to_string(kLinked) + ".out"));
+  for (std::string line; std::getline(linked, line);)
+    r.linked_worker_reconnects += line.find("learner silent, reconnecting") != std::string::npos;
   const int jobs = r.eval_jobs_completed + r.eval_jobs_failed;
   r.eval_jobs_completed_pct = jobs ? 100.0 * r.eval_jobs_completed / jobs : 0.0;
   return r;
@@ -287,7 +327,9 @@ std::string ToJson(const ChaosBenchResult& r) {
       "{\"bench\": \"chaos\", \"minutes\": %.2f, \"faults_injected\": %d, \"faults\": "
       "{\"worker_kill9\": %d, \"worker_sigstop\": %d, \"garbage_peer\": %d, "
       "\"oversized_peer\": %d, \"silent_peer\": %d, \"rejected_peer\": %d, "
-      "\"learner_kill9_resume\": %d, \"cut_link\": 0}, \"steps_per_sec_before\": %.0f, "
+      "\"learner_kill9_resume\": %d, \"cut_link\": %d}, \"cut_link_unavailable\": \"%s\", "
+      "\"linked_worker_reconnects\": %d, "
+      "\"steps_per_sec_before\": %.0f, "
       "\"steps_per_sec_recovered\": %.0f, \"recovery_window_s\": %.0f, "
       "\"throughput_recovered_pct\": %.1f, \"rss_growth_mib\": %.2f, "
       "\"rss_growth_worst\": \"%s\", \"checkpoints_checked\": %d, "
@@ -295,7 +337,8 @@ std::string ToJson(const ChaosBenchResult& r) {
       "\"checkpoint_every_iters\": %d, \"eval_jobs_completed\": %d, \"eval_jobs_failed\": %d, "
       "\"eval_jobs_completed_pct\": %.1f}",
       r.minutes, r.faults_injected, r.worker_kills, r.worker_stops, r.garbage_peers,
-      r.oversized_peers, r.silent_peers, r.rejected_peers, r.learner_kills, r.steps_per_sec_before,
+      r.oversized_peers, r.silent_peers, r.rejected_peers, r.learner_kills, r.cut_links,
+      r.cut_links_unavailable.c_str(), r.linked_worker_reconnects, r.steps_per_sec_before,
       r.steps_per_sec_recovered, r.recovery_s, r.throughput_recovered_pct, r.rss_growth_mib,
       r.rss_growth_worst.c_str(), r.checkpoints_checked, r.checkpoints_loadable_pct,
       r.lost_iterations_max, r.checkpoint_every_iters, r.eval_jobs_completed, r.eval_jobs_failed,

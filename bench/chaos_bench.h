@@ -2,8 +2,9 @@
 // evaluation, and for `minutes` random faults every few seconds: kill -9 and SIGSTOP/SIGCONT
 // of workers; garbage, oversized, silent and always-rejected peers (bench/wire_peers.h);
 // kill -9 of the learner followed by --resume on the same control port. Then a fault-free
-// recovery window. Cut links need network namespaces and are not injected here (the
-// multi-host cluster test covers them). Prints one JSON object.
+// recovery window. Cut links, where network namespaces can be made (root, iproute2): one
+// training worker sits behind a veth link (bench/netns_link.h) that is cut for 1.5-4 s, longer
+// than the heartbeat time-out, so the learner drops it and it rejoins. Prints one JSON object.
 #pragma once
 
 #include <string>
@@ -19,13 +20,23 @@ struct ChaosBenchOptions {
   double warmup_s = 15.0;    // fault-free, measured before the first fault
   int envs = 8;              // per training worker
   unsigned seed = 1;
-  std::string bin_dir;  // empty: beside this program
+  std::string bin_dir;    // empty: beside this program
+  bool cut_links = true;  // where namespaces can be made; the JSON says why not otherwise
+  // The kinds to inject, by their JSON names (kChaosFaultNames); empty: all.
+  std::vector<std::string> faults;
 };
+
+// The fault kinds, as the JSON's "faults" object names them.
+inline const std::vector<std::string> kChaosFaultNames = {
+    "worker_kill9", "worker_sigstop", "garbage_peer",         "oversized_peer",
+    "silent_peer",  "rejected_peer",  "learner_kill9_resume", "cut_link"};
 
 struct ChaosBenchResult {
   int faults_injected = 0;
   int worker_kills = 0, worker_stops = 0, garbage_peers = 0, oversized_peers = 0, silent_peers = 0,
-      rejected_peers = 0, learner_kills = 0;
+      rejected_peers = 0, learner_kills = 0, cut_links = 0;
+  std::string cut_links_unavailable;  // why no link was cut; empty when they were
+  int linked_worker_reconnects = 0;   // "learner silent" in the linked worker's log
   double steps_per_sec_before = 0;
   double steps_per_sec_recovered = 0;
   double throughput_recovered_pct = 0;
@@ -41,7 +52,8 @@ struct ChaosBenchResult {
   double recovery_s = 0;
 };
 
-// Throws std::runtime_error when the cluster cannot start or never trains.
+// Throws std::runtime_error when the cluster cannot start or never trains, or for an unknown
+// fault name.
 ChaosBenchResult RunChaosBench(const ChaosBenchOptions& options);
 std::string ToJson(const ChaosBenchResult& result);
 

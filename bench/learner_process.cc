@@ -35,11 +35,13 @@ LearnerProcess StartLearnerProcess(const std::string& bin, const std::string& co
   return learner;
 }
 
-ChildProcess StartWorkerProcess(const std::string& bin, const std::string& control, int envs,
-                                const std::string& role, const std::string& log_path) {
-  return ChildProcess({bin + "/dronerl-worker", "--learner", control, "--envs",
-                       std::to_string(envs), "--role", role},
-                      log_path);
+ChildProcess StartWorkerProcess(
+    const std::string& bin, const std::string& control, int envs, const std::string& role,
+    const std::string& log_path,
+    const std::function<std::vector<std::string>(std::vector<std::string>)>& wrap) {
+  std::vector<std::string> argv = {bin + "/dronerl-worker", "--learner", control, "--envs",
+                                   std::to_string(envs),    "--role",    role};
+  return ChildProcess(wrap ? wrap(std::move(argv)) : argv, log_path);
 }
 
 bool QueryLearnerStatus(const std::string& endpoint, wire::StatusReport* report) {

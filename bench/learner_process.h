@@ -2,6 +2,7 @@
 // directory and waited for until it listens, workers beside it, and its status.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,12 @@ LearnerProcess StartLearnerProcess(const std::string& bin, const std::string& co
                                    const std::vector<std::string>& sets, const std::string& run_dir,
                                    bool resume = false);
 
-// `bin`/dronerl-worker on `control`, output appended to `log_path`.
-ChildProcess StartWorkerProcess(const std::string& bin, const std::string& control, int envs,
-                                const std::string& role, const std::string& log_path);
+// `bin`/dronerl-worker on `control`, output appended to `log_path`; `wrap` may put the
+// command inside another (NetnsLink::Wrap runs it in another network namespace).
+ChildProcess StartWorkerProcess(
+    const std::string& bin, const std::string& control, int envs, const std::string& role,
+    const std::string& log_path,
+    const std::function<std::vector<std::string>(std::vector<std::string>)>& wrap = nullptr);
 
 // One status query (2 s); false when the learner does not answer.
 bool QueryLearnerStatus(const std::string& endpoint, wire::StatusReport* report);

@@ -93,8 +93,17 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--envs", o->envs, "envs per training worker")->check(CLI::Range(1, 4096));
     cmd->add_option("--seed", o->seed, "seed of the fault schedule");
+    cmd->add_option("--faults", o->faults,
+                    "fault kinds to inject, comma-separated (default all): worker_kill9, "
+                    "worker_sigstop, garbage_peer, oversized_peer, silent_peer, rejected_peer, "
+                    "learner_kill9_resume, cut_link")
+        ->delimiter(',');
+    auto no_cut = std::make_shared<bool>(false);
+    cmd->add_flag("--no-cut-links", *no_cut,
+                  "inject no cut links (they need root and network namespaces)");
     cmd->add_flag("--json", *json, "print JSON (the only format)");
     cmd->callback([=] {
+      o->cut_links = !*no_cut;
       std::cout << ToJson(RunChaosBench(*o)) << std::endl;
       *exit_code = 0;
     });

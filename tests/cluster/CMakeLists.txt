@@ -39,6 +39,10 @@ add_test(NAME ClusterSecurityFailClosedTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_fail_closed_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(ClusterSecurityFailClosedTest PROPERTIES TIMEOUT 60)
+add_test(NAME ClusterChaosSmokeTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/chaos_smoke_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterChaosSmokeTest PROPERTIES TIMEOUT 120)
 add_test(NAME ClusterPrometheusScrapeTest
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_scrape_test.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

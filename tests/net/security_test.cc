@@ -1,10 +1,10 @@
 // CURVE security with real sockets on 127.0.0.1: key files, the allow-list, the ZAP handler
 // admitting only allowed keys, and every refused peer (unknown key, no key, wrong learner key)
 // receiving nothing while the refusal is counted.
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
-#include <grp.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
