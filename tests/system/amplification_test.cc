@@ -13,6 +13,7 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "common/base/resident_memory.h"
 #include "common/net/status_client.h"
 #include "tests/system/dist_harness.h"
 #include "wire.pb.h"
@@ -22,16 +23,9 @@ namespace {
 
 using testing::ConfigPath;
 using testing::LocalCluster;
+using testing::RawPeer;
 using testing::TempDir;
 using testing::WaitFor;
-
-int64_t PeakResidentKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6));
-  return -1;
-}
 
 std::string Varint(uint64_t v) {
   std::string out;
@@ -57,13 +51,10 @@ TEST(WireAmplification, SixtyMegabyteAttemptsCostLessThanTwiceTheirSize) {
                        {"train.max_wall_s=120", "train.total_env_steps=1000000000"});
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().state() != "unreachable"; }, 10000));
   const pid_t pid = cluster.learner().pid();
-  const int64_t before_kb = PeakResidentKb(pid);
+  const int64_t before_kb = PeakResidentKbOf(pid);
   ASSERT_GT(before_kb, 0);
 
-  zmq::context_t context(1);
-  zmq::socket_t peer(context, zmq::socket_type::dealer);
-  peer.set(zmq::sockopt::linger, 0);
-  peer.connect(cluster.control());
+  RawPeer peer(cluster.control());
   constexpr size_t kEntries = 30'000'000;  // 60 MB each
   const struct {
     const char* what;
@@ -111,8 +102,8 @@ TEST(WireAmplification, SixtyMegabyteAttemptsCostLessThanTwiceTheirSize) {
     const auto& attempt = attempts[i];
     const std::string& bytes = messages[i];
     // EXPECT, not ASSERT: the prober thread must be joined whatever happens.
-    const bool counted = peer.send(zmq::buffer(bytes), zmq::send_flags::none) &&
-                         WaitFor([&] { return cluster.Status().bad_messages() > bad; }, 20000);
+    const bool counted =
+        peer.Send(bytes) && WaitFor([&] { return cluster.Status().bad_messages() > bad; }, 20000);
     EXPECT_TRUE(counted) << attempt.what
                          << " was not counted as a bad message: " << cluster.LearnerLog();
     if (!counted) break;
@@ -122,7 +113,7 @@ TEST(WireAmplification, SixtyMegabyteAttemptsCostLessThanTwiceTheirSize) {
   done = true;
   prober.join();
 
-  const int64_t growth_kb = PeakResidentKb(pid) - before_kb;
+  const int64_t growth_kb = PeakResidentKbOf(pid) - before_kb;
   std::cout << "{\"message_mb\": " << message_bytes / 1e6
             << ", \"peak_rss_growth_mb\": " << growth_kb / 1e3
             << ", \"status_queries\": " << answered << ", \"slowest_status_ms\": " << slowest_ms

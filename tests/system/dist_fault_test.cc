@@ -9,6 +9,7 @@
 #include <fstream>
 #include <zmq.hpp>
 
+#include "common/base/resident_memory.h"
 #include "common/net/wire.h"
 #include "common/net/zmq_sockets.h"
 #include "tests/system/dist_harness.h"
@@ -19,6 +20,7 @@ namespace {
 using testing::ConfigPath;
 using testing::FastClusterSets;
 using testing::LocalCluster;
+using testing::RawPeer;
 using testing::TempDir;
 using testing::WaitFor;
 
@@ -29,32 +31,6 @@ std::vector<std::string> EndlessSets() {
                            "train.num_envs=2", "train.log_every_s=0.5"});
   return sets;
 }
-
-int64_t ResidentKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stoll(line.substr(6));
-  return -1;
-}
-
-// A raw peer on the control socket, sending whatever bytes a test wants.
-class RawPeer {
- public:
-  explicit RawPeer(const std::string& endpoint) : socket_(context_, zmq::socket_type::dealer) {
-    socket_.set(zmq::sockopt::linger, 0);
-    socket_.set(zmq::sockopt::sndtimeo, 2000);
-    socket_.connect(endpoint);
-  }
-  void Send(const std::string& bytes) {
-    ASSERT_TRUE(socket_.send(zmq::buffer(bytes), zmq::send_flags::none));
-  }
-  void Send(wire::Envelope envelope) { Send(EncodeEnvelope(envelope)); }
-
- private:
-  zmq::context_t context_{1};
-  zmq::socket_t socket_;
-};
 
 wire::Envelope ValidRollout() {
   Rollout r;
@@ -82,39 +58,39 @@ TEST(DistFault, BadMessagesAreCountedAndDroppedWhileTrainingGoesOn) {
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() > 5; }, 20000));
 
   RawPeer peer(cluster.control());
-  peer.Send(std::string("\xff\x01garbage that is no protobuf\x00\x13", 32));
+  ASSERT_TRUE(peer.Send(std::string("\xff\x01garbage that is no protobuf\x00\x13", 32)));
   {
     wire::Envelope wrong_version;
     wrong_version.mutable_heartbeat()->set_policy_version(1);
     wrong_version.set_protocol_version(static_cast<wire::ProtocolVersion>(99));
-    peer.Send(wrong_version.SerializeAsString());
+    ASSERT_TRUE(peer.Send(wrong_version.SerializeAsString()));
   }
   {
     wire::Envelope short_obs = ValidRollout();
     short_obs.mutable_rollout()->mutable_observations()->RemoveLast();
-    peer.Send(short_obs);
+    ASSERT_TRUE(peer.Send(short_obs));
   }
   {
     wire::Envelope nan = ValidRollout();
     nan.mutable_rollout()->set_observations(7, std::nanf(""));
-    peer.Send(nan);
+    ASSERT_TRUE(peer.Send(nan));
   }
-  peer.Send(std::string(1536 * 1024, 'x'));  // 1.5 MB, over the 1 MB limit
+  ASSERT_TRUE(peer.Send(std::string(1536 * 1024, 'x')));  // 1.5 MB, over the 1 MB limit
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() == 5; }, 10000))
       << "bad_messages " << cluster.Status().bad_messages();
 
   // A flood of oversized and garbage messages leaves the learner's memory bounded.
-  const int64_t rss_before = ResidentKb(cluster.learner().pid());
+  const int64_t rss_before = ResidentKbOf(cluster.learner().pid());
   for (int i = 0; i < 100; ++i) {
-    peer.Send(std::string(1536 * 1024, 'y'));
-    peer.Send(std::string(100, static_cast<char>(i)));
+    ASSERT_TRUE(peer.Send(std::string(1536 * 1024, 'y')));
+    ASSERT_TRUE(peer.Send(std::string(100, static_cast<char>(i))));
   }
   // Beyond twice the limit the socket itself refuses the frame (and the connection).
   RawPeer huge(cluster.control());
-  huge.Send(std::string(3 << 20, 'z'));
+  ASSERT_TRUE(huge.Send(std::string(3 << 20, 'z')));
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() >= 205; }, 20000))
       << "bad_messages " << cluster.Status().bad_messages();
-  const int64_t rss_after = ResidentKb(cluster.learner().pid());
+  const int64_t rss_after = ResidentKbOf(cluster.learner().pid());
   EXPECT_LT(rss_after - rss_before, 64 * 1024) << "learner grew from " << rss_before << " kB";
 
   const auto before = cluster.Status();

@@ -16,9 +16,12 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include <zmq.hpp>
 
 #include "common/base/child_process.h"
 #include "common/net/status_client.h"
+#include "common/net/wire.h"
+#include "wire.pb.h"
 
 namespace dronerl::testing {
 
@@ -70,6 +73,37 @@ inline std::vector<std::string> FastClusterSets() {
   return {"cluster.heartbeat_interval_ms=100", "cluster.heartbeat_liveness=5",
           "cluster.barrier_timeout_ms=1000"};
 }
+
+// A peer on the learner's control socket written from the wire alone: it sends whatever bytes
+// a test wants, and can say hello as a worker would.
+class RawPeer {
+ public:
+  explicit RawPeer(const std::string& endpoint) : socket_(context_, zmq::socket_type::dealer) {
+    socket_.set(zmq::sockopt::linger, 0);
+    socket_.set(zmq::sockopt::sndtimeo, 2000);
+    socket_.connect(endpoint);
+  }
+  bool Send(const std::string& bytes) {
+    return socket_.send(zmq::buffer(bytes), zmq::send_flags::none).has_value();
+  }
+  bool Send(wire::Envelope envelope) { return Send(EncodeEnvelope(envelope)); }
+  // Hello as a worker of `envs` envs in `role`; true when a welcome came back within 5 s.
+  bool Hello(int envs, wire::Role role, const std::string& host = "raw-peer") {
+    wire::Envelope hello;
+    hello.mutable_hello()->set_host(host);
+    hello.mutable_hello()->set_envs(envs);
+    hello.mutable_hello()->set_role(role);
+    if (!Send(hello)) return false;
+    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+    zmq::message_t welcome;
+    return zmq::poll(&item, 1, std::chrono::milliseconds(5000)) > 0 &&
+           socket_.recv(welcome).has_value();
+  }
+
+ private:
+  zmq::context_t context_{1};
+  zmq::socket_t socket_;
+};
 
 class LocalCluster {
  public:

@@ -13,6 +13,7 @@ namespace {
 
 using testing::ConfigPath;
 using testing::LocalCluster;
+using testing::RawPeer;
 using testing::TempDir;
 using testing::WaitFor;
 
@@ -39,24 +40,13 @@ TEST(ObservationBound, HugeObservationsAreBadMessagesAtTheLearner) {
   cluster.StartLearner(ConfigPath("smoke.yaml"),
                        {"train.max_wall_s=60", "a2c.n_steps=5", "a2c.max_abs_observation=1000",
                         "cluster.min_workers=2"});  // never trains: the peer's rollouts only
-  zmq::context_t context(1);
-  zmq::socket_t peer(context, zmq::socket_type::dealer);
-  peer.set(zmq::sockopt::linger, 0);
-  peer.connect(cluster.control());
-  wire::Envelope hello;
-  hello.mutable_hello()->set_host("bound-test");
-  hello.mutable_hello()->set_envs(2);
-  hello.mutable_hello()->set_role(wire::ROLE_TRAIN);
-  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(hello)), zmq::send_flags::none));
-  zmq::message_t welcome;
-  zmq::pollitem_t item{peer.handle(), 0, ZMQ_POLLIN, 0};
-  ASSERT_GT(zmq::poll(&item, 1, std::chrono::milliseconds(5000)), 0) << "no welcome";
-  ASSERT_TRUE(peer.recv(welcome));
+  RawPeer peer(cluster.control());
+  ASSERT_TRUE(peer.Hello(2, wire::ROLE_TRAIN, "bound-test")) << "no welcome";
 
   const uint32_t before = cluster.Status().bad_messages();
   wire::Envelope within = RolloutWithObservation(999.0f), beyond = RolloutWithObservation(1e6f);
-  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(within)), zmq::send_flags::none));
-  ASSERT_TRUE(peer.send(zmq::buffer(EncodeEnvelope(beyond)), zmq::send_flags::none));
+  ASSERT_TRUE(peer.Send(within));
+  ASSERT_TRUE(peer.Send(beyond));
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() >= before + 1; }, 5000));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const wire::StatusReport status = cluster.Status();

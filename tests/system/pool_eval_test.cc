@@ -92,10 +92,11 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
     // Tasks of 10 routes on 2 workers: the third task is assigned only after a first result
     // came in, so at least one partial count (10, or 20 when two results share a poll)
     // reaches the client before the job ends.
-    if (agent == "policy")
+    if (agent == "policy") {
       EXPECT_TRUE(pool_out.find("eval policy (pool): 10/24 routes") != std::string::npos ||
                   pool_out.find("eval policy (pool): 20/24 routes") != std::string::npos)
           << pool_out;
+    }
     EXPECT_NE(local_out.find("eval " + agent + ": " + all), std::string::npos) << local_out;
     const std::string pool_csv = ReadFile(dir / (agent + "_pool.csv"));
     EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), std::stoi(count)) << agent;
