@@ -18,6 +18,7 @@ struct TypeName {
     if constexpr (std::is_floating_point_v<T>) return "a number";
     if constexpr (std::is_same_v<T, std::string>) return "a string";
     if constexpr (std::is_same_v<T, std::vector<int>>) return "a list of integers";
+    if constexpr (std::is_same_v<T, std::vector<double>>) return "a list of numbers";
     return "a value";
   }
 };
@@ -51,9 +52,10 @@ class YamlReader {
     if (node_ && node_.IsMap() && node_[name]) {
       const YAML::Node child = node_[name];
       try {
-        if constexpr (std::is_same_v<T, std::vector<int>>) {
+        if constexpr (std::is_same_v<T, std::vector<int>> ||
+                      std::is_same_v<T, std::vector<double>>) {
           if (!child.IsSequence()) throw YAML::Exception(YAML::Mark(), "not a sequence");
-          value = child.as<std::vector<int>>();
+          value = child.as<T>();
         } else {
           if (!child.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
           value = child.as<T>();
@@ -105,6 +107,8 @@ class YamlWriter {
     out_ << YAML::Key << name << YAML::Value;
     if constexpr (std::is_same_v<T, std::vector<int>>) {
       out_ << YAML::Flow << value;
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      out_ << YAML::Flow << YAML::Precision(17) << value;
     } else if constexpr (std::is_floating_point_v<T>) {
       out_ << YAML::Precision(17) << value;
     } else {

@@ -38,7 +38,8 @@ std::string ToConfigString(const T& value) {
   std::ostringstream out;
   if constexpr (std::is_same_v<T, bool>) {
     out << (value ? "true" : "false");
-  } else if constexpr (std::is_same_v<T, std::vector<int>>) {
+  } else if constexpr (std::is_same_v<T, std::vector<int>> ||
+                       std::is_same_v<T, std::vector<double>>) {
     out << "[";
     for (size_t i = 0; i < value.size(); ++i) out << (i ? ", " : "") << value[i];
     out << "]";
@@ -90,6 +91,27 @@ inline auto PositiveList() {
     if (v.empty()) return "must have at least one element";
     for (int x : v)
       if (x <= 0) return "every element must be > 0";
+    return "";
+  };
+}
+
+// Exactly three finite numbers: a vector in x, y, z.
+inline auto Vector3() {
+  return [](const std::vector<double>& v) -> std::string {
+    if (v.size() != 3) return "must be [x, y, z]: three numbers";
+    for (double x : v)
+      if (!std::isfinite(x)) return "every element must be a finite number";
+    return "";
+  };
+}
+
+// [x, y, z] of length 1 (within 1e-3, so rounded decimals pass; users normalise it).
+inline auto UnitVector3() {
+  return [](const std::vector<double>& v) -> std::string {
+    if (const std::string problem = Vector3()(v); !problem.empty()) return problem;
+    const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (std::abs(norm - 1.0) > 1e-3)
+      return "must be a unit vector (its length is " + ToConfigString(norm) + ")";
     return "";
   };
 }

@@ -70,6 +70,9 @@ void EnvOptions::Validate() const {
           episode.max_flight_s, "must be >= one control step (1 / drone.control_hz)");
   Require(reward.target_radius_m > drone.radius_m, "reward.target_radius_m", reward.target_radius_m,
           "must be > drone.radius_m");
+  // Wind pushes the drone through its drag alone.
+  Require(!wind.enabled() || drone.drag_per_s > 0, "drone.drag_per_s", drone.drag_per_s,
+          "must be > 0 when env.wind is on (the wind acts through the drone's drag)");
   // Route capacity needs the generated town: World::Build checks it (common/sim/world.cc).
 }
 

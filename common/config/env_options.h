@@ -6,6 +6,7 @@
 
 #include "common/config/cartpole_options.h"
 #include "common/config/config_fields.h"
+#include "common/config/wind_options.h"
 #include "common/config/world_options.h"
 
 namespace dronerl {
@@ -18,6 +19,7 @@ struct EnvOptions {
   SensorOptions sensors;
   RewardOptions reward;
   EpisodeOptions episode;
+  WindOptions wind;
   CartPoleOptions cartpole;
 
   template <class V>
@@ -29,6 +31,7 @@ struct EnvOptions {
     v.Section("sensors", sensors);
     v.Section("reward", reward);
     v.Section("episode", episode);
+    v.Section("wind", wind);
     v.Section("cartpole", cartpole);
   }
   void Validate() const;  // cross-section checks (zones inside the world, ...): env_options.cc

@@ -117,9 +117,13 @@ struct DroneOptions {
   double max_tilt_deg = 30.0;             // pitch/roll limit; bounds horizontal acceleration too
   double velocity_gain_per_s = 2.0;       // commanded accel = gain * (set-point - velocity)
   double attitude_time_constant_s = 0.1;  // pitch/roll follow their command with this lag
-  double drag_per_s = 0.05;               // linear drag: accel -= drag * velocity
-  double control_hz = 10.0;               // decisions per simulated second
-  int physics_steps_per_control = 5;      // physics at control_hz * this
+  double drag_per_s = 0.05;               // linear drag: accel -= drag * (velocity - wind velocity)
+  // Integral action on the velocity error, so the set-point is held under a steady wind
+  // (env.wind); it integrates only while the command stays within max_accel_mps2, so it does
+  // not wind up. 0: none (the paper's P controller).
+  double velocity_integral_gain_per_s2 = 0.0;
+  double control_hz = 10.0;           // decisions per simulated second
+  int physics_steps_per_control = 5;  // physics at control_hz * this
 
   template <class V>
   void Visit(V& v) {
@@ -131,6 +135,7 @@ struct DroneOptions {
     v.Field("velocity_gain_per_s", velocity_gain_per_s, Positive());
     v.Field("attitude_time_constant_s", attitude_time_constant_s, Positive());
     v.Field("drag_per_s", drag_per_s, NonNegative());
+    v.Field("velocity_integral_gain_per_s2", velocity_integral_gain_per_s2, NonNegative());
     v.Field("control_hz", control_hz, Positive());
     v.Field("physics_steps_per_control", physics_steps_per_control, Positive());
   }

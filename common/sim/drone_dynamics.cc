@@ -24,6 +24,7 @@ void DroneDynamics::Reset(const Eigen::Vector3d& position) {
   state_ = DroneState{};
   state_.position = position;
   setpoint_.setZero();
+  velocity_error_integral_.setZero();
 }
 
 void DroneDynamics::ApplyAction(int action) {
@@ -51,11 +52,19 @@ void DroneDynamics::ClampSetpoint() {
   if (norm > options_.max_speed_mps) setpoint_ *= options_.max_speed_mps / norm;
 }
 
-void DroneDynamics::PhysicsStep() {
+void DroneDynamics::PhysicsStep(const Eigen::Vector3d& air_velocity_mps) {
   // 1. The controller's acceleration command, within max_accel and the tilt limit.
-  // The drag term is fed forward so the set-point is held exactly in steady flight.
+  // The drag term is fed forward so the set-point is held exactly in steady flight in still air.
   Eigen::Vector3d accel = options_.velocity_gain_per_s * (setpoint_ - state_.velocity) +
                           options_.drag_per_s * state_.velocity;
+  if (options_.velocity_integral_gain_per_s2 > 0) {
+    // Conditional integration against wind-up: the integral grows only while the command it
+    // feeds stays within max_accel, so a big set-point change does not charge it.
+    const double ki = options_.velocity_integral_gain_per_s2;
+    const Eigen::Vector3d grown = velocity_error_integral_ + dt_ * (setpoint_ - state_.velocity);
+    if ((accel + ki * grown).norm() <= options_.max_accel_mps2) velocity_error_integral_ = grown;
+    accel += ki * velocity_error_integral_;
+  }
   const double accel_norm = accel.norm();
   if (accel_norm > options_.max_accel_mps2) accel *= options_.max_accel_mps2 / accel_norm;
   // Thrust per unit mass needed: accel + gravity; its tilt from vertical is bounded.
@@ -73,13 +82,13 @@ void DroneDynamics::PhysicsStep() {
   state_.roll_rad += attitude_blend_ * (roll_cmd - state_.roll_rad);
 
   // 3. Thrust along the actual body z axis (R = Ry(pitch) Rx(roll), yaw 0), sized to hold the
-  // commanded vertical acceleration; gravity and drag.
+  // commanded vertical acceleration; gravity and the drag of the air-relative velocity.
   const double sp = std::sin(state_.pitch_rad), cp = std::cos(state_.pitch_rad);
   const double sr = std::sin(state_.roll_rad), cr = std::cos(state_.roll_rad);
   const Eigen::Vector3d body_z(cr * sp, -sr, cr * cp);
   const double magnitude = thrust.z() / body_z.z();
   const Eigen::Vector3d actual = magnitude * body_z - Eigen::Vector3d(0, 0, kGravityMps2) -
-                                 options_.drag_per_s * state_.velocity;
+                                 options_.drag_per_s * (state_.velocity - air_velocity_mps);
 
   // 4. Semi-implicit Euler.
   state_.velocity += dt_ * actual;

@@ -46,8 +46,14 @@ class DroneDynamics {
   // Throws std::invalid_argument when a component is not finite.
   void SetVelocitySetpoint(const Eigen::Vector3d& setpoint_mps);
 
-  // Advances the motion by one physics step of physics_dt_s().
-  void PhysicsStep();
+  // Advances the motion by one physics step of physics_dt_s() in still air.
+  void PhysicsStep() { PhysicsStep(Eigen::Vector3d::Zero()); }
+
+  // The same in air moving at `air_velocity_mps` (world frame, env.wind): the drag acts on the
+  // velocity relative to the air. The controller does not know the wind: it feeds forward the
+  // drag of the ground velocity, and only its integral term (drone.velocity_integral_gain_per_s2)
+  // learns a steady wind from the velocity error.
+  void PhysicsStep(const Eigen::Vector3d& air_velocity_mps);
 
   const DroneState& state() const { return state_; }
   const Eigen::Vector3d& setpoint() const { return setpoint_; }
@@ -64,6 +70,7 @@ class DroneDynamics {
   double attitude_blend_;  // fraction of the attitude error closed per physics step
   DroneState state_;
   Eigen::Vector3d setpoint_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_error_integral_ = Eigen::Vector3d::Zero();  // m, since Reset
 };
 
 }  // namespace dronerl

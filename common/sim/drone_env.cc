@@ -1,4 +1,5 @@
-// DroneEnv: the drone, its two range sensors and its own CollisionWorld on a shared World.
+// DroneEnv: the drone, its wind, its two range sensors and its own CollisionWorld on a shared
+// World.
 #include "common/sim/drone_env.h"
 
 #include <algorithm>
@@ -27,6 +28,7 @@ DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const Tra
       collision_(std::in_place, home_->town()),
       history_(static_cast<size_t>(observation_size_ - kDroneObservationSize)),
       drone_(options_.drone),
+      wind_(options_.wind, drone_.physics_dt_s()),
       front_(RangeSensor::Front(options_.sensors)),
       bottom_(RangeSensor::Bottom(options_.sensors)),
       control_dt_s_(1.0 / options_.drone.control_hz) {}
@@ -64,8 +66,9 @@ void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> o
   CheckObsSize(obs);
   route_ = route;
   drone_.Reset(route.start);
-  front_.SeedNoise(Mix(noise_seed ^ 0x66726f6e74ULL));     // "front"
-  bottom_.SeedNoise(Mix(noise_seed ^ 0x626f74746f6dULL));  // "bottom"
+  front_.SeedNoise(Mix(noise_seed ^ 0x66726f6e74ULL));                // "front"
+  bottom_.SeedNoise(Mix(noise_seed ^ 0x626f74746f6dULL));             // "bottom"
+  if (wind_.enabled()) wind_.Reset(Mix(noise_seed ^ 0x77696e64ULL));  // "wind"
   sim_time_s_ = 0.0;
   distance_to_target_m_ = (route.target - route.start).norm();
   running_ = true;
@@ -105,7 +108,11 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
   const double dt = drone_.physics_dt_s();
   for (int i = 0; i < options_.drone.physics_steps_per_control; ++i) {
     const Eigen::Vector3d before = drone_.state().position;
-    drone_.PhysicsStep();
+    if (wind_.enabled()) {
+      drone_.PhysicsStep(wind_.Step());
+    } else {
+      drone_.PhysicsStep();  // still air: the paper's world
+    }
     summary_.path_length_m += (drone_.state().position - before).norm();
     sim_time_s_ += dt;
     outcome = CheckPhysicsStep();

@@ -23,6 +23,7 @@
 #include "common/sim/env.h"
 #include "common/sim/range_sensor.h"
 #include "common/sim/training_towns.h"
+#include "common/sim/wind.h"
 #include "common/sim/world.h"
 
 namespace dronerl {
@@ -92,6 +93,7 @@ class DroneEnv : public Env {
   const Eigen::Vector3d& position() const { return drone_.state().position; }
   const Eigen::Vector3d& velocity() const { return drone_.state().velocity; }
   const Eigen::Vector3d& setpoint() const { return drone_.setpoint(); }
+  const Wind& wind() const { return wind_; }  // env.wind: the air at the last physics step
   const Route& route() const { return route_; }
   double sim_time_s() const { return sim_time_s_; }
   double control_dt_s() const { return control_dt_s_; }
@@ -116,6 +118,7 @@ class DroneEnv : public Env {
   std::optional<CollisionWorld> collision_;
   std::vector<float> history_;  // the previous frames, newest first
   DroneDynamics drone_;
+  Wind wind_;
   RangeSensor front_;
   RangeSensor bottom_;
   Route route_;

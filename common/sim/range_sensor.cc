@@ -10,27 +10,7 @@ RangeSensor::RangeSensor(const SensorOptions& options, const Eigen::Vector3d& di
     : options_(options), direction_body_(direction_body.normalized()) {}
 
 void RangeSensor::SeedNoise(uint64_t seed) {
-  rng_state_ = seed;
-  has_spare_ = false;
-}
-
-double RangeSensor::Gaussian() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_gaussian_;
-  }
-  auto next_uniform = [this] {  // SplitMix64 -> (0, 1]
-    uint64_t z = (rng_state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 1.0) * 0x1.0p-53;
-  };
-  const double radius = std::sqrt(-2.0 * std::log(next_uniform()));
-  const double angle = 2.0 * 3.14159265358979323846 * next_uniform();
-  spare_gaussian_ = radius * std::sin(angle);
-  has_spare_ = true;
-  return radius * std::cos(angle);
+  noise_.Seed(seed);
 }
 
 Eigen::Vector3d RangeSensor::DirectionWorld(const DroneState& state) const {
@@ -53,7 +33,7 @@ double RangeSensor::ExactDistance(const CollisionWorld& world, const Eigen::Vect
 double RangeSensor::Measure(const CollisionWorld& world, const DroneState& state) {
   double d = ExactDistance(world, state.position, DirectionWorld(state));
   if (options_.noise && options_.noise_sigma_m > 0 && d < options_.range_max_m)
-    d += options_.noise_sigma_m * Gaussian();
+    d += options_.noise_sigma_m * noise_.Next();
   return std::clamp(d, options_.range_min_m, options_.range_max_m);
 }
 

@@ -9,6 +9,7 @@
 #include "common/config/world_options.h"
 #include "common/sim/collision_world.h"
 #include "common/sim/drone_dynamics.h"
+#include "common/sim/gaussian_stream.h"
 
 namespace dronerl {
 
@@ -39,13 +40,9 @@ class RangeSensor {
   Eigen::Vector3d DirectionWorld(const DroneState& state) const;
 
  private:
-  double Gaussian();  // standard normal, from our own generator (same on every platform)
-
   SensorOptions options_;
   Eigen::Vector3d direction_body_;
-  uint64_t rng_state_ = 0;     // SplitMix64: 8 bytes, cheap to seed at every Reset
-  double spare_gaussian_ = 0;  // Box-Muller makes two normals per draw
-  bool has_spare_ = false;
+  GaussianStream noise_;
 };
 
 }  // namespace dronerl
