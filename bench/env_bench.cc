@@ -39,6 +39,13 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+std::vector<RangeSensor> RangeSensors(const SensorOptions& options) {
+  std::vector<RangeSensor> sensors;
+  for (const RangeSensorOptions& r : options.range)
+    sensors.emplace_back(options, Eigen::Vector3d(r.direction[0], r.direction[1], r.direction[2]));
+  return sensors;
+}
+
 // The raw loop: what DroneEnv::Step does in Bullet and in the dynamics, with no env logic.
 class RawLoop {
  public:
@@ -47,8 +54,7 @@ class RawLoop {
         options_(world.options()),
         collision_(world.town()),
         drone_(options_.drone),
-        front_(RangeSensor::Front(options_.sensors)),
-        bottom_(RangeSensor::Bottom(options_.sensors)),
+        range_(RangeSensors(options_.sensors)),
         max_steps_(
             static_cast<long long>(options_.episode.max_flight_s * options_.drone.control_hz)) {
     Restart();
@@ -63,13 +69,12 @@ class RawLoop {
       ended = collision_.SphereContact(p, options_.drone.radius_m).kind != ContactKind::kNone ||
               !world_.town().limits.Contains(p);
     }
-    // The sensors' two rays, along the same attitude-dependent directions as the env's.
+    // The suite's rays, along the same attitude-dependent directions as the env's.
     const DroneState& s = drone_.state();
     const double range = options_.sensors.range_max_m;
-    sink_ +=
-        collision_.RayCast(s.position, s.position + range * front_.DirectionWorld(s)).has_value();
-    sink_ +=
-        collision_.RayCast(s.position, s.position + range * bottom_.DirectionWorld(s)).has_value();
+    for (const RangeSensor& sensor : range_)
+      sink_ +=
+          collision_.RayCast(s.position, s.position + range * sensor.DirectionWorld(s)).has_value();
     if (ended || ++steps_in_episode_ >= max_steps_) Restart();
   }
 
@@ -86,8 +91,7 @@ class RawLoop {
   const EnvOptions& options_;
   CollisionWorld collision_;
   DroneDynamics drone_;
-  RangeSensor front_;  // only for their ray directions
-  RangeSensor bottom_;
+  std::vector<RangeSensor> range_;  // env.sensors.range, only for their ray directions
   Rng rng_;
   long long max_steps_;
   long long steps_in_episode_ = 0;
@@ -137,7 +141,7 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   result.steps_per_sec_wall = result.env_steps / env_total;
   result.raw_steps_per_sec_wall = result.raw_steps / raw_total;
   result.physics_steps_per_control_step = options.drone.physics_steps_per_control;
-  result.rays_per_step = 2;
+  result.rays_per_step = static_cast<int>(options.sensors.range.size());
 
   // Flights through the town: the velocity set-point points at the target.
   {

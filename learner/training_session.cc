@@ -48,10 +48,21 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
       learner_threads > 0 ? learner_threads : config_.cluster.learner_threads);
   if (resume) {
     proto::Checkpoint checkpoint;
+    std::string newest_refusal;  // why the newest file was refused, for the error below
     const auto path = store_.LoadNewest(
-        [&](const proto::Checkpoint& c) { return CheckCheckpointFits(c, *learner_); }, &checkpoint);
+        [&](const proto::Checkpoint& c) {
+          // The observation first: a suite of another size would also fail the network's
+          // shape, but this names the sensors.
+          Status s = CheckCheckpointObservation(c, config_.env);
+          if (s.ok()) s = CheckCheckpointFits(c, *learner_);
+          if (!s.ok() && newest_refusal.empty()) newest_refusal = s.message();
+          return s;
+        },
+        &checkpoint);
     if (!path)
-      throw std::runtime_error("--resume: no loadable checkpoint in " + store_.dir().string());
+      throw std::runtime_error(
+          "--resume: no loadable checkpoint in " + store_.dir().string() +
+          (newest_refusal.empty() ? "" : " (the newest: " + newest_refusal + ")"));
     RestoreCheckpoint(checkpoint, learner_.get(), &counters_, &window_);
     store_.AdoptSeries(counters_.iterations);
     wall_before_s_ = counters_.wall_s;

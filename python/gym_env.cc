@@ -20,9 +20,13 @@ ObservationBounds GymEnv::bounds() const {
                       std::vector<float>(observation_size(), kInf)};
   if (drone_ != nullptr) {
     const auto& sensors = config_.env.sensors;
-    for (int i : {kObsFront, kObsBottom}) {
-      b.low[i] = static_cast<float>(sensors.range_min_m);
-      b.high[i] = static_cast<float>(sensors.range_max_m);
+    // Every frame's range sensors (observation_layout.h).
+    const int frame = DroneFrameSize(config_.env);
+    for (int start = 0; start < observation_size(); start += frame) {
+      for (int i = kDroneStateSize; i < frame; ++i) {
+        b.low[start + i] = static_cast<float>(sensors.range_min_m);
+        b.high[start + i] = static_cast<float>(sensors.range_max_m);
+      }
     }
   }
   return b;

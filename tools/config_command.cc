@@ -1,9 +1,11 @@
-// `dronerl config --config FILE [--set k=v]...`: validates a config and prints it resolved.
+// `dronerl config --config FILE [--set k=v]...`: validates a config and prints it resolved,
+// then the drone's observation layout as YAML comments.
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "common/config/config.h"
+#include "common/sim/observation_layout.h"
 #include "tools/commands.h"
 
 namespace dronerl {
@@ -15,7 +17,10 @@ void AddConfigCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--config", *path, "YAML config file")->required();
   cmd->add_option("--set", *sets, "override a field: section.key=value (repeatable)");
   cmd->callback([=] {
-    std::cout << ConfigToYaml(LoadConfig(*path, *sets));
+    const Config config = LoadConfig(*path, *sets);
+    std::cout << ConfigToYaml(config);
+    // The observation this config gives, as comments, so the output still loads as a config.
+    if (config.env.kind == "drone") std::cout << DescribeObservationLayout(config.env);
     *exit_code = 0;
   });
 }

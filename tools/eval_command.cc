@@ -26,6 +26,7 @@
 #include "common/config/config.h"
 #include "common/net/socket_security.h"
 #include "common/rl/checkpoint.h"
+#include "common/rl/training_state.h"
 #include "common/sim/env_factory.h"
 #include "tools/commands.h"
 #include "tools/pool_eval_client.h"
@@ -103,6 +104,12 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     if (config.env.kind != "drone")
       throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
                                config.env.kind);
+    if (!astar && !f->checkpoint.empty() && !f->config.empty()) {
+      // The policy must read the observation this config's sensors give.
+      if (const Status s = CheckCheckpointObservation(checkpoint, config.env); !s.ok())
+        throw std::runtime_error("checkpoint " + f->checkpoint + " does not fit " + f->config +
+                                 ": " + s.message());
+    }
     auto policy = std::make_shared<PolicySnapshot>();
     if (!astar && !f->checkpoint.empty()) {
       if (const Status s = FromProto(checkpoint.weights(), policy.get()); !s.ok())

@@ -10,13 +10,12 @@ PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy)
       obs_(static_cast<size_t>(policy_->net.shape().obs_size)),
       norm_obs_(obs_.size()) {
   const NetworkShape& shape = policy_->net.shape();
-  // A drone observation is a whole number of 12-float frames (env.sensors.history).
-  if (shape.obs_size <= 0 || shape.obs_size % kDroneObservationSize != 0 ||
-      shape.action_count != kDroneActionCount)
-    throw std::invalid_argument("the policy (" + shape.ToString() +
-                                ") does not fit the drone (obs a multiple of " +
-                                std::to_string(kDroneObservationSize) + ", actions " +
-                                std::to_string(kDroneActionCount) + ")");
+  // A drone frame holds the state and the suite's range sensors (observation_layout.h); Fly
+  // checks the whole size against the env it flies.
+  if (shape.obs_size < kDroneStateSize || shape.action_count != kDroneActionCount)
+    throw std::invalid_argument(
+        "the policy (" + shape.ToString() + ") does not fit the drone (obs at least " +
+        std::to_string(kDroneStateSize) + ", actions " + std::to_string(kDroneActionCount) + ")");
 }
 
 RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
@@ -24,7 +23,7 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
     throw std::invalid_argument("the policy takes " + std::to_string(obs_.size()) +
                                 " observation floats, the drone env gives " +
                                 std::to_string(env.observation_size()) +
-                                " (env.sensors.history differs from the training config)");
+                                " (env.sensors.range or history differs from the training config)");
   env.Reset(route, noise_seed, obs_);
   trajectory_.clear();
   StepResult step;

@@ -78,6 +78,29 @@ class YamlReader {
     ValidateIfPresent(section);
   }
 
+  // A list of sections (e.g. env.sensors.range): each element a mapping read like a section,
+  // named key[i] in errors. A missing key keeps the default list; a given one replaces it.
+  template <class S>
+  void List(const char* name, std::vector<S>& items) {
+    used_.insert(name);
+    if (!node_ || !node_.IsMap() || !node_[name]) return;
+    const std::string key = prefix_ + name;
+    const YAML::Node child = node_[name];
+    if (!child.IsSequence()) throw ConfigError(key, Describe(child), "must be a list of mappings");
+    std::vector<S> read;
+    for (size_t i = 0; i < child.size(); ++i) {
+      const std::string element = key + "[" + std::to_string(i) + "]";
+      if (!child[i].IsMap()) throw ConfigError(element, Describe(child[i]), "must be a mapping");
+      S item;
+      YamlReader sub(child[i], element + ".");
+      item.Visit(sub);
+      sub.RejectUnknownKeys();
+      ValidateIfPresent(item);
+      read.push_back(std::move(item));
+    }
+    items = std::move(read);
+  }
+
   void RejectUnknownKeys() const {
     if (!node_ || !node_.IsMap()) return;
     for (const auto& kv : node_) {
@@ -120,6 +143,16 @@ class YamlWriter {
     out_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
     section.Visit(*this);
     out_ << YAML::EndMap;
+  }
+  template <class S>
+  void List(const char* name, std::vector<S>& items) {
+    out_ << YAML::Key << name << YAML::Value << YAML::BeginSeq;
+    for (S& item : items) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      item.Visit(*this);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
   }
 
  private:

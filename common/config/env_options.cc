@@ -2,6 +2,7 @@
 // failure is a ConfigError naming the key, its value and what it must satisfy.
 #include "common/config/env_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -57,6 +58,22 @@ void EnvOptions::Validate() const {
   // Sensors.
   Require(sensors.range_min_m < sensors.range_max_m, "sensors.range_min_m", sensors.range_min_m,
           "must be < sensors.range_max_m");
+  const auto& range = sensors.range;
+  if (range.size() > kMaxRangeSensors)
+    throw ConfigError("env.sensors.range", std::to_string(range.size()) + " sensors",
+                      "at most " + std::to_string(kMaxRangeSensors) + " range sensors");
+  for (size_t i = 0; i < range.size(); ++i) {
+    for (size_t j = 0; j < i; ++j)
+      if (range[j].name == range[i].name)
+        throw ConfigError("env.sensors.range[" + std::to_string(i) + "].name", range[i].name,
+                          "repeats env.sensors.range[" + std::to_string(j) +
+                              "]'s name (each sensor needs its own)");
+  }
+  const bool has_front = std::any_of(range.begin(), range.end(),
+                                     [](const RangeSensorOptions& r) { return r.name == "front"; });
+  Require(reward.proximity_penalty == 0 || has_front, "reward.proximity_penalty",
+          reward.proximity_penalty,
+          "reads the range sensor named front, and env.sensors.range has none");
 
   // Physics: at top speed one physics step moves less than the drone's radius, so no
   // collision slips between two checks.

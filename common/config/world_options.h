@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/config/config_fields.h"
+#include "common/config/range_sensor_options.h"
 
 namespace dronerl {
 
@@ -141,9 +142,12 @@ struct DroneOptions {
   }
 };
 
-// Forward and downward distance sensors (range_sensor.h) and the A* agent's LiDAR (lidar.h).
+// The range sensors (range_sensor.h; the paper's front and bottom ones by default) and the A*
+// agent's LiDAR (lidar.h).
 struct SensorOptions {
-  double range_min_m = 0.2;  // AirSim's distance-sensor defaults
+  // The range sensors, in observation order: a name and a body-frame direction each.
+  std::vector<RangeSensorOptions> range = PaperRangeSensors();
+  double range_min_m = 0.2;  // AirSim's distance-sensor defaults, shared by every range sensor
   double range_max_m = 40.0;
   double noise_sigma_m = 0.2;
   bool noise = true;       // false: exact readings
@@ -152,11 +156,12 @@ struct SensorOptions {
   double lidar_range_m = 40.0;
   double lidar_hz = 10.0;  // how often the A* agent scans (simulated)
   // Observation history: the observation holds the current frame and the history - 1
-  // previous ones, newest first (12 * history floats); 1 is the paper's observation.
+  // previous ones, newest first (frame size * history floats); 1 is the paper's observation.
   int history = 1;
 
   template <class V>
   void Visit(V& v) {
+    v.List("range", range);
     v.Field("range_min_m", range_min_m, NonNegative());
     v.Field("range_max_m", range_max_m, Positive());
     v.Field("noise_sigma_m", noise_sigma_m, NonNegative());

@@ -3,7 +3,9 @@
 
 #include <stdexcept>
 
+#include "common/config/config.h"
 #include "common/rl/policy_weights.h"
+#include "common/sim/observation_layout.h"
 
 namespace dronerl {
 
@@ -50,6 +52,25 @@ Status CheckCheckpointFits(const proto::Checkpoint& c, const A2CLearner& learner
   if (c.counters().env_steps() < 0 || c.counters().iterations() < 0)
     return Status::InvalidArgument("negative counters");
   return Status::Ok();
+}
+
+Status CheckCheckpointObservation(const proto::Checkpoint& c, const EnvOptions& configured) {
+  if (c.config_yaml().empty()) return Status::Ok();
+  EnvOptions trained;
+  try {
+    trained = ParseConfig(c.config_yaml(), "the checkpoint's saved config").env;
+  } catch (const ConfigError& e) {
+    return Status::InvalidArgument(e.what());
+  }
+  if (trained.kind != configured.kind)
+    return Status::Mismatch("its policy was trained on env.kind " + trained.kind +
+                            ", this config is " + configured.kind);
+  if (trained.kind != "drone") return Status::Ok();
+  const std::string was = ObservationLayoutKey(trained), now = ObservationLayoutKey(configured);
+  if (was == now) return Status::Ok();
+  return Status::Mismatch(
+      "its policy reads another observation (env.sensors.range or history differs): trained on " +
+      was + "; this config gives " + now);
 }
 
 void RestoreCheckpoint(const proto::Checkpoint& c, A2CLearner* learner, TrainingCounters* counters,

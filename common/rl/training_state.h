@@ -6,6 +6,7 @@
 
 #include "checkpoint.pb.h"
 #include "common/base/status.h"
+#include "common/config/env_options.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/training_progress.h"
 
@@ -25,6 +26,15 @@ proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounte
 // Ok when `checkpoint` can be restored into `learner` (same architecture, sizes, finite), else
 // why not (Mismatch or InvalidArgument). Used as the CheckpointStore::LoadNewest filter.
 Status CheckCheckpointFits(const proto::Checkpoint& checkpoint, const A2CLearner& learner);
+
+// Ok when the policy in `checkpoint` reads the observation that `configured` gives: the same
+// env kind and, for the drone, the same range sensors (names and body directions, in order)
+// and history, judged by the run's config saved in the checkpoint (ObservationLayoutKey,
+// common/sim/observation_layout.h). Mismatch names both layouts; a saved config that does not
+// load is InvalidArgument. A checkpoint without a saved config is not judged here (its sizes
+// still are, by CheckCheckpointFits and the agents).
+Status CheckCheckpointObservation(const proto::Checkpoint& checkpoint,
+                                  const EnvOptions& configured);
 
 // Restores everything; call only after CheckCheckpointFits returned Ok. Throws
 // std::invalid_argument otherwise.

@@ -1,5 +1,4 @@
-// DroneEnv: the drone, its wind, its two range sensors and its own CollisionWorld on a shared
-// World.
+// DroneEnv: the drone, its wind, its range sensors and its own CollisionWorld on a shared World.
 #include "common/sim/drone_env.h"
 
 #include <algorithm>
@@ -17,6 +16,30 @@ uint64_t Mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// A range sensor's noise stream tag: its name's first 8 bytes packed big-endian (so "front" and
+// "bottom" keep the paper suite's streams), the next 8 mixed in.
+uint64_t NoiseTag(const std::string& name) {
+  uint64_t head = 0, tail = 0;
+  for (size_t i = 0; i < name.size(); ++i) {
+    uint64_t& part = i < 8 ? head : tail;
+    part = (part << 8) | static_cast<unsigned char>(name[i]);
+  }
+  return name.size() > 8 ? head ^ Mix(tail) : head;
+}
+
+std::vector<RangeSensor> MakeRangeSensors(const SensorOptions& options) {
+  std::vector<RangeSensor> sensors;
+  for (const RangeSensorOptions& r : options.range)
+    sensors.emplace_back(options, Eigen::Vector3d(r.direction[0], r.direction[1], r.direction[2]));
+  return sensors;
+}
+
+int FrontIndex(const SensorOptions& options) {
+  for (size_t i = 0; i < options.range.size(); ++i)
+    if (options.range[i].name == "front") return static_cast<int>(i);
+  return -1;
+}
+
 }  // namespace
 
 DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const TrainingTowns> towns)
@@ -26,11 +49,12 @@ DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const Tra
       options_(home_->options()),
       observation_size_(DroneObservationSize(options_)),
       collision_(std::in_place, home_->town()),
-      history_(static_cast<size_t>(observation_size_ - kDroneObservationSize)),
+      history_(static_cast<size_t>(observation_size_ - DroneFrameSize(options_))),
       drone_(options_.drone),
       wind_(options_.wind, drone_.physics_dt_s()),
-      front_(RangeSensor::Front(options_.sensors)),
-      bottom_(RangeSensor::Bottom(options_.sensors)),
+      range_(MakeRangeSensors(options_.sensors)),
+      front_index_(FrontIndex(options_.sensors)),
+      frame_size_(DroneFrameSize(options_)),
       control_dt_s_(1.0 / options_.drone.control_hz) {}
 
 void DroneEnv::CheckObsSize(std::span<float> obs) const {
@@ -66,8 +90,8 @@ void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> o
   CheckObsSize(obs);
   route_ = route;
   drone_.Reset(route.start);
-  front_.SeedNoise(Mix(noise_seed ^ 0x66726f6e74ULL));                // "front"
-  bottom_.SeedNoise(Mix(noise_seed ^ 0x626f74746f6dULL));             // "bottom"
+  for (size_t i = 0; i < range_.size(); ++i)
+    range_[i].SeedNoise(Mix(noise_seed ^ NoiseTag(options_.sensors.range[i].name)));
   if (wind_.enabled()) wind_.Reset(Mix(noise_seed ^ 0x77696e64ULL));  // "wind"
   sim_time_s_ = 0.0;
   distance_to_target_m_ = (route.target - route.start).norm();
@@ -149,7 +173,9 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
       break;
   }
   WriteObservation(obs, /*first=*/false);
-  reward -= ShapingPenalty(obs[kObsFront]);
+  // Config validation guarantees a front sensor whenever the proximity penalty is on.
+  reward -= ShapingPenalty(front_index_ >= 0 ? obs[kObsFirstRange + front_index_]
+                                             : static_cast<float>(options_.sensors.range_max_m));
   result.reward = static_cast<float>(reward);
   result.outcome = outcome;
   result.truncated = outcome == Outcome::kTimeout;
@@ -196,12 +222,12 @@ void DroneEnv::WriteObservation(std::span<float> obs, bool first) {
   obs[kObsYaw] = static_cast<float>(s.yaw_rad);
   obs[kObsRoll] = static_cast<float>(s.roll_rad);
   obs[kObsAltitude] = static_cast<float>(s.position.z());
-  obs[kObsFront] = static_cast<float>(front_.Measure(*collision_, s));
-  obs[kObsBottom] = static_cast<float>(bottom_.Measure(*collision_, s));
+  for (size_t i = 0; i < range_.size(); ++i)
+    obs[kObsFirstRange + i] = static_cast<float>(range_[i].Measure(*collision_, s));
   if (history_.empty()) return;
   // obs = [frame t, frames t-1 .. t-H+1]; history_ keeps the previous frames, newest first.
   // An episode's first observation repeats its first frame.
-  const size_t frame = kDroneObservationSize;
+  const size_t frame = static_cast<size_t>(frame_size_);
   if (first) {
     for (size_t k = 0; k < history_.size(); k += frame)
       std::copy(obs.begin(), obs.begin() + frame, history_.begin() + k);

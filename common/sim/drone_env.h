@@ -1,11 +1,12 @@
 // The drone navigation task as an Env: fly a route of the shared World from start to target
-// through the town. One DroneEnv per thread; it owns its CollisionWorld, drone and sensors.
+// through the town. One DroneEnv per thread; it owns its CollisionWorld, drone, wind and
+// sensors.
 //   action / velocity set-point -> physics steps (collisions checked at each) -> reward, outcome
 //   -> sensors -> observation
 //
 //   auto world = World::Build(config.env);         // once per process, shared by all envs
 //   DroneEnv env(world);                           // one per thread
-//   std::array<float, kDroneObservationSize> obs;
+//   std::vector<float> obs(env.observation_size());  // layout: observation_layout.h
 //   env.Reset(episode_seed, obs);                  // training; or Reset(world->route("eval", i),
 //   StepResult r = env.Step(kPlusX, obs);          //   noise_seed, obs); or StepVelocity(v, obs)
 //   if (r.done()) report(env.summary());           // then Reset before the next Step
@@ -21,34 +22,13 @@
 #include "common/sim/collision_world.h"
 #include "common/sim/drone_dynamics.h"
 #include "common/sim/env.h"
+#include "common/sim/observation_layout.h"
 #include "common/sim/range_sensor.h"
 #include "common/sim/training_towns.h"
 #include "common/sim/wind.h"
 #include "common/sim/world.h"
 
 namespace dronerl {
-
-// The paper's observation, in this order (floats; metres, m/s, radians).
-enum DroneObservation : int {
-  kObsDx = 0,  // D(K,B): target minus position, x
-  kObsDy = 1,
-  kObsDz = 2,
-  kObsVx = 3,  // velocity
-  kObsVy = 4,
-  kObsVz = 5,
-  kObsPitch = 6,
-  kObsYaw = 7,
-  kObsRoll = 8,
-  kObsAltitude = 9,  // z above the ground
-  kObsFront = 10,    // forward distance sensor
-  kObsBottom = 11,   // downward distance sensor
-};
-inline constexpr int kDroneObservationSize = 12;  // one frame
-
-// The observation's size for these options: one frame per step of env.sensors.history.
-inline int DroneObservationSize(const EnvOptions& options) {
-  return kDroneObservationSize * options.sensors.history;
-}
 
 class DroneEnv : public Env {
  public:
@@ -119,8 +99,9 @@ class DroneEnv : public Env {
   std::vector<float> history_;  // the previous frames, newest first
   DroneDynamics drone_;
   Wind wind_;
-  RangeSensor front_;
-  RangeSensor bottom_;
+  std::vector<RangeSensor> range_;  // env.sensors.range, in observation order
+  int front_index_ = -1;            // the sensor named front, which the proximity penalty reads
+  int frame_size_;
   Route route_;
   double control_dt_s_;
   double sim_time_s_ = 0.0;

@@ -164,6 +164,38 @@ TEST(SerialTrainTest, StartUpRefusals) {
   EXPECT_THROW(PolicyAgent agent(policy), std::invalid_argument);
 }
 
+// A run trained with one sensor suite resumes only with it: another suite of the same size
+// (the network would fit) and the paper's (it would not) are both refused, naming why.
+TEST(SerialTrainTest, ResumeRefusesAnotherSensorSuite) {
+  const fs::path dir = FreshDir("resume_suite");
+  const std::string five =
+      "env.sensors.range=[{name: front, direction: [1, 0, 0]}, "
+      "{name: bottom, direction: [0, 0, -1]}, {name: left, direction: "
+      "[0, 1, 0]}, {name: right, direction: [0, -1, 0]}, {name: up, "
+      "direction: [0, 0, 1]}]";
+  RunSerialTraining(LoadConfig(kSmoke, {five, "train.total_env_steps=400"}), {dir.string(), false});
+  const std::string turned =
+      "env.sensors.range=[{name: front, direction: [1, 0, 0]}, "
+      "{name: bottom, direction: [0, 0, -1]}, {name: left, direction: "
+      "[0, 1, 0]}, {name: right, direction: [0, -1, 0]}, {name: back, "
+      "direction: [-1, 0, 0]}]";
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{turned}, std::vector<std::string>{}}) {
+    try {
+      RunSerialTraining(LoadConfig(kSmoke, sets), {dir.string(), true});
+      ADD_FAILURE() << "resumed with another suite";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("--resume"), std::string::npos) << what;
+      EXPECT_NE(what.find("env.sensors.range"), std::string::npos) << what;
+      EXPECT_NE(what.find("range.up"), std::string::npos) << what;  // the trained suite
+    }
+  }
+  const TrainResult same = RunSerialTraining(
+      LoadConfig(kSmoke, {five, "train.total_env_steps=800"}), {dir.string(), true});
+  EXPECT_EQ(same.env_steps, 800);
+}
+
 TEST(SerialTrainTest, HeldOutTownsAreNeverTrainedOn) {
   for (const std::string& set :
        {std::string("env.town.seed=1000000"), std::string("env.town.train_seeds=[5, 1000003]")}) {

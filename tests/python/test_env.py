@@ -124,3 +124,19 @@ def test_cartpole_env(smoke_config):
     assert obs.shape == (4,) and env.action_space.n == 2
     with pytest.raises(ValueError, match="drone"):
         env.reset(options={"route": 0})
+
+
+def test_a_sensor_suite_sizes_the_observation_and_its_bounds():
+    """configs/sensors5.yaml: 15 floats, the five distances last, each within the range."""
+    import os
+
+    path = os.path.join(os.path.dirname(__file__), "../../configs/sensors5.yaml")
+    env = dronerl.make_env(path, overrides={"env.routes.train_routes": 50, "env.routes.eval_routes": 10})
+    obs, _ = env.reset(seed=3)
+    assert obs.shape == env.observation_space.shape == (15,)
+    assert env.observation_space.contains(obs)
+    assert np.all(env.observation_space.low[10:] == np.float32(0.2))
+    assert np.all(env.observation_space.high[10:] == np.float32(40.0))
+    assert np.isinf(env.observation_space.low[:10]).all()
+    obs, *_ = env.step(0)
+    assert obs.shape == (15,) and np.all((obs[10:] >= 0.2) & (obs[10:] <= 40.0))

@@ -113,6 +113,41 @@ TEST(CheckpointTest, OtherArchitectureIsRefusedWithAClearReason) {
   EXPECT_EQ(out.counters().iterations(), 1);
 }
 
+// A checkpoint's policy reads the observation of its run's sensor suite: a config with another
+// suite, even one of the same size, is refused naming both layouts.
+TEST(CheckpointTest, AnotherSensorSuiteIsRefusedWithBothLayouts) {
+  const std::string sensors5 = std::string(DRONERL_SOURCE_DIR) + "/configs/sensors5.yaml";
+  const Config five = LoadConfig(sensors5);
+  const A2CLearner learner = MakeLearner();
+  EpisodeWindow window(1);
+  const proto::Checkpoint c =
+      MakeCheckpoint(learner, TrainingCounters{}, window, "rng", ConfigToYaml(five));
+  EXPECT_TRUE(CheckCheckpointObservation(c, five.env).ok());
+  EXPECT_TRUE(CheckCheckpointObservation(c, LoadConfig(sensors5, {"env.sensors.noise=false"}).env)
+                  .ok());  // noise and range limits are the world's, not the layout's
+  const Status paper = CheckCheckpointObservation(c, Config{}.env);
+  EXPECT_EQ(paper.code(), Status::Code::kMismatch);
+  EXPECT_NE(paper.message().find("env.sensors.range"), std::string::npos) << paper.ToString();
+  EXPECT_NE(paper.message().find("range.left"), std::string::npos) << paper.ToString();
+  Config turned = five;
+  turned.env.sensors.range[3] = {"down", {0, 0, -1}};
+  EXPECT_EQ(CheckCheckpointObservation(c, turned.env).code(), Status::Code::kMismatch);
+  turned = five;
+  turned.env.sensors.range[2].direction = {0.6, 0.8, 0};  // same names, another direction
+  EXPECT_EQ(CheckCheckpointObservation(c, turned.env).code(), Status::Code::kMismatch);
+  Config history = five;
+  history.env.sensors.history = 2;
+  EXPECT_EQ(CheckCheckpointObservation(c, history.env).code(), Status::Code::kMismatch);
+  // A cartpole run is another env altogether; a checkpoint without a saved config is judged
+  // by its sizes alone.
+  EXPECT_NE(CheckCheckpointObservation(c, ParseConfig("", "t", {"env.kind=cartpole"}).env)
+                .message()
+                .find("cartpole"),
+            std::string::npos);
+  const proto::Checkpoint bare = MakeCheckpoint(learner, TrainingCounters{}, window, "rng", "");
+  EXPECT_TRUE(CheckCheckpointObservation(bare, Config{}.env).ok());
+}
+
 TEST(CheckpointTest, NonFiniteWeightsAreNeverSaved) {
   const fs::path dir = FreshDir("nonfinite");
   A2CLearner learner = MakeLearner();
