@@ -68,6 +68,19 @@ void BindEnv(py::module_& m) {
       .def_property_readonly("observation_size", &GymEnv::observation_size)
       .def_property_readonly("action_count", &GymEnv::action_count)
       .def_property_readonly("kind", [](const GymEnv& e) { return e.config().env.kind; })
+      .def_property_readonly("observation_names",
+                             [](const GymEnv& e) {
+                               // The drone's layout (observation_layout.h), older frames
+                               // prefixed t-1., t-2., ...; empty for CartPole.
+                               std::vector<std::string> names;
+                               const EnvOptions& env = e.config().env;
+                               if (env.kind != "drone") return names;
+                               const std::vector<std::string> frame = DroneFrameNames(env);
+                               for (int k = 0; k < env.sensors.history; ++k)
+                                 for (const std::string& n : frame)
+                                   names.push_back(k == 0 ? n : "t-" + std::to_string(k) + "." + n);
+                               return names;
+                             })
       .def("config_yaml", [](const GymEnv& e) { return ConfigToYaml(e.config()); })
       .def("bounds",
            [](const GymEnv& e) {

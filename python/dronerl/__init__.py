@@ -75,6 +75,9 @@ class Env:
         self.observation_space = Box(low, high, np.float32)
         self.action_space = Discrete(self._env.action_count)
         self.kind = self._env.kind
+        # What each observation float is (the drone's layout follows env.sensors: the state,
+        # then range.NAME per range sensor; older frames t-1., ...); empty for CartPole.
+        self.observation_names = list(self._env.observation_names)
 
     def config_yaml(self):
         """The resolved config, every field present."""

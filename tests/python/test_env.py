@@ -126,12 +126,13 @@ def test_cartpole_env(smoke_config):
         env.reset(options={"route": 0})
 
 
-def test_a_sensor_suite_sizes_the_observation_and_its_bounds():
+def test_a_sensor_suite_sizes_the_observation_and_its_bounds(smoke_config):
     """configs/sensors5.yaml: 15 floats, the five distances last, each within the range."""
     import os
 
-    path = os.path.join(os.path.dirname(__file__), "../../configs/sensors5.yaml")
-    env = dronerl.make_env(path, overrides={"env.routes.train_routes": 50, "env.routes.eval_routes": 10})
+    path = os.path.join(os.path.dirname(smoke_config), "sensors5.yaml")
+    small = {"env.routes.train_routes": 50, "env.routes.eval_routes": 10}
+    env = dronerl.make_env(path, overrides=small)
     obs, _ = env.reset(seed=3)
     assert obs.shape == env.observation_space.shape == (15,)
     assert env.observation_space.contains(obs)
@@ -140,3 +141,8 @@ def test_a_sensor_suite_sizes_the_observation_and_its_bounds():
     assert np.isinf(env.observation_space.low[:10]).all()
     obs, *_ = env.step(0)
     assert obs.shape == (15,) and np.all((obs[10:] >= 0.2) & (obs[10:] <= 40.0))
+    assert env.observation_names[9:] == ["altitude", "range.front", "range.bottom", "range.left",
+                                         "range.right", "range.up"]
+    two = dronerl.make_env(path, overrides={**small, "env.sensors.history": 2})
+    assert len(two.observation_names) == 30 and two.observation_names[15] == "t-1.dx"
+    assert dronerl.make_env(smoke_config).observation_names[10:] == ["range.front", "range.bottom"]
