@@ -39,13 +39,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-std::vector<RangeSensor> RangeSensors(const SensorOptions& options) {
-  std::vector<RangeSensor> sensors;
-  for (const RangeSensorOptions& r : options.range)
-    sensors.emplace_back(options, Eigen::Vector3d(r.direction[0], r.direction[1], r.direction[2]));
-  return sensors;
-}
-
 // The raw loop: what DroneEnv::Step does in Bullet and in the dynamics, with no env logic.
 class RawLoop {
  public:
@@ -54,7 +47,7 @@ class RawLoop {
         options_(world.options()),
         collision_(world.town()),
         drone_(options_.drone),
-        range_(RangeSensors(options_.sensors)),
+        range_(RangeSensorSuite(options_.sensors)),
         max_steps_(
             static_cast<long long>(options_.episode.max_flight_s * options_.drone.control_hz)) {
     Restart();
@@ -91,7 +84,7 @@ class RawLoop {
   const EnvOptions& options_;
   CollisionWorld collision_;
   DroneDynamics drone_;
-  std::vector<RangeSensor> range_;  // env.sensors.range, only for their ray directions
+  std::vector<RangeSensor> range_;  // the suite (and depth grid), only for their ray directions
   Rng rng_;
   long long max_steps_;
   long long steps_in_episode_ = 0;
@@ -141,7 +134,8 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   result.steps_per_sec_wall = result.env_steps / env_total;
   result.raw_steps_per_sec_wall = result.raw_steps / raw_total;
   result.physics_steps_per_control_step = options.drone.physics_steps_per_control;
-  result.rays_per_step = static_cast<int>(options.sensors.range.size());
+  result.rays_per_step =
+      static_cast<int>(options.sensors.range.size()) + options.sensors.depth.rays();
 
   // Flights through the town: the velocity set-point points at the target.
   {

@@ -69,6 +69,12 @@ void EnvOptions::Validate() const {
                           "repeats env.sensors.range[" + std::to_string(j) +
                               "]'s name (each sensor needs its own)");
   }
+  if (sensors.depth.enabled() &&
+      static_cast<long long>(sensors.depth.width) * sensors.depth.height > kMaxDepthRays)
+    throw ConfigError(
+        "env.sensors.depth",
+        std::to_string(sensors.depth.width) + " x " + std::to_string(sensors.depth.height),
+        "at most " + std::to_string(kMaxDepthRays) + " rays (width * height)");
   const bool has_front = std::any_of(range.begin(), range.end(),
                                      [](const RangeSensorOptions& r) { return r.name == "front"; });
   Require(reward.proximity_penalty == 0 || has_front, "reward.proximity_penalty",

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/config/config_fields.h"
+#include "common/config/depth_grid_options.h"
 #include "common/config/range_sensor_options.h"
 
 namespace dronerl {
@@ -147,6 +148,7 @@ struct DroneOptions {
 struct SensorOptions {
   // The range sensors, in observation order: a name and a body-frame direction each.
   std::vector<RangeSensorOptions> range = PaperRangeSensors();
+  DepthGridOptions depth;    // optional: its rays follow the range sensors in the frame
   double range_min_m = 0.2;  // AirSim's distance-sensor defaults, shared by every range sensor
   double range_max_m = 40.0;
   double noise_sigma_m = 0.2;
@@ -162,6 +164,7 @@ struct SensorOptions {
   template <class V>
   void Visit(V& v) {
     v.List("range", range);
+    v.Section("depth", depth);
     v.Field("range_min_m", range_min_m, NonNegative());
     v.Field("range_max_m", range_max_m, Positive());
     v.Field("noise_sigma_m", noise_sigma_m, NonNegative());

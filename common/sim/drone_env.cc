@@ -27,13 +27,6 @@ uint64_t NoiseTag(const std::string& name) {
   return name.size() > 8 ? head ^ Mix(tail) : head;
 }
 
-std::vector<RangeSensor> MakeRangeSensors(const SensorOptions& options) {
-  std::vector<RangeSensor> sensors;
-  for (const RangeSensorOptions& r : options.range)
-    sensors.emplace_back(options, Eigen::Vector3d(r.direction[0], r.direction[1], r.direction[2]));
-  return sensors;
-}
-
 int FrontIndex(const SensorOptions& options) {
   for (size_t i = 0; i < options.range.size(); ++i)
     if (options.range[i].name == "front") return static_cast<int>(i);
@@ -52,7 +45,7 @@ DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const Tra
       history_(static_cast<size_t>(observation_size_ - DroneFrameSize(options_))),
       drone_(options_.drone),
       wind_(options_.wind, drone_.physics_dt_s()),
-      range_(MakeRangeSensors(options_.sensors)),
+      range_(RangeSensorSuite(options_.sensors)),
       front_index_(FrontIndex(options_.sensors)),
       frame_size_(DroneFrameSize(options_)),
       control_dt_s_(1.0 / options_.drone.control_hz) {}
@@ -90,8 +83,12 @@ void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> o
   CheckObsSize(obs);
   route_ = route;
   drone_.Reset(route.start);
-  for (size_t i = 0; i < range_.size(); ++i)
-    range_[i].SeedNoise(Mix(noise_seed ^ NoiseTag(options_.sensors.range[i].name)));
+  const auto& named = options_.sensors.range;
+  for (size_t i = 0; i < range_.size(); ++i) {
+    const uint64_t tag =
+        i < named.size() ? NoiseTag(named[i].name) : NoiseTag("depth") ^ Mix(i - named.size() + 1);
+    range_[i].SeedNoise(Mix(noise_seed ^ tag));
+  }
   if (wind_.enabled()) wind_.Reset(Mix(noise_seed ^ 0x77696e64ULL));  // "wind"
   sim_time_s_ = 0.0;
   distance_to_target_m_ = (route.target - route.start).norm();

@@ -99,7 +99,7 @@ class DroneEnv : public Env {
   std::vector<float> history_;  // the previous frames, newest first
   DroneDynamics drone_;
   Wind wind_;
-  std::vector<RangeSensor> range_;  // env.sensors.range, in observation order
+  std::vector<RangeSensor> range_;  // env.sensors.range then the depth grid, in frame order
   int front_index_ = -1;            // the sensor named front, which the proximity penalty reads
   int frame_size_;
   Route route_;

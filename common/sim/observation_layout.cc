@@ -3,12 +3,18 @@
 
 #include <sstream>
 
+#include "common/sim/depth_grid.h"
+
 namespace dronerl {
 
 std::vector<std::string> DroneFrameNames(const EnvOptions& options) {
   std::vector<std::string> names = {"dx", "dy",    "dz",  "vx",   "vy",
                                     "vz", "pitch", "yaw", "roll", "altitude"};
   for (const RangeSensorOptions& r : options.sensors.range) names.push_back("range." + r.name);
+  const DepthGridOptions& depth = options.sensors.depth;
+  if (depth.enabled())
+    for (int r = 0; r < depth.height; ++r)
+      for (int c = 0; c < depth.width; ++c) names.push_back(DepthRayName(r, c));
   return names;
 }
 
@@ -19,10 +25,18 @@ std::string DescribeObservationLayout(const EnvOptions& options) {
   out << "# observation: " << frame * history << " floats, " << history << " frame(s) of " << frame
       << " (env.sensors.history), newest first; frame k holds floats "
       << "[k * " << frame << ", (k + 1) * " << frame << ")\n";
+  const size_t named = kDroneStateSize + options.sensors.range.size();
+  const std::vector<Eigen::Vector3d> depth = DepthGridDirections(options.sensors.depth);
   for (size_t i = 0; i < names.size(); ++i) {
     out << "#   " << i << " " << names[i];
     if (i >= static_cast<size_t>(kDroneStateSize)) {
-      const auto& d = options.sensors.range[i - kDroneStateSize].direction;
+      Eigen::Vector3d d;
+      if (i < named) {
+        const auto& v = options.sensors.range[i - kDroneStateSize].direction;
+        d = Eigen::Vector3d(v[0], v[1], v[2]);
+      } else {
+        d = depth[i - named];
+      }
       out << " (m, body direction [" << d[0] << ", " << d[1] << ", " << d[2] << "], "
           << options.sensors.range_min_m << "-" << options.sensors.range_max_m << ")";
     }
@@ -39,6 +53,10 @@ std::string ObservationLayoutKey(const EnvOptions& options) {
   for (const RangeSensorOptions& r : options.sensors.range)
     out << "; " << r.name << " [" << r.direction[0] << ", " << r.direction[1] << ", "
         << r.direction[2] << "]";
+  const DepthGridOptions& depth = options.sensors.depth;
+  if (depth.enabled())
+    out << "; depth " << depth.width << " x " << depth.height << " over "
+        << depth.horizontal_fov_deg << " x " << depth.vertical_fov_deg << " deg";
   return out.str();
 }
 

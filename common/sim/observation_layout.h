@@ -1,6 +1,7 @@
 // The drone's observation, laid out by env.sensors: a frame is the drone's state (10 floats, the
 // paper's order) followed by one distance per range sensor of env.sensors.range, in the list's
-// order; the observation is env.sensors.history frames, newest first. The paper's suite (front,
+// order, then the depth grid's rays row-major from the top-left (depth_grid.h), if on; the
+// observation is env.sensors.history frames, newest first. The paper's suite (front,
 // bottom) gives its 12-float observation. `dronerl config` prints the layout.
 #pragma once
 
@@ -32,7 +33,8 @@ inline constexpr int kDroneObservationSize = 12;  // the paper's frame (its two 
 
 // One frame's floats for these options: the state and one per range sensor.
 inline int DroneFrameSize(const EnvOptions& options) {
-  return kDroneStateSize + static_cast<int>(options.sensors.range.size());
+  return kDroneStateSize + static_cast<int>(options.sensors.range.size()) +
+         options.sensors.depth.rays();
 }
 
 // The observation's size: one frame per step of env.sensors.history.
@@ -41,7 +43,7 @@ inline int DroneObservationSize(const EnvOptions& options) {
 }
 
 // A frame's float names, in order: dx, dy, dz, vx, vy, vz, pitch, yaw, roll, altitude, then
-// range.NAME per range sensor.
+// range.NAME per range sensor, then depth[r,c] per depth ray.
 std::vector<std::string> DroneFrameNames(const EnvOptions& options);
 
 // The layout for people, one line per float of a frame, as YAML comments (`dronerl config`).

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/sim/depth_grid.h"
+
 namespace dronerl {
 
 RangeSensor::RangeSensor(const SensorOptions& options, const Eigen::Vector3d& direction_body)
@@ -35,6 +37,15 @@ double RangeSensor::Measure(const CollisionWorld& world, const DroneState& state
   if (options_.noise && options_.noise_sigma_m > 0 && d < options_.range_max_m)
     d += options_.noise_sigma_m * noise_.Next();
   return std::clamp(d, options_.range_min_m, options_.range_max_m);
+}
+
+std::vector<RangeSensor> RangeSensorSuite(const SensorOptions& options) {
+  std::vector<RangeSensor> sensors;
+  for (const RangeSensorOptions& r : options.range)
+    sensors.emplace_back(options, Eigen::Vector3d(r.direction[0], r.direction[1], r.direction[2]));
+  for (const Eigen::Vector3d& d : DepthGridDirections(options.depth))
+    sensors.emplace_back(options, d);
+  return sensors;
 }
 
 }  // namespace dronerl

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "common/config/world_options.h"
 #include "common/sim/collision_world.h"
@@ -44,5 +45,9 @@ class RangeSensor {
   Eigen::Vector3d direction_body_;
   GaussianStream noise_;
 };
+
+// A drone's whole suite in frame order (observation_layout.h): env.sensors.range, then the
+// depth grid's rays row-major (depth_grid.h).
+std::vector<RangeSensor> RangeSensorSuite(const SensorOptions& options);
 
 }  // namespace dronerl

@@ -26,7 +26,7 @@ std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& set
 
 TEST(ConfigTest, ShippedConfigsLoad) {
   for (const char* name : {"default.yaml", "smoke.yaml", "cartpole.yaml", "multitown.yaml",
-                           "windy.yaml", "sensors5.yaml"}) {
+                           "windy.yaml", "sensors5.yaml", "depth.yaml"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/" + name));
   }
