@@ -18,6 +18,7 @@ struct TypeName {
     if constexpr (std::is_floating_point_v<T>) return "a number";
     if constexpr (std::is_same_v<T, std::string>) return "a string";
     if constexpr (std::is_same_v<T, std::vector<int>>) return "a list of integers";
+    if constexpr (std::is_same_v<T, std::vector<double>>) return "a list of numbers";
     return "a value";
   }
 };
@@ -51,9 +52,10 @@ class YamlReader {
     if (node_ && node_.IsMap() && node_[name]) {
       const YAML::Node child = node_[name];
       try {
-        if constexpr (std::is_same_v<T, std::vector<int>>) {
+        if constexpr (std::is_same_v<T, std::vector<int>> ||
+                      std::is_same_v<T, std::vector<double>>) {
           if (!child.IsSequence()) throw YAML::Exception(YAML::Mark(), "not a sequence");
-          value = child.as<std::vector<int>>();
+          value = child.as<T>();
         } else {
           if (!child.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
           value = child.as<T>();
@@ -74,6 +76,29 @@ class YamlReader {
     section.Visit(sub);
     sub.RejectUnknownKeys();
     ValidateIfPresent(section);
+  }
+
+  // A list of sections (e.g. env.sensors.range): each element a mapping read like a section,
+  // named key[i] in errors. A missing key keeps the default list; a given one replaces it.
+  template <class S>
+  void List(const char* name, std::vector<S>& items) {
+    used_.insert(name);
+    if (!node_ || !node_.IsMap() || !node_[name]) return;
+    const std::string key = prefix_ + name;
+    const YAML::Node child = node_[name];
+    if (!child.IsSequence()) throw ConfigError(key, Describe(child), "must be a list of mappings");
+    std::vector<S> read;
+    for (size_t i = 0; i < child.size(); ++i) {
+      const std::string element = key + "[" + std::to_string(i) + "]";
+      if (!child[i].IsMap()) throw ConfigError(element, Describe(child[i]), "must be a mapping");
+      S item;
+      YamlReader sub(child[i], element + ".");
+      item.Visit(sub);
+      sub.RejectUnknownKeys();
+      ValidateIfPresent(item);
+      read.push_back(std::move(item));
+    }
+    items = std::move(read);
   }
 
   void RejectUnknownKeys() const {
@@ -105,6 +130,8 @@ class YamlWriter {
     out_ << YAML::Key << name << YAML::Value;
     if constexpr (std::is_same_v<T, std::vector<int>>) {
       out_ << YAML::Flow << value;
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      out_ << YAML::Flow << YAML::Precision(17) << value;
     } else if constexpr (std::is_floating_point_v<T>) {
       out_ << YAML::Precision(17) << value;
     } else {
@@ -116,6 +143,16 @@ class YamlWriter {
     out_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
     section.Visit(*this);
     out_ << YAML::EndMap;
+  }
+  template <class S>
+  void List(const char* name, std::vector<S>& items) {
+    out_ << YAML::Key << name << YAML::Value << YAML::BeginSeq;
+    for (S& item : items) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      item.Visit(*this);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
   }
 
  private:

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "common/config/config_fields.h"
+#include "common/config/depth_grid_options.h"
+#include "common/config/range_sensor_options.h"
 
 namespace dronerl {
 
@@ -117,9 +119,13 @@ struct DroneOptions {
   double max_tilt_deg = 30.0;             // pitch/roll limit; bounds horizontal acceleration too
   double velocity_gain_per_s = 2.0;       // commanded accel = gain * (set-point - velocity)
   double attitude_time_constant_s = 0.1;  // pitch/roll follow their command with this lag
-  double drag_per_s = 0.05;               // linear drag: accel -= drag * velocity
-  double control_hz = 10.0;               // decisions per simulated second
-  int physics_steps_per_control = 5;      // physics at control_hz * this
+  double drag_per_s = 0.05;               // linear drag: accel -= drag * (velocity - wind velocity)
+  // Integral action on the velocity error, so the set-point is held under a steady wind
+  // (env.wind); it integrates only while the command stays within max_accel_mps2, so it does
+  // not wind up. 0: none (the paper's P controller).
+  double velocity_integral_gain_per_s2 = 0.0;
+  double control_hz = 10.0;           // decisions per simulated second
+  int physics_steps_per_control = 5;  // physics at control_hz * this
 
   template <class V>
   void Visit(V& v) {
@@ -131,14 +137,19 @@ struct DroneOptions {
     v.Field("velocity_gain_per_s", velocity_gain_per_s, Positive());
     v.Field("attitude_time_constant_s", attitude_time_constant_s, Positive());
     v.Field("drag_per_s", drag_per_s, NonNegative());
+    v.Field("velocity_integral_gain_per_s2", velocity_integral_gain_per_s2, NonNegative());
     v.Field("control_hz", control_hz, Positive());
     v.Field("physics_steps_per_control", physics_steps_per_control, Positive());
   }
 };
 
-// Forward and downward distance sensors (range_sensor.h) and the A* agent's LiDAR (lidar.h).
+// The range sensors (range_sensor.h; the paper's front and bottom ones by default) and the A*
+// agent's LiDAR (lidar.h).
 struct SensorOptions {
-  double range_min_m = 0.2;  // AirSim's distance-sensor defaults
+  // The range sensors, in observation order: a name and a body-frame direction each.
+  std::vector<RangeSensorOptions> range = PaperRangeSensors();
+  DepthGridOptions depth;    // optional: its rays follow the range sensors in the frame
+  double range_min_m = 0.2;  // AirSim's distance-sensor defaults, shared by every range sensor
   double range_max_m = 40.0;
   double noise_sigma_m = 0.2;
   bool noise = true;       // false: exact readings
@@ -147,11 +158,13 @@ struct SensorOptions {
   double lidar_range_m = 40.0;
   double lidar_hz = 10.0;  // how often the A* agent scans (simulated)
   // Observation history: the observation holds the current frame and the history - 1
-  // previous ones, newest first (12 * history floats); 1 is the paper's observation.
+  // previous ones, newest first (frame size * history floats); 1 is the paper's observation.
   int history = 1;
 
   template <class V>
   void Visit(V& v) {
+    v.List("range", range);
+    v.Section("depth", depth);
     v.Field("range_min_m", range_min_m, NonNegative());
     v.Field("range_max_m", range_max_m, Positive());
     v.Field("noise_sigma_m", noise_sigma_m, NonNegative());

@@ -1,4 +1,4 @@
-// DroneEnv: the drone, its two range sensors and its own CollisionWorld on a shared World.
+// DroneEnv: the drone, its wind, its range sensors and its own CollisionWorld on a shared World.
 #include "common/sim/drone_env.h"
 
 #include <algorithm>
@@ -16,6 +16,23 @@ uint64_t Mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// A range sensor's noise stream tag: its name's first 8 bytes packed big-endian (so "front" and
+// "bottom" keep the paper suite's streams), the next 8 mixed in.
+uint64_t NoiseTag(const std::string& name) {
+  uint64_t head = 0, tail = 0;
+  for (size_t i = 0; i < name.size(); ++i) {
+    uint64_t& part = i < 8 ? head : tail;
+    part = (part << 8) | static_cast<unsigned char>(name[i]);
+  }
+  return name.size() > 8 ? head ^ Mix(tail) : head;
+}
+
+int FrontIndex(const SensorOptions& options) {
+  for (size_t i = 0; i < options.range.size(); ++i)
+    if (options.range[i].name == "front") return static_cast<int>(i);
+  return -1;
+}
+
 }  // namespace
 
 DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const TrainingTowns> towns)
@@ -25,10 +42,12 @@ DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const Tra
       options_(home_->options()),
       observation_size_(DroneObservationSize(options_)),
       collision_(std::in_place, home_->town()),
-      history_(static_cast<size_t>(observation_size_ - kDroneObservationSize)),
+      history_(static_cast<size_t>(observation_size_ - DroneFrameSize(options_))),
       drone_(options_.drone),
-      front_(RangeSensor::Front(options_.sensors)),
-      bottom_(RangeSensor::Bottom(options_.sensors)),
+      wind_(options_.wind, drone_.physics_dt_s()),
+      range_(RangeSensorSuite(options_.sensors)),
+      front_index_(FrontIndex(options_.sensors)),
+      frame_size_(DroneFrameSize(options_)),
       control_dt_s_(1.0 / options_.drone.control_hz) {}
 
 void DroneEnv::CheckObsSize(std::span<float> obs) const {
@@ -64,8 +83,13 @@ void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> o
   CheckObsSize(obs);
   route_ = route;
   drone_.Reset(route.start);
-  front_.SeedNoise(Mix(noise_seed ^ 0x66726f6e74ULL));     // "front"
-  bottom_.SeedNoise(Mix(noise_seed ^ 0x626f74746f6dULL));  // "bottom"
+  const auto& named = options_.sensors.range;
+  for (size_t i = 0; i < range_.size(); ++i) {
+    const uint64_t tag =
+        i < named.size() ? NoiseTag(named[i].name) : NoiseTag("depth") ^ Mix(i - named.size() + 1);
+    range_[i].SeedNoise(Mix(noise_seed ^ tag));
+  }
+  if (wind_.enabled()) wind_.Reset(Mix(noise_seed ^ 0x77696e64ULL));  // "wind"
   sim_time_s_ = 0.0;
   distance_to_target_m_ = (route.target - route.start).norm();
   running_ = true;
@@ -105,7 +129,11 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
   const double dt = drone_.physics_dt_s();
   for (int i = 0; i < options_.drone.physics_steps_per_control; ++i) {
     const Eigen::Vector3d before = drone_.state().position;
-    drone_.PhysicsStep();
+    if (wind_.enabled()) {
+      drone_.PhysicsStep(wind_.Step());
+    } else {
+      drone_.PhysicsStep();  // still air: the paper's world
+    }
     summary_.path_length_m += (drone_.state().position - before).norm();
     sim_time_s_ += dt;
     outcome = CheckPhysicsStep();
@@ -142,7 +170,9 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
       break;
   }
   WriteObservation(obs, /*first=*/false);
-  reward -= ShapingPenalty(obs[kObsFront]);
+  // Config validation guarantees a front sensor whenever the proximity penalty is on.
+  reward -= ShapingPenalty(front_index_ >= 0 ? obs[kObsFirstRange + front_index_]
+                                             : static_cast<float>(options_.sensors.range_max_m));
   result.reward = static_cast<float>(reward);
   result.outcome = outcome;
   result.truncated = outcome == Outcome::kTimeout;
@@ -189,12 +219,12 @@ void DroneEnv::WriteObservation(std::span<float> obs, bool first) {
   obs[kObsYaw] = static_cast<float>(s.yaw_rad);
   obs[kObsRoll] = static_cast<float>(s.roll_rad);
   obs[kObsAltitude] = static_cast<float>(s.position.z());
-  obs[kObsFront] = static_cast<float>(front_.Measure(*collision_, s));
-  obs[kObsBottom] = static_cast<float>(bottom_.Measure(*collision_, s));
+  for (size_t i = 0; i < range_.size(); ++i)
+    obs[kObsFirstRange + i] = static_cast<float>(range_[i].Measure(*collision_, s));
   if (history_.empty()) return;
   // obs = [frame t, frames t-1 .. t-H+1]; history_ keeps the previous frames, newest first.
   // An episode's first observation repeats its first frame.
-  const size_t frame = kDroneObservationSize;
+  const size_t frame = static_cast<size_t>(frame_size_);
   if (first) {
     for (size_t k = 0; k < history_.size(); k += frame)
       std::copy(obs.begin(), obs.begin() + frame, history_.begin() + k);
