@@ -159,6 +159,7 @@ struct SensorOptions {
   double lidar_hz = 10.0;  // how often the A* agent scans (simulated)
   // Observation history: the observation holds the current frame and the history - 1
   // previous ones, newest first (frame size * history floats); 1 is the paper's observation.
+  // At most 64 frames.
   int history = 1;
 
   template <class V>
@@ -173,7 +174,7 @@ struct SensorOptions {
     v.Field("lidar_rays", lidar_rays, Positive());
     v.Field("lidar_range_m", lidar_range_m, Positive());
     v.Field("lidar_hz", lidar_hz, Positive());
-    v.Field("history", history, Positive());
+    v.Field("history", history, InRange(1, 64));  // a huge value would allocate at start-up
   }
 };
 

@@ -64,6 +64,8 @@ TEST(ConfigTest, ImpossibleValueIsRefused) {
   EXPECT_NE(ErrorOf("env:\n  sensors:\n    range_max_m: -3\n").find("env.sensors.range_max_m = -3"),
             std::string::npos);
   EXPECT_NE(ErrorOf("a2c:\n  optimizer: sgd\n").find("must be one of"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"env.sensors.history=100000000"}).find("env.sensors.history"),
+            std::string::npos);
 }
 
 TEST(ConfigTest, BadOverrideIsNamed) {
