@@ -18,35 +18,13 @@ namespace dronerl {
 namespace {
 
 using testing::ConfigPath;
+using testing::EndlessSets;
 using testing::FastClusterSets;
 using testing::LocalCluster;
 using testing::RawPeer;
+using testing::SmallRollout;
 using testing::TempDir;
 using testing::WaitFor;
-
-// A config that trains until the test ends it.
-std::vector<std::string> EndlessSets() {
-  auto sets = FastClusterSets();
-  sets.insert(sets.end(), {"train.total_env_steps=1000000000", "train.max_wall_s=120",
-                           "train.num_envs=2", "train.log_every_s=0.5"});
-  return sets;
-}
-
-wire::Envelope ValidRollout() {
-  Rollout r;
-  r.num_envs = 2;
-  r.n_steps = 5;
-  r.obs_size = 12;
-  r.obs.assign(2 * 5 * 12, 0.5f);
-  r.actions.assign(10, 1);
-  r.rewards.assign(10, 0.1f);
-  r.terminated.assign(10, 0);
-  r.truncated.assign(10, 0);
-  r.last_obs.assign(2 * 12, 0.5f);
-  wire::Envelope envelope;
-  RolloutToWire(r, envelope.mutable_rollout());
-  return envelope;
-}
 
 TEST(DistFault, BadMessagesAreCountedAndDroppedWhileTrainingGoesOn) {
   TempDir dir;
@@ -66,12 +44,12 @@ TEST(DistFault, BadMessagesAreCountedAndDroppedWhileTrainingGoesOn) {
     ASSERT_TRUE(peer.Send(wrong_version.SerializeAsString()));
   }
   {
-    wire::Envelope short_obs = ValidRollout();
+    wire::Envelope short_obs = SmallRollout();
     short_obs.mutable_rollout()->mutable_observations()->RemoveLast();
     ASSERT_TRUE(peer.Send(short_obs));
   }
   {
-    wire::Envelope nan = ValidRollout();
+    wire::Envelope nan = SmallRollout();
     nan.mutable_rollout()->set_observations(7, std::nanf(""));
     ASSERT_TRUE(peer.Send(nan));
   }

@@ -25,18 +25,12 @@ namespace {
 
 using testing::BinPath;
 using testing::ConfigPath;
+using testing::EndlessSets;
 using testing::FastClusterSets;
 using testing::LocalCluster;
 using testing::ReadFile;
 using testing::TempDir;
 using testing::WaitFor;
-
-std::vector<std::string> EndlessSets() {
-  auto sets = FastClusterSets();
-  sets.insert(sets.end(), {"train.total_env_steps=1000000000", "train.max_wall_s=120",
-                           "train.num_envs=2", "train.log_every_s=0.5"});
-  return sets;
-}
 
 const wire::WorkerStatus* WorkerOnHost(const wire::StatusReport& s, const std::string& host) {
   for (const auto& w : s.workers())

@@ -21,6 +21,7 @@
 #include "common/base/child_process.h"
 #include "common/net/status_client.h"
 #include "common/net/wire.h"
+#include "common/rl/rollout.h"
 #include "wire.pb.h"
 
 namespace dronerl::testing {
@@ -72,6 +73,33 @@ inline bool WaitFor(const std::function<bool()>& done, int timeout_ms) {
 inline std::vector<std::string> FastClusterSets() {
   return {"cluster.heartbeat_interval_ms=100", "cluster.heartbeat_liveness=5",
           "cluster.barrier_timeout_ms=1000"};
+}
+
+// A config that trains until the test ends it.
+inline std::vector<std::string> EndlessSets() {
+  auto sets = FastClusterSets();
+  sets.insert(sets.end(), {"train.total_env_steps=1000000000", "train.max_wall_s=120",
+                           "train.num_envs=2", "train.log_every_s=0.5"});
+  return sets;
+}
+
+// A well-formed rollout of 2 envs x 5 steps of the drone's 12-float observation, every
+// observation float 0.5 but the first step's eighth, `eighth` (a test's odd value).
+inline wire::Envelope SmallRollout(float eighth = 0.5f) {
+  Rollout r;
+  r.num_envs = 2;
+  r.n_steps = 5;
+  r.obs_size = 12;
+  r.obs.assign(2 * 5 * 12, 0.5f);
+  r.obs[7] = eighth;
+  r.actions.assign(10, 1);
+  r.rewards.assign(10, 0.1f);
+  r.terminated.assign(10, 0);
+  r.truncated.assign(10, 0);
+  r.last_obs.assign(2 * 12, 0.5f);
+  wire::Envelope envelope;
+  RolloutToWire(r, envelope.mutable_rollout());
+  return envelope;
 }
 
 // A peer on the learner's control socket written from the wire alone: it sends whatever bytes

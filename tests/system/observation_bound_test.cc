@@ -14,25 +14,9 @@ namespace {
 using testing::ConfigPath;
 using testing::LocalCluster;
 using testing::RawPeer;
+using testing::SmallRollout;
 using testing::TempDir;
 using testing::WaitFor;
-
-wire::Envelope RolloutWithObservation(float value) {
-  Rollout r;
-  r.num_envs = 2;
-  r.n_steps = 5;
-  r.obs_size = 12;
-  r.obs.assign(2 * 5 * 12, 0.5f);
-  r.obs[7] = value;
-  r.actions.assign(10, 1);
-  r.rewards.assign(10, 0.1f);
-  r.terminated.assign(10, 0);
-  r.truncated.assign(10, 0);
-  r.last_obs.assign(2 * 12, 0.5f);
-  wire::Envelope envelope;
-  RolloutToWire(r, envelope.mutable_rollout());
-  return envelope;
-}
 
 TEST(ObservationBound, HugeObservationsAreBadMessagesAtTheLearner) {
   TempDir dir;
@@ -44,7 +28,7 @@ TEST(ObservationBound, HugeObservationsAreBadMessagesAtTheLearner) {
   ASSERT_TRUE(peer.Hello(2, wire::ROLE_TRAIN, "bound-test")) << "no welcome";
 
   const uint32_t before = cluster.Status().bad_messages();
-  wire::Envelope within = RolloutWithObservation(999.0f), beyond = RolloutWithObservation(1e6f);
+  wire::Envelope within = SmallRollout(999.0f), beyond = SmallRollout(1e6f);
   ASSERT_TRUE(peer.Send(within));
   ASSERT_TRUE(peer.Send(beyond));
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().bad_messages() >= before + 1; }, 5000));
