@@ -5,7 +5,7 @@
 #      --workers 2) for the wall time left after the build minus what the evaluations need,
 #      with the config's periodic greedy evaluation (eval.every_iters on
 #      eval.routes_during_training training routes -> metrics.csv eval_success_rate and
-#      checkpoints/best.pb, flown by the two training workers between iterations); the
+#      checkpoints/best.pb, flown by the two training workers beside training); the
 #      learner then stays up serving evaluation jobs (cluster.serve_after_training);
 #   3. evaluates A2C (best.pb) and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl
 #      eval --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;

@@ -156,19 +156,26 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
       if (metrics_) metrics_->Publish(StatusMessage());
       next_heartbeat_ms_ = NowMs() + c.heartbeat_interval_ms;
     }
-    const bool training = state_ != LearnerState::kServing;
+    const bool training = state_ != LearnerState::kServing && stop_reason.empty();
     if (training) AdvanceBarrier();
     if (auto rate = pool_eval_->Tick(registry_, training, WallS())) {
       session_.NoteEvalSuccess(*rate);  // in the next metrics.csv row
       session_.MaybeLog(/*force=*/!training);
     }
-    if (!training) continue;
-    stop_reason = session_.StopReason();
-    if (stop_reason.empty()) continue;
-    if (!config_.cluster.serve_after_training) break;
-    // Training is over; every worker now takes evaluation jobs until a signal stops us. A
-    // periodic check still flying in this process lands first, so best.pb is final here.
+    StartDueCheck();  // a due check that waited for this one's result
+    if (state_ == LearnerState::kServing) continue;
+    if (stop_reason.empty()) {
+      stop_reason = session_.StopReason();
+      if (stop_reason.empty()) continue;
+      check_drain_deadline_s_ = WallS() + config_.eval.task_timeout_s;
+    }
+    // Training is over. The last periodic check lands first (it may choose best.pb), while
+    // some worker lives to fly it and for no longer than a task may take.
+    if (pool_eval_->checking() && registry_.live_count() > 0 && WallS() < check_drain_deadline_s_)
+      continue;
     if (auto rate = pool_eval_->TakeLocalResult(/*wait=*/true)) session_.NoteEvalSuccess(*rate);
+    if (!config_.cluster.serve_after_training) break;
+    // Every worker now takes evaluation jobs until a signal stops us.
     state_ = LearnerState::kServing;
     (void)session_.SaveCheckpoint();  // a failure is logged and shown in the status
     session_.MaybeLog(/*force=*/true);
@@ -385,8 +392,8 @@ void LearnerServer::DropSilentWorkers() {
 void LearnerServer::AdvanceBarrier() {
   const int64_t now = NowMs();
   const uint64_t version = session_.version();
-  if (pool_eval_->pauses_training()) {  // the workers fly the periodic check between iterations:
-    if (barrier_.is_open()) {           // hold their rollouts, but start the clock afterwards
+  if (pool_eval_->pauses_training()) {  // a check is due while the previous one still flies:
+    if (barrier_.is_open()) {           // hold the rollouts, but start the clock afterwards
       barrier_.Open(version, registry_.LiveTrainerIds(), now);
       barrier_opened_us_ = NowUs();
     }
@@ -447,14 +454,19 @@ void LearnerServer::AdvanceBarrier() {
                                  : 0.0);
     split_sums_ = {};
   }
-  if (pool_eval_->AfterIteration(session_.iterations(), session_.weights(), registry_, wall))
-    session_.HoldBestCandidate();
+  pool_eval_->OnIteration(session_.iterations());
+  StartDueCheck();
   session_.MaybeLog();
   const auto members = BarrierMembers(registry_);
   if (!members.empty()) {
     barrier_.Open(session_.version(), members, now);
     barrier_opened_us_ = NowUs();
   }
+}
+
+void LearnerServer::StartDueCheck() {
+  if (pool_eval_->StartIfDue(session_.weights(), registry_, WallS()))
+    session_.HoldBestCandidate();  // no update since the check fell due: these are its weights
 }
 
 void LearnerServer::HandleStatus() {

@@ -76,6 +76,7 @@ class LearnerServer {
   void SendHeartbeats();
   void DropSilentWorkers();
   void AdvanceBarrier();
+  void StartDueCheck();  // the periodic check, once due and the previous one has landed
   void CountBadMessage(const std::string& peer, const std::string& problem);
   double WallS() const;
 
@@ -99,6 +100,7 @@ class LearnerServer {
 
   std::chrono::steady_clock::time_point start_;
   int64_t next_heartbeat_ms_ = 0;
+  double check_drain_deadline_s_ = 0.0;  // training is over: the last check lands by then
   bool updated_ = false;  // this process has done an update (min_workers applies before)
   LearnerState state_ = LearnerState::kWaitingForWorkers;
   uint32_t bad_messages_ = 0;

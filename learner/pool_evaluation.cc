@@ -1,5 +1,5 @@
 // PoolEvaluation: job validation, worker eligibility, replies, and the periodic evaluation
-// (pool job or local thread).
+// (pool job, beside training, or a local thread).
 #include "learner/pool_evaluation.h"
 
 #include <spdlog/spdlog.h>
@@ -79,22 +79,27 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
 }
 
 Status PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
-  if ((result.job_id() & kBetweenTag) == 0) return scheduler_.OnResult(worker_id, result);
-  if ((result.job_id() & ~uint64_t{0xffffffff}) != BetweenTag()) return Status::Ok();  // older
+  if ((result.job_id() & kBesideTag) == 0) return scheduler_.OnResult(worker_id, result);
+  if ((result.job_id() & ~uint64_t{0xffffffff}) != BesideTag()) return Status::Ok();  // older
   wire::TaskResult untagged = result;
   untagged.set_job_id(result.job_id() & 0xffffffff);
-  return between_.OnResult(worker_id, untagged);
+  return beside_.OnResult(worker_id, untagged);
 }
 
-bool PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weights,
-                                    WorkerRegistry& registry, double now_s) {
+void PoolEvaluation::OnIteration(int64_t iteration) {
   const int every = config_.eval.every_iters;
-  if (every <= 0 || iteration % every != 0 || config_.env.kind != "drone") return false;
-  if (periodic_job_ != 0 || between_job_ != 0 || local_.joinable()) {
-    spdlog::info("periodic evaluation at iteration {} skipped: the previous one still flies",
+  if (every <= 0 || iteration % every != 0 || config_.env.kind != "drone") return;
+  if (due_) return;  // cannot happen: no update while a check is due
+  due_ = true;
+  if (periodic_job_ != 0 || beside_job_ != 0 || local_.joinable())
+    spdlog::info("periodic evaluation at iteration {}: training waits for the previous one",
                  iteration);
-    return false;
-  }
+}
+
+bool PoolEvaluation::StartIfDue(const wire::Weights& weights, WorkerRegistry& registry,
+                                double now_s) {
+  if (!due_ || periodic_job_ != 0 || beside_job_ != 0 || local_.joinable()) return false;
+  due_ = false;
   int eval_workers = 0, trainers = 0;
   for (const auto& [id, w] : registry.workers()) {
     if (!w.alive || !w.ready) continue;
@@ -102,6 +107,7 @@ bool PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weig
     trainers += w.role != wire::ROLE_EVAL;
   }
   if (eval_workers == 0 && trainers == 0) return StartLocal(weights);
+  ++checks_started_;
   EvalJobSpec spec;
   spec.agent = "policy";
   spec.route_set = "train";
@@ -112,10 +118,11 @@ bool PoolEvaluation::AfterIteration(int64_t iteration, const wire::Weights& weig
     periodic_job_ = scheduler_.Submit(std::move(spec), now_s);
     return true;
   }
+  // A few tasks per worker: a worker with more idle time (its envs finish sooner) takes more.
   const int routes = static_cast<int>(spec.route_ids.size());
-  between_ = EvalScheduler((routes + trainers - 1) / trainers);
-  between_generation_ = (between_generation_ + 1) & 0x7fffffff;
-  between_job_ = between_.Submit(std::move(spec), now_s);
+  beside_ = EvalScheduler(std::max(kRoutesPerTask, (routes + 4 * trainers - 1) / (4 * trainers)));
+  beside_generation_ = (beside_generation_ + 1) & 0x7fffffff;
+  beside_job_ = beside_.Submit(std::move(spec), now_s);
   return true;
 }
 
@@ -163,7 +170,7 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
   std::optional<double> periodic = TakeLocalResult(/*wait=*/false);
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
-    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL) && !between_.busy(id))
+    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL) && !beside_.busy(id))
       eligible.push_back(id);
   scheduler_.Expire(now_s);
   for (auto& [worker_id, task] : scheduler_.Assign(eligible, now_s)) {
@@ -171,24 +178,25 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
     *envelope.mutable_task() = std::move(task);
     send_(registry.Find(worker_id)->routing_id, envelope);
   }
-  if (between_job_ != 0) {  // training waits for it: every live worker may fly
+  if (beside_job_ != 0) {  // any live worker, training or not, may fly its tasks
     std::vector<uint32_t> all;
     for (const auto& [id, w] : registry.workers())
       if (w.alive && w.ready && !scheduler_.busy(id)) all.push_back(id);
-    between_.Expire(now_s);
-    for (auto& [worker_id, task] : between_.Assign(all, now_s)) {
+    beside_.Expire(now_s);
+    for (auto& [worker_id, task] : beside_.Assign(all, now_s)) {
       wire::Envelope envelope;
-      task.set_job_id(BetweenTag() | task.job_id());
+      task.set_job_id(BesideTag() | task.job_id());
+      task.set_background(true);
       *envelope.mutable_task() = std::move(task);
       send_(registry.Find(worker_id)->routing_id, envelope);
     }
-    for (FinishedEvalJob& job : between_.TakeFinished()) {
-      between_job_ = 0;
+    for (FinishedEvalJob& job : beside_.TakeFinished()) {
+      beside_job_ = 0;
       if (job.error.empty()) periodic = SuccessRate(job.results);
       spdlog::info(
-          "periodic evaluation (between iterations, check {}): {} routes in {:.2f} s on {} "
+          "periodic evaluation (beside training, check {}): {} routes in {:.2f} s on {} "
           "workers, {}",
-          between_generation_, job.results.size(), now_s - job.started_s, job.workers_used.size(),
+          checks_started_, job.results.size(), now_s - job.started_s, job.workers_used.size(),
           job.error.empty() ? fmt::format("success {:.1f}%", 100.0 * *periodic)
                             : "failed: " + job.error);
     }

@@ -2,11 +2,14 @@
 // evaluation during training -> EvalScheduler tasks to eligible workers -> EvalJobResult back
 // to the client, or the periodic success rate to metrics.csv. Eligible: eval-role workers
 // while training; every live worker once training is over (cluster.serve_after_training).
-// With no eval-role worker, the periodic evaluation is handed to the training workers between
-// two iterations: one task per worker, and the barrier stays closed (pauses_training()) until
-// the last result is in, so every core flies routes and no flight competes with collection
-// (a thread beside a synchronous barrier makes stragglers of the workers whose core it takes).
-// Only a learner with no worker at all flies it in a background thread of its own.
+// With no eval-role worker, the periodic evaluation flies on the training workers beside
+// training: its tasks are marked `background`, and a worker flies them at idle CPU priority
+// (SCHED_IDLE), in the moments its collector waits for weights, so the check takes no time
+// from collection and training does not stop for it. Only a learner with no worker at all
+// flies it in a thread of its own.
+// No check is ever skipped: when the next one is due while the previous still flies,
+// training waits for it (pauses_training()), so every run checks the same iterations with
+// the same weights and chooses the same best.pb.
 // Single-threaded apart from that thread (the learner's loop calls everything).
 #pragma once
 
@@ -40,19 +43,24 @@ class PoolEvaluation {
   Status OnTaskResult(uint32_t worker_id, const wire::TaskResult& result);
   void OnWorkerLost(uint32_t worker_id) {
     scheduler_.OnWorkerLost(worker_id);
-    between_.OnWorkerLost(worker_id);
+    beside_.OnWorkerLost(worker_id);
   }
 
-  // A periodic evaluation flies on the training workers: open no barrier until it is done.
-  bool pauses_training() const { return between_job_ != 0; }
-
-  // After iteration `iteration`: starts the periodic evaluation (eval.every_iters) with
-  // `weights` when due and none is flying (on the eval workers, else between iterations on
-  // the training workers); true when it started one. It flies the first
+  // After iteration `iteration`: the periodic evaluation (eval.every_iters) is due when it
+  // is a multiple of every_iters.
+  void OnIteration(int64_t iteration);
+  // A due check waits for the previous one: no update may happen until it has started.
+  bool pauses_training() const { return due_; }
+  // Starts the due check with `weights` (the current iteration's) once no check flies: on
+  // the eval workers, else beside training on the training workers. True when it started
+  // one (the caller holds this iteration's checkpoint for best.pb). It flies the first
   // eval.routes_during_training *training* routes, as serial mode's greedy check does, so that
   // its figure may choose best.pb without looking at the evaluation routes.
-  bool AfterIteration(int64_t iteration, const wire::Weights& weights, WorkerRegistry& registry,
-                      double now_s);
+  bool StartIfDue(const wire::Weights& weights, WorkerRegistry& registry, double now_s);
+  // A periodic check is flying or due (training stops only once its result is in).
+  bool checking() const {
+    return due_ || periodic_job_ != 0 || beside_job_ != 0 || local_.joinable();
+  }
 
   // Hands out tasks and answers finished jobs. Returns the success rate (0..1) of a periodic
   // evaluation that finished since the last call.
@@ -69,17 +77,18 @@ class PoolEvaluation {
   Config config_;
   SendFn send_;
   EvalScheduler scheduler_;
+  bool due_ = false;
+  uint32_t checks_started_ = 0;
   uint64_t periodic_job_ = 0;  // the pool job of the periodic evaluation in flight, or 0
-  // The periodic evaluation between iterations: a scheduler of its own, made anew for each
-  // check with one task per training worker, so that its tasks are as large as the pool
-  // allows. Its tasks carry job ids tagged kBetweenTag | generation << 32 | id, so their
-  // results find it (and a late one from an older check is ignored) whatever ids the main
-  // scheduler uses.
-  static constexpr uint64_t kBetweenTag = uint64_t{1} << 63;
-  uint64_t BetweenTag() const { return kBetweenTag | (uint64_t{between_generation_} << 32); }
-  EvalScheduler between_{1};
-  uint32_t between_generation_ = 0;
-  uint64_t between_job_ = 0;
+  // The periodic evaluation beside training: a scheduler of its own (training workers may
+  // take only these tasks while training), made anew for each check. Its tasks carry job ids
+  // tagged kBesideTag | generation << 32 | id, so their results find it (and a late one from
+  // an older check is ignored) whatever ids the main scheduler uses.
+  static constexpr uint64_t kBesideTag = uint64_t{1} << 63;
+  uint64_t BesideTag() const { return kBesideTag | (uint64_t{beside_generation_} << 32); }
+  EvalScheduler beside_{1};
+  uint32_t beside_generation_ = 0;
+  uint64_t beside_job_ = 0;
   std::thread local_;  // the local periodic evaluation, when no eval worker
   std::atomic<bool> local_done_{false};
   double local_success_ = 0.0;  // written by local_ before local_done_

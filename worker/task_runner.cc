@@ -8,6 +8,7 @@
 
 #include "common/agents/astar_agent.h"
 #include "common/agents/policy_agent.h"
+#include "common/base/idle_priority.h"
 #include "common/net/eval_wire.h"
 #include "common/rl/policy_weights.h"
 #include "common/sim/env_factory.h"
@@ -63,6 +64,9 @@ bool TaskRunner::Start(const wire::Task& task) {
   if (thread_.joinable()) thread_.join();
   busy_ = true;
   thread_ = std::thread([this, task] {
+    // The learner's check beside training: only the time the collector leaves idle.
+    if (task.background() && !RunThisThreadAtIdlePriority())
+      spdlog::debug("task {}: idle priority refused, flying at normal priority", task.task_id());
     wire::TaskResult result;
     try {
       EnvOptions env = config_.env;

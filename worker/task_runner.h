@@ -1,7 +1,8 @@
 // A worker's evaluation tasks: Task (agent, route set, route ids, weights) -> FlyRoutes with
 // the named agent (greedy policy with the task's weights, or A*) -> one wire RouteResult per
 // route in a TaskResult. TaskRunner runs one task at a time on its own thread, so the worker's
-// loop keeps heartbeating while a long A* task flies.
+// loop keeps heartbeating while a long A* task flies; a `background` task (the learner's
+// periodic check while the worker trains) flies at idle CPU priority beside the collector.
 #pragma once
 
 #include <atomic>

@@ -6,6 +6,9 @@
 // order that no thread count changes, and the weights travel as raw floats and doubles.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "common/rl/checkpoint.h"
 #include "tests/system/dist_harness.h"
 
@@ -33,7 +36,8 @@ std::vector<std::string> CommonSets(int total_envs) {
           "a2c.n_steps=" + std::to_string(kSteps), "train.seed=7"};
 }
 
-void RunSerial(const std::filesystem::path& run_dir, int envs) {
+void RunSerial(const std::filesystem::path& run_dir, int envs,
+               const std::vector<std::string>& extra = {}) {
   std::vector<std::string> args = {BinPath("dronerl"),
                                    "train",
                                    "--serial",
@@ -44,17 +48,20 @@ void RunSerial(const std::filesystem::path& run_dir, int envs) {
                                    "--set",
                                    "train.num_envs=" + std::to_string(envs)};
   for (const auto& s : CommonSets(envs)) args.insert(args.end(), {"--set", s});
+  for (const auto& s : extra) args.insert(args.end(), {"--set", s});
   ChildProcess serial(args, run_dir.string() + ".out");
   ASSERT_EQ(serial.Wait(60000), 0);
 }
 
 // A learner whose update runs on `learner_threads` threads and two workers of `envs` each.
-void RunDistributed(const std::filesystem::path& run_dir, int envs, int learner_threads) {
+void RunDistributed(const std::filesystem::path& run_dir, int envs, int learner_threads,
+                    const std::vector<std::string>& extra = {}) {
   LocalCluster cluster(run_dir);
   std::filesystem::create_directories(run_dir);
   std::vector<std::string> sets = CommonSets(2 * envs);
   sets.push_back("cluster.min_workers=2");
   sets.push_back("cluster.learner_threads=" + std::to_string(learner_threads));
+  sets.insert(sets.end(), extra.begin(), extra.end());
   cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
   cluster.StartWorker(envs);
   // The second worker joins after the first has its welcome, so ids (and env offsets)
@@ -109,6 +116,34 @@ TEST(DistEquivalence, AnyLearnerThreadCountEndsWithSerialModesWeights) {
     ExpectSameTraining(serial, NewestCheckpoint(dir / name),
                        std::to_string(threads) + " learner threads");
   }
+}
+
+// The periodic check flies beside distributed training and in serial mode's loop, yet both
+// check the same iterations with the same weights, and none is skipped: best.pb is the same
+// checkpoint, chosen by the same rate, in both modes.
+TEST(DistEquivalence, PeriodicChecksChooseSerialModesBestCheckpoint) {
+  TempDir dir;
+  const std::vector<std::string> checks = {"eval.every_iters=5", "eval.routes_during_training=10"};
+  RunSerial(dir / "serial", 4, checks);
+  RunDistributed(dir / "dist", 2, 0, checks);
+  proto::Checkpoint serial, dist;
+  ASSERT_TRUE(ReadCheckpointFile(dir / "serial/checkpoints/best.pb", &serial).ok());
+  ASSERT_TRUE(ReadCheckpointFile(dir / "dist/checkpoints/best.pb", &dist).ok());
+  EXPECT_EQ(dist.counters().iterations(), serial.counters().iterations());
+  EXPECT_EQ(dist.counters().best_eval_rate(), serial.counters().best_eval_rate());
+  ASSERT_EQ(dist.weights().params_size(), serial.weights().params_size());
+  for (int i = 0; i < serial.weights().params_size(); ++i)
+    ASSERT_EQ(serial.weights().params(i), dist.weights().params(i)) << i;
+  // Every check ran: 30 iterations / 5 = 6, in both modes (the last one before the stop).
+  std::ifstream csv(dir / "serial/greedy_eval.csv");
+  std::string line;
+  int serial_checks = -1;  // the header
+  while (std::getline(csv, line)) ++serial_checks;
+  EXPECT_EQ(serial_checks, kIterations / 5);
+  std::ifstream log(dir / "dist/learner.out");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("check 6)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("check 7)"), std::string::npos) << text;
 }
 
 }  // namespace

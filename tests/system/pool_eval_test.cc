@@ -228,10 +228,10 @@ TEST(PoolEval, AnEvalWorkerDoesNotStallTrainingAndFeedsMetrics) {
   EXPECT_GT(best.weights().params_size(), 0);
 }
 
-// With training workers only, the periodic check flies on them between two iterations (one
-// task each, the barrier closed meanwhile), not in a learner thread beside the barrier, and
-// training carries on after it: nobody lags, metrics.csv gets the rate, best.pb is written.
-TEST(PoolEval, WithoutEvalWorkersTheCheckFliesOnTheTrainersBetweenIterations) {
+// With training workers only, the periodic check flies on them beside training (background
+// tasks at idle priority), not in a learner thread: nobody lags, metrics.csv gets the rate,
+// best.pb is written, and no check is skipped, the last one included.
+TEST(PoolEval, WithoutEvalWorkersTheCheckFliesOnTheTrainersBesideTraining) {
   TempDir dir;
   LocalCluster cluster(dir / "run");
   std::filesystem::create_directories(dir / "run");
@@ -245,16 +245,19 @@ TEST(PoolEval, WithoutEvalWorkersTheCheckFliesOnTheTrainersBetweenIterations) {
   ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
   const std::string log = cluster.LearnerLog();
   EXPECT_EQ(log.find("lagging"), std::string::npos) << log;
-  EXPECT_NE(log.find("periodic evaluation (between iterations, check 1): 20 routes"),
+  EXPECT_NE(log.find("periodic evaluation (beside training, check 1): 20 routes"),
             std::string::npos)
       << log;
   EXPECT_NE(log.find("on 2 workers"), std::string::npos) << log;
   EXPECT_EQ(log.find("periodic evaluation (in the learner)"), std::string::npos) << log;
-  // 20000 steps / (2 x 2 envs x 5 steps) = 1000 iterations: every check of them ran (none
-  // was still flying at the next), and training went on to the end after each.
-  EXPECT_EQ(log.find("skipped: the previous one still flies"), std::string::npos) << log;
-  EXPECT_NE(log.find("between iterations, check 9)"), std::string::npos) << log;
+  // 20000 steps / (2 x 2 envs x 5 steps) = 1000 iterations: ten checks, the one at the last
+  // iteration landing before the learner stops.
+  EXPECT_NE(log.find("beside training, check 10)"), std::string::npos) << log;
+  EXPECT_EQ(log.find("check 11)"), std::string::npos) << log;
   EXPECT_TRUE(std::filesystem::exists(dir / "run/checkpoints/best.pb"));
+  proto::Checkpoint best;
+  ASSERT_TRUE(ReadCheckpointFile(dir / "run/checkpoints/best.pb", &best).ok());
+  EXPECT_EQ(best.counters().iterations() % 100, 0);
 }
 
 wire::TaskResult ResultFor(const wire::Task& task, int outcome) {
