@@ -8,7 +8,9 @@ Reads (each optional; a picture whose inputs are missing is skipped with a messa
   metrics.csv                     training metrics (env_steps, wall_s, success_rate, mean_return)
   eval_<agent>.json               `dronerl eval --json` reports (agent, *_pct ...)
   eval_<agent>_traces.csv         flown paths of a few routes: route,t_s,x,y,z
-Writes map.png, learning_curve.png and outcomes.png into RUN_DIR.
+  checkpoint_curve.csv            tools/checkpoint_curve.py: every checkpoint flown on the
+                                  default town and on held-out towns
+Writes map.png, learning_curve.png, outcomes.png and checkpoint_curve.png into RUN_DIR.
 """
 import csv
 import glob
@@ -156,11 +158,39 @@ def draw_outcomes(run_dir):
     return "outcomes.png"
 
 
+def draw_checkpoint_curve(run_dir):
+    path = os.path.join(run_dir, "checkpoint_curve.csv")
+    if not os.path.exists(path):
+        return "checkpoint_curve.png skipped: no checkpoint_curve.csv (tools/checkpoint_curve.py)"
+    rows = [r for r in read_csv(path) if r.get("env_steps")]
+    if not rows:
+        return "checkpoint_curve.png skipped: no numbered checkpoint in checkpoint_curve.csv"
+    steps = [float(r["env_steps"]) / 1e6 for r in rows]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for key, label, colour in (
+        ("default_reached_pct", "default town (seed 1), 1,000 eval routes", "tab:blue"),
+        ("towns_reached_pct", "held-out towns, pooled", "tab:green"),
+        ("worst_town_reached_pct", "held-out towns, worst", "tab:red"),
+    ):
+        ax.plot(steps, [float(r[key]) for r in rows], "o-", color=colour, label=label)
+    ax.axhline(62.5, ls="--", color="gray", lw=0.8, label="paper's A2C (62.5 %)")
+    ax.set_xlabel("env steps (millions)")
+    ax.set_ylabel("reached target (%)")
+    ax.set_ylim(0, 100)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    ax.set_title("A2C: success on towns it never trained on, by training checkpoint")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "checkpoint_curve.png"), dpi=110)
+    plt.close(fig)
+    return "checkpoint_curve.png"
+
+
 def main():
     if len(sys.argv) != 2 or not os.path.isdir(sys.argv[1]):
         print(__doc__.strip(), file=sys.stderr)
         return 2
-    for draw in (draw_map, draw_learning_curve, draw_outcomes):
+    for draw in (draw_map, draw_learning_curve, draw_outcomes, draw_checkpoint_curve):
         print(f"plots: {draw(sys.argv[1])}")
     return 0
 
