@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <deque>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/sim/collision_world.h"
@@ -101,14 +104,34 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   std::vector<float> obs(env.observation_size());
   uint64_t episode = 0;
   env.Reset(episode++, obs);
+  // The static town (the same town without env.town.moving) beside a moving one.
+  const bool moving = !world->town().moving.empty();
+  EnvOptions static_options = options;
+  static_options.town.moving.count = 0;
+  const auto static_world = moving ? World::Build(static_options) : nullptr;
+  std::optional<DroneEnv> static_env;
+  Rng static_rng;
+  uint64_t static_episode = 0;
+  if (moving) {
+    static_env.emplace(static_world);
+    static_env->Reset(static_episode++, obs);
+  }
 
   EnvBenchResult result;
   // Short slices alternate env, raw; the medians of the slice times resist the other
   // processes of a shared machine (a preempted slice is an outlier, not a bias).
   constexpr int kSlice = 500;
-  std::vector<double> env_times, raw_times;
+  std::vector<double> env_times, raw_times, static_times;
   const auto start = Clock::now();
   while (Seconds(start, Clock::now()) < seconds) {
+    if (moving) {
+      const auto s0 = Clock::now();
+      for (int i = 0; i < kSlice; ++i) {
+        if (static_env->Step(static_cast<int>(static_rng.Next() % kDroneActionCount), obs).done())
+          static_env->Reset(static_episode++, obs);
+      }
+      static_times.push_back(Seconds(s0, Clock::now()));
+    }
     auto t0 = Clock::now();
     for (int i = 0; i < kSlice; ++i) {
       if (env.Step(static_cast<int>(rng.Next() % kDroneActionCount), obs).done()) {
@@ -136,26 +159,55 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
   result.physics_steps_per_control_step = options.drone.physics_steps_per_control;
   result.rays_per_step =
       static_cast<int>(options.sensors.range.size()) + options.sensors.depth.rays();
+  if (moving) {
+    result.moving_obstacles = static_cast<int>(world->town().moving.size());
+    result.static_town_steps_per_sec = kSlice / Median(static_times);
+    result.moving_cost_ratio = result.static_town_steps_per_sec / result.steps_per_sec;
+    result.moving_updates_per_step =
+        static_cast<double>(env.collision_world().moving_updates()) / result.env_steps;
+  }
 
-  // Flights through the town: the velocity set-point points at the target.
+  // Flights through the town: the velocity set-point points at the target. With moving
+  // obstacles, the static town's flights take turns with them slice by slice.
   {
-    DroneEnv flyer(world);
-    const auto& eval = world->eval_routes();
-    size_t next_route = 0;
-    flyer.Reset(eval[next_route++ % eval.size()], 1, obs);
-    std::vector<double> times;
-    for (int slice = 0; slice < 41; ++slice) {
-      const auto t0 = Clock::now();
-      for (int i = 0; i < kSlice; ++i) {
-        const Eigen::Vector3d towards(obs[kObsDx], obs[kObsDy], obs[kObsDz]);
-        if (flyer.StepVelocity(towards, obs).done()) {
-          flyer.Reset(eval[next_route % eval.size()], next_route, obs);
-          ++next_route;
-        }
-      }
-      times.push_back(Seconds(t0, Clock::now()));
+    struct Flyer {
+      explicit Flyer(std::shared_ptr<const World> w) : env(std::move(w)) {}
+      DroneEnv env;
+      size_t next_route = 0;
+      std::vector<double> times;
+    };
+    std::deque<Flyer> flyers;  // DroneEnv is not moved: it stays where it is built
+    flyers.emplace_back(world);
+    if (moving) flyers.emplace_back(static_world);
+    for (Flyer& f : flyers) {
+      const auto& eval = f.env.world().eval_routes();
+      f.env.Reset(eval[f.next_route++ % eval.size()], 1, obs);
     }
-    result.town_flight_steps_per_sec = kSlice / Median(times);
+    std::vector<float> flyer_obs(flyers.size() * obs.size());
+    for (size_t k = 0; k < flyers.size(); ++k)
+      std::copy(obs.begin(), obs.end(), flyer_obs.begin() + k * obs.size());
+    for (int slice = 0; slice < 41; ++slice) {
+      for (size_t k = 0; k < flyers.size(); ++k) {
+        Flyer& f = flyers[k];
+        std::span<float> o(flyer_obs.data() + k * obs.size(), obs.size());
+        const auto t0 = Clock::now();
+        for (int i = 0; i < kSlice; ++i) {
+          const Eigen::Vector3d towards(o[kObsDx], o[kObsDy], o[kObsDz]);
+          if (f.env.StepVelocity(towards, o).done()) {
+            const auto& eval = f.env.world().eval_routes();
+            f.env.Reset(eval[f.next_route % eval.size()], f.next_route, o);
+            ++f.next_route;
+          }
+        }
+        f.times.push_back(Seconds(t0, Clock::now()));
+      }
+    }
+    result.town_flight_steps_per_sec = kSlice / Median(flyers[0].times);
+    if (moving) {
+      result.static_town_flight_steps_per_sec = kSlice / Median(flyers[1].times);
+      result.moving_flight_cost_ratio =
+          result.static_town_flight_steps_per_sec / result.town_flight_steps_per_sec;
+    }
   }
 
   // LiDAR: scans from the middles of training routes (inside the town), timed in batches;
@@ -189,20 +241,25 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
 }
 
 std::string ToJson(const EnvBenchResult& r) {
-  char buf[768];
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "{\"bench\": \"env\", \"steps_per_sec\": %.0f, \"raw_bullet_steps_per_sec\": %.0f, "
                 "\"env_cost_ratio\": %.4f, \"steps_per_sec_wall\": %.0f, "
                 "\"raw_steps_per_sec_wall\": %.0f, \"town_flight_steps_per_sec\": %.0f, "
                 "\"physics_steps_per_control_step\": %d, "
                 "\"rays_per_step\": %d, \"lidar_scan_us\": %.2f, \"lidar_rays\": %d, "
-                "\"collision_world_build_us\": %.1f, "
+                "\"collision_world_build_us\": %.1f, \"moving_obstacles\": %d, "
+                "\"static_town_steps_per_sec\": %.0f, \"moving_cost_ratio\": %.4f, "
+                "\"moving_updates_per_step\": %.3f, "
+                "\"static_town_flight_steps_per_sec\": %.0f, \"moving_flight_cost_ratio\": %.4f, "
                 "\"env_steps\": %lld, \"raw_steps\": %lld, \"episodes\": %lld, "
                 "\"seconds\": %.3f}",
                 r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio, r.steps_per_sec_wall,
                 r.raw_steps_per_sec_wall, r.town_flight_steps_per_sec,
                 r.physics_steps_per_control_step, r.rays_per_step, r.lidar_scan_us, r.lidar_rays,
-                r.collision_world_build_us, r.env_steps, r.raw_steps, r.episodes, r.seconds);
+                r.collision_world_build_us, r.moving_obstacles, r.static_town_steps_per_sec,
+                r.moving_cost_ratio, r.moving_updates_per_step, r.static_town_flight_steps_per_sec,
+                r.moving_flight_cost_ratio, r.env_steps, r.raw_steps, r.episodes, r.seconds);
   return buf;
 }
 

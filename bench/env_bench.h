@@ -19,6 +19,15 @@ struct EnvBenchResult {
   // straight at the target (StepVelocity) through the town, where rays meet obstacles.
   double town_flight_steps_per_sec = 0;
   double env_cost_ratio = 0;  // raw / env: 1.0 means the env adds nothing
+  // With env.town.moving on: the same env on the same town without its moving obstacles,
+  // stepped in slices interleaved with the moving one, and the cost of moving them
+  // (static / moving steps per second: 1.0 means they cost nothing). 0 without moving ones.
+  int moving_obstacles = 0;
+  double static_town_steps_per_sec = 0;
+  double moving_cost_ratio = 0;
+  double moving_updates_per_step = 0;           // Bullet transform updates per control step
+  double static_town_flight_steps_per_sec = 0;  // town_flight_steps_per_sec, static town
+  double moving_flight_cost_ratio = 0;          // static / moving, for the town flights
   int physics_steps_per_control_step = 0;
   int rays_per_step = 0;     // range-sensor ray casts per control step
   double lidar_scan_us = 0;  // one LiDAR scan at sensors.lidar_rays rays
@@ -30,7 +39,8 @@ struct EnvBenchResult {
   double seconds = 0;  // wall time of the whole run
 };
 
-// Runs for about `seconds` of wall time (split between the env and the raw loop).
+// Runs for about `seconds` of wall time (split between the env and the raw loop, and the
+// static town's env when moving obstacles are on).
 EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds);
 
 // One JSON object, one line.

@@ -65,6 +65,25 @@ void PrintTownJson(const World& world) {
                 ObstacleKindName(o.kind), Vec(o.centre).c_str(), Vec(o.half_extents).c_str(),
                 i + 1 < town.obstacles.size() ? "," : "");
   }
+  // env.town.moving: where each stands at t = 0 and its path (common/sim/moving_obstacle.h).
+  std::printf(" ],\n \"moving_list\": [\n");
+  for (size_t j = 0; j < town.moving.size(); ++j) {
+    const MovingObstacle& m = town.moving[j];
+    const bool circle = m.path == MovingPathKind::kCircle;
+    std::printf(
+        "  {\"kind\": \"%s\", \"centre\": %s, \"half_extents\": %s, \"path\": \"%s\", "
+        "\"speed_mps\": %.6g, ",
+        ObstacleKindName(m.shape.kind), Vec(m.shape.centre).c_str(),
+        Vec(m.shape.half_extents).c_str(), circle ? "circle" : "segment", m.speed_mps);
+    if (circle) {
+      std::printf("\"circle_centre\": [%.6g, %.6g], \"radius_m\": %.6g}", m.centre.x(),
+                  m.centre.y(), m.radius_m);
+    } else {
+      std::printf("\"from\": [%.6g, %.6g], \"to\": [%.6g, %.6g]}", m.from.x(), m.from.y(), m.to.x(),
+                  m.to.y());
+    }
+    std::printf("%s\n", j + 1 < town.moving.size() ? "," : "");
+  }
   std::printf(" ]}\n");
 }
 

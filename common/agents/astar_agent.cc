@@ -61,8 +61,8 @@ AStarAgent::AStarAgent(const World& world, const AStarOptions& options)
       lidar_(world.options().sensors),
       side_lidar_(SideSweepSensor(world.options().sensors, options)),
       map_(EmptyTownGrid(world.town(), options.cell_m),
-           InflationRadius(world.options().drone.radius_m, options),
-           world.options().drone.radius_m),
+           InflationRadius(world.options().drone.radius_m, options), world.options().drone.radius_m,
+           options.map_decay_s),
       planner_(options.max_expansions),
       follower_(LimitsOf(world.options().drone, options)) {}
 
@@ -71,10 +71,19 @@ int AStarAgent::Scan(DroneEnv& env, AStarRouteResult& result) {
   const Eigen::Vector3d p = env.position();
   int added = 0;
   const std::vector<double> sweeps = SweepAltitudes(p.z(), drone_.radius_m, options_);
+  double nearest = kInf;
+  has_nearest_hit_ = false;
   for (size_t i = 0; i < sweeps.size(); ++i) {
     const Lidar& lidar = sweeps.size() == 1 || i == 1 ? lidar_ : side_lidar_;
     lidar.Scan(env.collision_world(), Eigen::Vector3d(p.x(), p.y(), sweeps[i]), &scan_);
-    added += map_.Insert(scan_);
+    added += map_.Insert(scan_, env.sim_time_s());
+    if (options_.evade_m <= 0) continue;
+    for (size_t k = 0; k < scan_.hit.size(); ++k) {
+      if (!scan_.hit[k] || scan_.ranges_m[k] >= nearest) continue;
+      nearest = scan_.ranges_m[k];
+      nearest_hit_ = scan_.hit_points[k].head<2>();
+      has_nearest_hit_ = true;
+    }
   }
   return added;
 }
@@ -133,6 +142,20 @@ double AStarAgent::FirstBlockedArc() const {
   return kInf;
 }
 
+Eigen::Vector2d AStarAgent::Evade(const Eigen::Vector2d& p, Eigen::Vector2d horizontal) const {
+  if (options_.evade_m <= 0 || !has_nearest_hit_) return horizontal;
+  const Eigen::Vector2d away = p - nearest_hit_;
+  const double d = away.norm();
+  if (d >= options_.evade_m || d < 1e-6) return horizontal;
+  const Eigen::Vector2d u = away / d;
+  const double closing = -horizontal.dot(u);
+  if (closing > 0) horizontal += closing * u;
+  horizontal += options_.evade_gain_per_s * (options_.evade_m - d) * u;
+  const double norm = horizontal.norm();
+  if (norm > drone_.max_speed_mps) horizontal *= drone_.max_speed_mps / norm;
+  return horizontal;
+}
+
 AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed) {
   AStarRouteResult result;
   std::vector<float> obs(static_cast<size_t>(env.observation_size()));  // unused: A* flies by LiDAR
@@ -140,6 +163,7 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
   route_ = route;
   altitude_m_ = route.target.z();
   map_.Reset();
+  has_nearest_hit_ = false;
   trajectory_.clear();
   const double vmax = drone_.max_speed_mps;
   const double brake = options_.brake_accel_fraction * drone_.max_accel_mps2;
@@ -188,7 +212,9 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
     const double now = env.sim_time_s();
     if (now >= next_scan - 1e-9) {
       next_scan += scan_period;
-      if (Scan(env, result) > 0 && FirstBlockedArc() < kInf) replan = true;
+      const bool added = Scan(env, result) > 0;
+      map_.Decay(now);  // after the scan: what it saw empty, and did not hit, goes
+      if (added && FirstBlockedArc() < kInf) replan = true;
     }
     if (follower_.has_path() && follower_.deviation_m() > options_.deviation_replan_m) {
       replan = true;
@@ -205,6 +231,7 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
     Eigen::Vector2d horizontal = follower_.has_path()
                                      ? follower_.Command(p.head<2>(), v.head<2>(), stop)
                                      : Eigen::Vector2d::Zero();
+    horizontal = Evade(p.head<2>(), horizontal);
     double vz = std::clamp(options_.altitude_gain_per_s * (altitude_m_ - p.z()), -vmax, vmax);
     if (climbing) {
       // The climb has the first claim on the speed limit; the horizontal flight gets the rest.

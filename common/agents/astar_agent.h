@@ -71,6 +71,9 @@ class AStarAgent : public RouteAgent {
   bool Plan(const Eigen::Vector3d& position, AStarRouteResult& result);
   // Arc length along the current path of its first blocked point from the drone on, or +inf.
   double FirstBlockedArc() const;
+  // astar.evade_m: `horizontal` changed so as not to close in on the last scan's nearest hit,
+  // and to back away from it when inside evade_m.
+  Eigen::Vector2d Evade(const Eigen::Vector2d& p, Eigen::Vector2d horizontal) const;
 
   AStarOptions options_;
   DroneOptions drone_;
@@ -83,6 +86,8 @@ class AStarAgent : public RouteAgent {
   LidarScan scan_;
   Route route_;
   double altitude_m_ = 0.0;
+  bool has_nearest_hit_ = false;  // the last scan's nearest hit in plan view (evasion)
+  Eigen::Vector2d nearest_hit_ = Eigen::Vector2d::Zero();
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;
 };

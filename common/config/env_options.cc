@@ -96,6 +96,26 @@ void EnvOptions::Validate() const {
   // Wind pushes the drone through its drag alone.
   Require(!wind.enabled() || drone.drag_per_s > 0, "drone.drag_per_s", drone.drag_per_s,
           "must be > 0 when env.wind is on (the wind acts through the drone's drag)");
+  // Moving obstacles: ranges in order, and the drone and an obstacle closing head-on at top
+  // speed move less than their radii in one physics step, so no contact slips between checks.
+  const MovingObstacleOptions& m = t.moving;
+  if (m.enabled()) {
+    Require(m.max_speed_mps >= m.min_speed_mps, "town.moving.max_speed_mps", m.max_speed_mps,
+            "must be >= town.moving.min_speed_mps");
+    Require(m.max_path_extent_m >= m.min_path_extent_m, "town.moving.max_path_extent_m",
+            m.max_path_extent_m, "must be >= town.moving.min_path_extent_m");
+    Require(m.ball_max_radius_m >= m.ball_min_radius_m, "town.moving.ball_max_radius_m",
+            m.ball_max_radius_m, "must be >= town.moving.ball_min_radius_m");
+    Require(m.cylinder_max_radius_m >= m.cylinder_min_radius_m, "town.moving.cylinder_max_radius_m",
+            m.cylinder_max_radius_m, "must be >= town.moving.cylinder_min_radius_m");
+    const double closing_m = (drone.max_speed_mps + m.max_speed_mps) / physics_hz;
+    const double smallest_m =
+        drone.radius_m + std::min(m.ball_min_radius_m, m.cylinder_min_radius_m);
+    Require(closing_m < smallest_m, "town.moving.max_speed_mps", m.max_speed_mps,
+            "too fast: with drone.max_speed_mps the two close " + ToConfigString(closing_m) +
+                " m in one physics step, more than the drone's and the smallest obstacle's "
+                "radii");
+  }
   // Route capacity needs the generated town: World::Build checks it (common/sim/world.cc).
 }
 

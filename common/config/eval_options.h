@@ -35,6 +35,17 @@ struct AStarOptions {
   // Climb (or descend) to the locked altitude while already flying the plan, rather than
   // straight up first; see common/agents/astar_agent.h.
   bool climb_while_flying = true;
+  // A LiDAR hit cell that a later ray sees empty, and that is not hit again for this long, is
+  // forgotten (common/agents/lidar_grid_map.h), so a place a moving obstacle has left stops
+  // being blocked; cells out of sight are kept. 0: never forgotten, right for the static town
+  // (configs/moving.yaml sets it).
+  double map_decay_s = 0.0;
+  // Evasion, for obstacles that come at the drone: within evade_m (plan view) of the nearest
+  // LiDAR hit of the last scan, the drone stops closing in on it and backs away at
+  // evade_gain_per_s per metre inside. 0: off (the static town needs none: the plan keeps
+  // its clearance).
+  double evade_m = 0.0;
+  double evade_gain_per_s = 2.0;
 
   template <class V>
   void Visit(V& v) {
@@ -54,6 +65,9 @@ struct AStarOptions {
     v.Field("altitude_gain_per_s", altitude_gain_per_s, Positive());
     v.Field("deviation_replan_m", deviation_replan_m, Positive());
     v.Field("climb_while_flying", climb_while_flying);
+    v.Field("map_decay_s", map_decay_s, NonNegative());
+    v.Field("evade_m", evade_m, NonNegative());
+    v.Field("evade_gain_per_s", evade_gain_per_s, NonNegative());
   }
 };
 

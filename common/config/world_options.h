@@ -8,6 +8,7 @@
 
 #include "common/config/config_fields.h"
 #include "common/config/depth_grid_options.h"
+#include "common/config/moving_obstacle_options.h"
 #include "common/config/range_sensor_options.h"
 
 namespace dronerl {
@@ -51,6 +52,7 @@ struct TownOptions {
   double cylinder_max_radius_m = 3.0;
   double cylinder_min_height_m = 6.0;
   int placement_attempts = 200;  // tries per obstacle before it is left out
+  MovingObstacleOptions moving;  // none by default: the static town
 
   template <class V>
   void Visit(V& v) {
@@ -83,6 +85,7 @@ struct TownOptions {
     v.Field("cylinder_max_radius_m", cylinder_max_radius_m, Positive());
     v.Field("cylinder_min_height_m", cylinder_min_height_m, Positive());
     v.Field("placement_attempts", placement_attempts, Positive());
+    v.Section("moving", moving);
   }
 };
 

@@ -1,5 +1,6 @@
-// The town in Bullet: one static btCollisionObject per obstacle plus a ground plane; queries
-// through Bullet's broadphase (btDbvtBroadphase) and narrowphase.
+// The town in Bullet: one static btCollisionObject per obstacle plus a ground plane, and one
+// kinematic object per moving obstacle; queries through Bullet's broadphase (btDbvtBroadphase)
+// and narrowphase.
 #include "common/sim/collision_world.h"
 
 #include <btBulletCollisionCommon.h>
@@ -45,6 +46,18 @@ btDefaultCollisionConstructionInfo SmallPools() {
   return info;
 }
 
+std::unique_ptr<btCollisionShape> ShapeOf(const Obstacle& o) {
+  switch (o.kind) {
+    case ObstacleKind::kBox:
+      return std::make_unique<btBoxShape>(ToBt(o.half_extents));
+    case ObstacleKind::kSphere:
+      return std::make_unique<btSphereShape>(o.half_extents.x());
+    case ObstacleKind::kCylinder:
+      return std::make_unique<btCylinderShapeZ>(ToBt(o.half_extents));
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 CollisionWorld::CollisionWorld(const Town& town)
@@ -55,7 +68,7 @@ CollisionWorld::CollisionWorld(const Town& town)
                                                 configuration_.get())),
       obstacle_count_(static_cast<int>(town.obstacles.size())) {
   auto add = [&](std::unique_ptr<btCollisionShape> shape, const Eigen::Vector3d& at, int index,
-                 int group) {
+                 int group) -> btCollisionObject* {
     auto object = std::make_unique<btCollisionObject>();
     object->setCollisionShape(shape.get());
     btTransform transform;
@@ -66,22 +79,23 @@ CollisionWorld::CollisionWorld(const Town& town)
     world_->addCollisionObject(object.get(), group, btBroadphaseProxy::AllFilter);
     shapes_.push_back(std::move(shape));
     objects_.push_back(std::move(object));
+    return objects_.back().get();
   };
   for (int i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = town.obstacles[i];
-    std::unique_ptr<btCollisionShape> shape;
-    switch (o.kind) {
-      case ObstacleKind::kBox:
-        shape = std::make_unique<btBoxShape>(ToBt(o.half_extents));
-        break;
-      case ObstacleKind::kSphere:
-        shape = std::make_unique<btSphereShape>(o.half_extents.x());
-        break;
-      case ObstacleKind::kCylinder:
-        shape = std::make_unique<btCylinderShapeZ>(ToBt(o.half_extents));
-        break;
-    }
-    add(std::move(shape), o.centre, i, kObstacleGroup);
+    add(ShapeOf(o), o.centre, i, kObstacleGroup);
+  }
+  if (!town.moving.empty()) {
+    // Moves come one object at a time from queries, which never read Bullet's pair cache:
+    // finding new pairs at each move would be wasted work.
+    static_cast<btDbvtBroadphase*>(broadphase_.get())->m_deferedcollide = true;
+  }
+  for (size_t j = 0; j < town.moving.size(); ++j) {
+    const MovingObstacle& m = town.moving[j];
+    btCollisionObject* object = add(ShapeOf(m.shape), m.PositionAt(0.0),
+                                    obstacle_count_ + static_cast<int>(j), kObstacleGroup);
+    object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    moving_.push_back({m, m.SweptBox(), object, 0.0});
   }
   add(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0), Eigen::Vector3d::Zero(),
       kGroundIndex, kGroundGroup);
@@ -98,8 +112,39 @@ CollisionWorld::~CollisionWorld() {
   for (auto& object : objects_) world_->removeCollisionObject(object.get());
 }
 
+void CollisionWorld::SetTime(double t_s) {
+  time_s_ = t_s;
+}
+
+Obstacle CollisionWorld::MovingObstacleNow(int j) const {
+  return moving_[j].obstacle.At(time_s_);
+}
+
+void CollisionWorld::Sync(MovingBody& body) const {
+  if (body.synced_s == time_s_) return;
+  btTransform transform;
+  transform.setIdentity();
+  transform.setOrigin(ToBt(body.obstacle.PositionAt(time_s_)));
+  body.object->setWorldTransform(transform);
+  world_->updateSingleAabb(body.object);
+  body.synced_s = time_s_;
+  ++moving_updates_;
+}
+
+void CollisionWorld::SyncMoving(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+  // An object whose swept box misses the query's bounds cannot touch the query wherever it
+  // is, so Bullet may keep its old position. The pad covers Bullet's own tolerances.
+  constexpr double kPadM = 0.1;
+  for (MovingBody& body : moving_) {
+    if ((body.swept.min.array() <= hi.array() + kPadM).all() &&
+        (lo.array() - kPadM <= body.swept.max.array()).all())
+      Sync(body);
+  }
+}
+
 std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
                                               const Eigen::Vector3d& to) const {
+  if (!moving_.empty()) SyncMoving(from.cwiseMin(to), from.cwiseMax(to));
   const btVector3 a = ToBt(from), b = ToBt(to);
   btCollisionWorld::ClosestRayResultCallback callback(a, b);
   // A segment that stays above z = 0 cannot touch the ground: skip the plane, whose infinite
@@ -116,6 +161,7 @@ std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
 }
 
 Contact CollisionWorld::SphereContact(const Eigen::Vector3d& centre, double radius_m) {
+  if (!moving_.empty()) SyncMoving(centre.array() - radius_m, centre.array() + radius_m);
   static_cast<btSphereShape*>(probe_shape_.get())->setUnscaledRadius(radius_m);
   btTransform transform;
   transform.setIdentity();

@@ -1,5 +1,8 @@
-// The static town inside a Bullet btCollisionWorld: ray casts for the sensors and a sphere
-// contact query for the drone. Bullet does collision detection only; nothing moves in it.
+// The town inside a Bullet btCollisionWorld: ray casts for the sensors and a sphere contact
+// query for the drone. Bullet does collision detection only. Static obstacles never move;
+// moving ones (Town::moving) are kinematic objects that SetTime(t) moves, each query seeing
+// every obstacle where it is at the last SetTime.
+//   SetTime(t) at each physics step -> SphereContact / RayCast see positions at t
 // Threading: one CollisionWorld per env and thread (Bullet's queries are not safe to share).
 #pragma once
 
@@ -24,7 +27,9 @@ inline constexpr int kGroundIndex = -1;  // RayHit/Contact::obstacle for the gro
 struct RayHit {
   double distance_m = 0.0;                          // from the ray's origin
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // where it hit
-  int obstacle = kGroundIndex;                      // index into Town::obstacles, or ground
+  // Town::obstacles[i] for i < obstacle_count(), Town::moving[i - obstacle_count()] after
+  // them, or the ground.
+  int obstacle = kGroundIndex;
 };
 
 enum class ContactKind : uint8_t { kNone = 0, kObstacle = 1, kFloor = 2 };
@@ -35,8 +40,9 @@ struct Contact {
 
 class CollisionWorld {
  public:
-  // Builds Bullet shapes for every obstacle of `town` and a ground plane at z = 0.
-  // Costs about a microsecond per obstacle; the town is copied into Bullet, not referenced.
+  // Builds Bullet shapes for every obstacle of `town` (moving ones where they are at t = 0) and
+  // a ground plane at z = 0. Costs about a microsecond per obstacle; the town is copied, not
+  // referenced.
   explicit CollisionWorld(const Town& town);
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
@@ -51,9 +57,35 @@ class CollisionWorld {
   // Whether a sphere at `centre` touches an obstacle (checked first) or the ground.
   Contact SphereContact(const Eigen::Vector3d& centre, double radius_m);
 
-  int obstacle_count() const { return obstacle_count_; }
+  // Moves the moving obstacles to where they are at sim time t_s; without any, does nothing.
+  // Bullet learns of a move lazily: a query first moves the objects it could touch (those
+  // whose swept box meets its bounds) with setWorldTransform and updateSingleAabb, an
+  // incremental update of the broadphase tree, never a rebuild. What a query sees is exactly
+  // what moving every object at every SetTime would give; the work is only for the objects
+  // near the drone or its rays.
+  void SetTime(double t_s);
+  double time_s() const { return time_s_; }
+
+  int obstacle_count() const { return obstacle_count_; }  // static obstacles
+  int moving_count() const { return static_cast<int>(moving_.size()); }
+  // Moving obstacle j as it stands at time_s() (computed, whether Bullet was told or not).
+  Obstacle MovingObstacleNow(int j) const;
+  // Moving obstacle j's Bullet object, its transform as Bullet last saw it (tests).
+  const btCollisionObject& moving_object(int j) const { return *moving_[j].object; }
+  // Bullet transform updates done so far (tests and benches).
+  long long moving_updates() const { return moving_updates_; }
 
  private:
+  struct MovingBody {
+    MovingObstacle obstacle;
+    AxisBox swept;              // every position's bounds
+    btCollisionObject* object;  // owned by objects_
+    double synced_s;            // the time Bullet's transform is at
+  };
+  // Moves into Bullet, at time_s_, every moving object whose swept box meets [lo, hi].
+  void SyncMoving(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
+  void Sync(MovingBody& body) const;
+
   // Creation order; destroyed in reverse (objects are removed from the world first).
   std::unique_ptr<btCollisionConfiguration> configuration_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
@@ -64,6 +96,11 @@ class CollisionWorld {
   std::unique_ptr<btCollisionShape> probe_shape_;  // the drone's sphere, rescaled per query
   std::unique_ptr<btCollisionObject> probe_;
   int obstacle_count_ = 0;
+  // Lazily synced (see SetTime), so a const RayCast may move objects: logically const, as its
+  // result is the same as with every object moved at SetTime.
+  mutable std::vector<MovingBody> moving_;
+  double time_s_ = 0.0;
+  mutable long long moving_updates_ = 0;
 };
 
 }  // namespace dronerl

@@ -91,6 +91,7 @@ void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> o
   }
   if (wind_.enabled()) wind_.Reset(Mix(noise_seed ^ 0x77696e64ULL));  // "wind"
   sim_time_s_ = 0.0;
+  if (collision_->moving_count() > 0) collision_->SetTime(0.0);  // a pure function of time
   distance_to_target_m_ = (route.target - route.start).norm();
   running_ = true;
   summary_ = EpisodeSummary{};
@@ -136,6 +137,9 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
     }
     summary_.path_length_m += (drone_.state().position - before).norm();
     sim_time_s_ += dt;
+    // Moving obstacles stand where they are at this step's time for its contact check and
+    // for the sensors after the last step.
+    if (collision_->moving_count() > 0) collision_->SetTime(sim_time_s_);
     outcome = CheckPhysicsStep();
     if (outcome != Outcome::kRunning) break;
   }

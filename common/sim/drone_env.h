@@ -1,8 +1,8 @@
 // The drone navigation task as an Env: fly a route of the shared World from start to target
 // through the town. One DroneEnv per thread; it owns its CollisionWorld, drone, wind and
 // sensors.
-//   action / velocity set-point -> physics steps (collisions checked at each) -> reward, outcome
-//   -> sensors -> observation
+//   action / velocity set-point -> physics steps (moving obstacles moved and collisions checked
+//   at each) -> reward, outcome -> sensors -> observation
 //
 //   auto world = World::Build(config.env);         // once per process, shared by all envs
 //   DroneEnv env(world);                           // one per thread

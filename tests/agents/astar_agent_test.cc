@@ -146,6 +146,68 @@ TEST(AStarAgentTest, LidarGridMapStampsHitsOnce) {
   EXPECT_EQ(map.seen().CountCells(CellState::kBlocked), 2 * 40 + 2 * 18);
 }
 
+// A scan from `origin` of `rays` rays, each ending at `range_m` unless hit_at says where.
+LidarScan ScanFrom(const Eigen::Vector3d& origin, int rays, double range_m,
+                   const std::vector<std::pair<int, Eigen::Vector3d>>& hit_at) {
+  LidarScan scan;
+  scan.origin = origin;
+  scan.ranges_m.assign(rays, range_m);
+  scan.hit.assign(rays, false);
+  scan.hit_points.resize(rays);
+  for (int i = 0; i < rays; ++i) {
+    const double a = 2 * M_PI * i / rays;
+    scan.hit_points[i] = origin + range_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+  }
+  for (const auto& [i, p] : hit_at) {
+    scan.hit[i] = true;
+    scan.hit_points[i] = p;
+    scan.ranges_m[i] = (p - origin).norm();
+  }
+  return scan;
+}
+
+TEST(AStarAgentTest, LidarGridMapForgetsWhatItSeesEmptyButNotWhatItCannotSee) {
+  OccupancyGrid empty(80, 40, 0.5, {0, 0}, CellState::kUnknown);
+  LidarGridMap map(empty, 0.8, 0.3, /*decay_s=*/1.0);
+  const LidarGridMap fresh(empty, 0.8, 0.3, 1.0);
+  const int border_inflated = fresh.inflated().CountCells(CellState::kBlocked);
+  const Eigen::Vector3d origin(5.1, 10.1, 3);
+  // Ray 0 (along +x) hits something at x = 15.1: cell (30, 20).
+  EXPECT_EQ(map.Insert(ScanFrom(origin, 360, 30, {{0, {15.1, 10.1, 3}}}), 0.0), 25);
+  EXPECT_EQ(map.seen().at({30, 20}), CellState::kBlocked);
+  // Hit again at 0.8 s; at 1.5 s ray 0 runs on to 30 m: seen empty, but last hit only 0.7 s
+  // ago, so kept; at 2.0 s, 1.2 s after its last hit, it goes.
+  map.Insert(ScanFrom(origin, 360, 30, {{0, {15.1, 10.1, 3}}}), 0.8);
+  EXPECT_EQ(map.Decay(0.8), 0);
+  map.Insert(ScanFrom(origin, 360, 30, {}), 1.5);
+  EXPECT_EQ(map.Decay(1.5), 0);
+  EXPECT_EQ(map.seen().at({30, 20}), CellState::kBlocked);
+  map.Insert(ScanFrom(origin, 360, 30, {}), 2.0);
+  EXPECT_EQ(map.Decay(2.0), 25);
+  EXPECT_EQ(map.seen().at({30, 20}), CellState::kUnknown);
+  EXPECT_EQ(map.inflated().CountCells(CellState::kBlocked), border_inflated);
+  // Out of sight is not forgotten: a hit behind something nearer on the same ray, long ago.
+  map.Insert(ScanFrom(origin, 360, 30, {{0, {25.1, 10.1, 3}}}), 3.0);  // cell (50, 20)
+  for (double t = 3.1; t < 10; t += 0.1) {
+    map.Insert(ScanFrom(origin, 360, 30, {{0, {15.1, 10.1, 3}}}), t);  // (30, 20) in front
+    map.Decay(t);
+  }
+  EXPECT_EQ(map.seen().at({50, 20}), CellState::kBlocked);
+  EXPECT_EQ(map.seen().at({30, 20}), CellState::kBlocked);
+  // The border never decays, and a hit on it adds nothing.
+  EXPECT_EQ(map.InsertPoint({0.1, 3.0}, 10.0), 0);
+  map.Insert(ScanFrom({20.1, 10.1, 3}, 360, 30, {}), 20.0);
+  map.Decay(20.0);
+  EXPECT_EQ(map.seen().at({0, 6}), CellState::kBlocked);
+  EXPECT_EQ(map.seen().at({50, 20}), CellState::kUnknown);  // now in sight and empty
+  // Without a decay time nothing is forgotten.
+  LidarGridMap keeps(empty, 0.8, 0.3);
+  keeps.Insert(ScanFrom(origin, 360, 30, {{0, {15.1, 10.1, 3}}}), 0.0);
+  keeps.Insert(ScanFrom(origin, 360, 30, {}), 5.0);
+  EXPECT_EQ(keeps.Decay(5.0), 0);
+  EXPECT_EQ(keeps.seen().at({30, 20}), CellState::kBlocked);
+}
+
 TEST(AStarAgentTest, EvaluationIsTheSameOnAnyThreadCount) {
   EnvOptions options;
   options.routes.train_routes = 10;
