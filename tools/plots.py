@@ -11,6 +11,12 @@ Reads (each optional; a picture whose inputs are missing is skipped with a messa
   checkpoint_curve.csv            tools/checkpoint_curve.py: every checkpoint flown on the
                                   default town and on held-out towns
 Writes map.png, learning_curve.png, outcomes.png and checkpoint_curve.png into RUN_DIR.
+
+  python3 tools/plots.py --ablation CSV PNG
+
+Draws an ablation's grouped bars from CSV rows of `suite, world` and the reached figures
+`default_reached_pct`, `towns_reached_pct`, `worst_town_reached_pct` (an empty cell: not run),
+e.g. docs/figures/worlds_ablation.csv.
 """
 import csv
 import glob
@@ -186,7 +192,44 @@ def draw_checkpoint_curve(run_dir):
     return "checkpoint_curve.png"
 
 
+ABLATION_FIGURES = (
+    ("default_reached_pct", "default town", "tab:blue"),
+    ("towns_reached_pct", "held-out towns, pooled", "tab:green"),
+    ("worst_town_reached_pct", "held-out towns, worst", "tab:red"),
+)
+
+
+def draw_ablation(csv_path, png_path):
+    rows = read_csv(csv_path)
+    if not rows:
+        return f"{png_path} skipped: no rows in {csv_path}"
+    width = 0.8 / len(ABLATION_FIGURES)
+    fig, ax = plt.subplots(figsize=(max(6, 1.3 * len(rows)), 4.5))
+    for k, (key, label, colour) in enumerate(ABLATION_FIGURES):
+        xs = [i + (k - 1) * width for i, r in enumerate(rows) if r.get(key)]
+        ys = [float(r[key]) for r in rows if r.get(key)]
+        ax.bar(xs, ys, width, color=colour, label=label)
+    for i, r in enumerate(rows):
+        if not any(r.get(key) for key, _, _ in ABLATION_FIGURES):
+            ax.text(i, 2, "not run", ha="center", fontsize=8, color="gray")
+    ax.set_xticks(range(len(rows)))
+    ax.set_xticklabels([f"{r['suite']}\n{r['world']}" for r in rows], fontsize=8)
+    ax.axhline(62.5, ls="--", color="gray", lw=0.8, label="paper's A2C (62.5 %)")
+    ax.set_ylim(0, 100)
+    ax.set_ylabel("reached target (%)")
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    ax.set_title("A2C by sensor suite and world, same budget")
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)
+    return png_path
+
+
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--ablation":
+        print(f"plots: {draw_ablation(sys.argv[2], sys.argv[3])}")
+        return 0
     if len(sys.argv) != 2 or not os.path.isdir(sys.argv[1]):
         print(__doc__.strip(), file=sys.stderr)
         return 2
