@@ -12,4 +12,9 @@ inline double UniformUnit(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
+// The same, scaled to [lo, hi): what the town and its moving obstacles draw from.
+inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * UniformUnit(rng);
+}
+
 }  // namespace dronerl

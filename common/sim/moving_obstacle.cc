@@ -6,16 +6,12 @@
 #include <numbers>
 #include <random>
 
+#include "common/base/uniform_unit.h"
+
 namespace dronerl {
 namespace {
 
 constexpr double kSampleStepM = 0.25;  // path sampling for the clearance checks
-
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  // The same mapping as the static town's (town.cc): identical across standard libraries.
-  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  return lo + (hi - lo) * u;
-}
 
 double Radius(const MovingObstacle& m) {
   return m.shape.half_extents.x();

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "common/base/uniform_unit.h"
+
 namespace dronerl {
 namespace {
 
@@ -27,13 +29,6 @@ double FootprintGap(const Obstacle& a, const Obstacle& b) {
   const Eigen::Vector2d rel = (circle.centre - box.centre).head<2>().cwiseAbs();
   const Eigen::Vector2d outside = (rel - box.half_extents.head<2>()).cwiseMax(0.0);
   return std::max(0.0, outside.norm() - circle.half_extents.x());
-}
-
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  // Our own mapping (not std::uniform_real_distribution) so the town is identical across
-  // standard libraries.
-  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  return lo + (hi - lo) * u;
 }
 
 }  // namespace
