@@ -4,6 +4,10 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 namespace dronerl {
 namespace {
@@ -50,7 +54,9 @@ OccupancyGrid ParseMovingAiMap(std::istream& in, const std::string& source) {
   const int width = ReadHeaderInt(in, source, line, "width");
   ++line;
   if (!std::getline(in, text) || Trimmed(text) != "map") Fail(source, line, "expected 'map'");
-  OccupancyGrid grid(width, height, 1.0, {0.0, 0.0}, CellState::kFree);
+  // Every row is read and checked before the grid is made, so memory follows the input's
+  // size, never a header's claim (a 49 x 49,888,888 header would otherwise ask for 2.4 GB).
+  std::vector<std::string> rows;
   for (int y = 0; y < height; ++y) {
     ++line;
     if (!std::getline(in, text)) {
@@ -63,21 +69,18 @@ OccupancyGrid ParseMovingAiMap(std::istream& in, const std::string& source) {
            "row has " + std::to_string(text.size()) + " cells, width is " + std::to_string(width));
     }
     for (int x = 0; x < width; ++x) {
-      switch (text[x]) {
-        case '.':
-        case 'G':
-        case 'S':
-          break;
-        case '@':
-        case 'O':
-        case 'T':
-        case 'W':
-          grid.Set({x, y}, CellState::kBlocked);
-          break;
-        default:
-          Fail(source, line,
-               std::string("unknown terrain '") + text[x] + "' at column " + std::to_string(x));
+      if (std::string_view(".GS@OTW").find(text[x]) == std::string_view::npos) {
+        Fail(source, line,
+             std::string("unknown terrain '") + text[x] + "' at column " + std::to_string(x));
       }
+    }
+    rows.push_back(std::move(text));
+  }
+  OccupancyGrid grid(width, height, 1.0, {0.0, 0.0}, CellState::kFree);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      if (std::string_view("@OTW").find(rows[y][x]) != std::string_view::npos)
+        grid.Set({x, y}, CellState::kBlocked);
     }
   }
   // Text after the last row is ignored: distributed files may end with a citation block.
