@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <memory>
@@ -67,10 +68,9 @@ class RawLoop {
     }
     // The suite's rays, along the same attitude-dependent directions as the env's.
     const DroneState& s = drone_.state();
-    const double range = options_.sensors.range_max_m;
+    const RangeSensor::Attitude attitude = RangeSensor::Attitude::Of(s);
     for (const RangeSensor& sensor : range_)
-      sink_ +=
-          collision_.RayCast(s.position, s.position + range * sensor.DirectionWorld(s)).has_value();
+      sink_ += sensor.ExactDistance(collision_, s.position, sensor.DirectionWorld(attitude)) > 0;
     if (ended || ++steps_in_episode_ >= max_steps_) Restart();
   }
 
@@ -87,7 +87,7 @@ class RawLoop {
   const EnvOptions& options_;
   CollisionWorld collision_;
   DroneDynamics drone_;
-  std::vector<RangeSensor> range_;  // the suite (and depth grid), only for their ray directions
+  std::vector<RangeSensor> range_;  // the suite (and depth grid): their rays, no noise
   Rng rng_;
   long long max_steps_;
   long long steps_in_episode_ = 0;
@@ -236,19 +236,48 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
     build_times.push_back(Seconds(b0, Clock::now()));
   }
   result.collision_world_build_us = 1e6 * Median(build_times);
+
+  // Ray casts, Bullet against exact, on the same rays.
+  {
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rays;
+    const auto& train = world->train_routes();
+    for (int i = 0; i < 1024; ++i) {
+      const Route& r = train[static_cast<size_t>(i) * 7919 % train.size()];
+      const Eigen::Vector3d from = 0.5 * (r.start + r.target);
+      const double az = 2.399963 * i, el = 0.2618 * ((i % 9) / 4.0 - 1.0);  // golden angle
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+      rays.emplace_back(from, from + options.sensors.range_max_m * d);
+    }
+    std::vector<double> bullet_times, exact_times;
+    int hits = 0;
+    for (int b = 0; b < 21; ++b) {
+      const auto r0 = Clock::now();
+      for (const auto& [from, to] : rays) hits += collision.RayCast(from, to).has_value();
+      const auto r1 = Clock::now();
+      for (const auto& [from, to] : rays) hits += collision.RayCastExact(from, to).has_value();
+      bullet_times.push_back(Seconds(r0, r1));
+      exact_times.push_back(Seconds(r1, Clock::now()));
+    }
+    result.bullet_ray_ns = 1e9 * Median(bullet_times) / rays.size();
+    result.exact_ray_ns = 1e9 * Median(exact_times) / rays.size();
+    result.exact_ray_speedup = result.bullet_ray_ns / result.exact_ray_ns;
+    if (hits < 0) std::printf("unreachable\n");
+  }
   if (raw.sink() < 0) std::printf("unreachable\n");
   return result;
 }
 
 std::string ToJson(const EnvBenchResult& r) {
-  char buf[1024];
+  char buf[1536];
   std::snprintf(buf, sizeof buf,
                 "{\"bench\": \"env\", \"steps_per_sec\": %.0f, \"raw_bullet_steps_per_sec\": %.0f, "
                 "\"env_cost_ratio\": %.4f, \"steps_per_sec_wall\": %.0f, "
                 "\"raw_steps_per_sec_wall\": %.0f, \"town_flight_steps_per_sec\": %.0f, "
                 "\"physics_steps_per_control_step\": %d, "
                 "\"rays_per_step\": %d, \"lidar_scan_us\": %.2f, \"lidar_rays\": %d, "
-                "\"collision_world_build_us\": %.1f, \"moving_obstacles\": %d, "
+                "\"collision_world_build_us\": %.1f, \"bullet_ray_ns\": %.1f, "
+                "\"exact_ray_ns\": %.1f, \"exact_ray_speedup\": %.3f, \"moving_obstacles\": %d, "
                 "\"static_town_steps_per_sec\": %.0f, \"moving_cost_ratio\": %.4f, "
                 "\"moving_updates_per_step\": %.3f, "
                 "\"static_town_flight_steps_per_sec\": %.0f, \"moving_flight_cost_ratio\": %.4f, "
@@ -257,8 +286,9 @@ std::string ToJson(const EnvBenchResult& r) {
                 r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio, r.steps_per_sec_wall,
                 r.raw_steps_per_sec_wall, r.town_flight_steps_per_sec,
                 r.physics_steps_per_control_step, r.rays_per_step, r.lidar_scan_us, r.lidar_rays,
-                r.collision_world_build_us, r.moving_obstacles, r.static_town_steps_per_sec,
-                r.moving_cost_ratio, r.moving_updates_per_step, r.static_town_flight_steps_per_sec,
+                r.collision_world_build_us, r.bullet_ray_ns, r.exact_ray_ns, r.exact_ray_speedup,
+                r.moving_obstacles, r.static_town_steps_per_sec, r.moving_cost_ratio,
+                r.moving_updates_per_step, r.static_town_flight_steps_per_sec,
                 r.moving_flight_cost_ratio, r.env_steps, r.raw_steps, r.episodes, r.seconds);
   return buf;
 }

@@ -33,6 +33,12 @@ struct EnvBenchResult {
   double lidar_scan_us = 0;  // one LiDAR scan at sensors.lidar_rays rays
   int lidar_rays = 0;
   double collision_world_build_us = 0;  // one CollisionWorld of the default town
+  // One 40 m ray from inside the town (level to +-15 degrees, all bearings), the same rays
+  // timed through Bullet (RayCast: the range sensors, the LiDAR) and the exact caster
+  // (RayCastExact: the depth grid) in alternating batches; speedup = bullet / exact.
+  double bullet_ray_ns = 0;
+  double exact_ray_ns = 0;
+  double exact_ray_speedup = 0;
   long long env_steps = 0;
   long long raw_steps = 0;
   long long episodes = 0;

@@ -3,8 +3,9 @@
 # (equiangular, body-fixed, the range sensors' 0.2-40 m and noise), appended to the frame
 # row-major from the top-left ray. The observation is 76 floats: the 10 state floats, front,
 # bottom, then depth[0,0] .. depth[3,15] (`dronerl config --config configs/depth.yaml` prints
-# the layout). Each ray is a Bullet ray cast, so this env steps about 30x slower than the
-# default (see the README's performance table).
+# the layout). The grid's rays are cast by geometry against the town's exact shapes
+# (common/sim/ray_caster.h, ~0.13 us a ray against Bullet's ~1.4 us), so this env steps at
+# about 130,000 steps/s on one core, against ~450,000 for the default (README: performance).
 # Trains on town 1 only (town seeds >= 1,000,000 are held out).
 env:
   kind: drone

@@ -80,6 +80,8 @@ def draw_map(run_dir):
             shape = patches.Circle((cx, cy), hx, color=face if o["kind"] == "cylinder"
                                    else "slategray", alpha=0.7)
         ax.add_patch(shape)
+    for i, m in enumerate(town.get("moving_list", [])):
+        draw_moving_obstacle(ax, m, first=i == 0)
     for agent in sorted(COLOURS):
         path = os.path.join(run_dir, f"eval_{agent}_traces.csv")
         if not os.path.exists(path):
@@ -97,12 +99,38 @@ def draw_map(run_dir):
     ax.set_aspect("equal")
     ax.set_xlabel("x (m), towards the finish zone")
     ax.set_ylabel("y (m)")
-    ax.set_title("The town from above (black: taller than the ceiling) and flown paths")
+    ax.set_title("The town from above (black: taller than the ceiling; dashed: a moving "
+                 "obstacle's path) and flown paths")
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "map.png"), dpi=110)
     plt.close(fig)
     return "map.png"
+
+
+def draw_moving_obstacle(ax, m, first):
+    """A moving obstacle: its path (dashed), the ground it sweeps (light) and where it is at
+    t = 0 (the shape, outlined)."""
+    r = m["half_extents"][0]
+    colour = "tab:red"
+    label = "moving obstacle (t = 0), its path and swept ground" if first else None
+    if m["path"] == "circle":
+        (cx, cy), radius = m["circle_centre"], m["radius_m"]
+        ax.add_patch(patches.Circle((cx, cy), radius, fill=False, ls="--", color=colour, lw=1))
+        ax.add_patch(patches.Annulus((cx, cy), radius + r, min(2 * r, radius + r),
+                                     color=colour, alpha=0.08))
+    else:
+        (x0, y0), (x1, y1) = m["from"], m["to"]
+        ax.plot([x0, x1], [y0, y1], ls="--", color=colour, lw=1)
+        length = max(((x1 - x0) ** 2 + (y1 - y0) ** 2) ** 0.5, 1e-9)
+        nx, ny = -(y1 - y0) / length * r, (x1 - x0) / length * r  # r across the path
+        ax.add_patch(patches.Polygon([(x0 + nx, y0 + ny), (x1 + nx, y1 + ny),
+                                      (x1 - nx, y1 - ny), (x0 - nx, y0 - ny)],
+                                     color=colour, alpha=0.08, lw=0))
+        for x, y in ((x0, y0), (x1, y1)):
+            ax.add_patch(patches.Circle((x, y), r, color=colour, alpha=0.08))
+    cx, cy = m["centre"][0], m["centre"][1]
+    ax.add_patch(patches.Circle((cx, cy), r, fill=False, color=colour, lw=1.5, label=label))
 
 
 def draw_learning_curve(run_dir):

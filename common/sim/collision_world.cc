@@ -66,7 +66,8 @@ CollisionWorld::CollisionWorld(const Town& town)
       broadphase_(std::make_unique<btDbvtBroadphase>()),
       world_(std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(),
                                                 configuration_.get())),
-      obstacle_count_(static_cast<int>(town.obstacles.size())) {
+      obstacle_count_(static_cast<int>(town.obstacles.size())),
+      caster_(town) {
   auto add = [&](std::unique_ptr<btCollisionShape> shape, const Eigen::Vector3d& at, int index,
                  int group) -> btCollisionObject* {
     auto object = std::make_unique<btCollisionObject>();
@@ -158,6 +159,16 @@ std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
   hit.point = from + callback.m_closestHitFraction * (to - from);
   hit.obstacle = callback.m_collisionObject->getUserIndex();
   return hit;
+}
+
+std::optional<RayHit> CollisionWorld::RayCastExact(const Eigen::Vector3d& from,
+                                                   const Eigen::Vector3d& to) const {
+  if (!moving_.empty() && moving_now_s_ != time_s_) {
+    moving_now_.resize(moving_.size());
+    for (size_t j = 0; j < moving_.size(); ++j) moving_now_[j] = moving_[j].obstacle.At(time_s_);
+    moving_now_s_ = time_s_;
+  }
+  return caster_.Cast(from, to, moving_now_);
 }
 
 Contact CollisionWorld::SphereContact(const Eigen::Vector3d& centre, double radius_m) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/sim/ray_caster.h"
 #include "common/sim/town.h"
 
 class btCollisionConfiguration;
@@ -21,16 +22,6 @@ class btCollisionShape;
 class btCollisionObject;
 
 namespace dronerl {
-
-inline constexpr int kGroundIndex = -1;  // RayHit/Contact::obstacle for the ground plane
-
-struct RayHit {
-  double distance_m = 0.0;                          // from the ray's origin
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // where it hit
-  // Town::obstacles[i] for i < obstacle_count(), Town::moving[i - obstacle_count()] after
-  // them, or the ground.
-  int obstacle = kGroundIndex;
-};
 
 enum class ContactKind : uint8_t { kNone = 0, kObstacle = 1, kFloor = 2 };
 struct Contact {
@@ -53,6 +44,10 @@ class CollisionWorld {
 
   // The first surface (obstacle or ground) on the segment from -> to, or nothing.
   std::optional<RayHit> RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+  // The same query by geometry alone (ray_caster.h): the exact shapes, about a tenth of
+  // Bullet's cost. The depth grid casts its rays here; the paper's range sensors and the
+  // LiDAR stay on Bullet, so the default config's results do not move by a bit.
+  std::optional<RayHit> RayCastExact(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
   // Whether a sphere at `centre` touches an obstacle (checked first) or the ground.
   Contact SphereContact(const Eigen::Vector3d& centre, double radius_m);
@@ -101,6 +96,11 @@ class CollisionWorld {
   mutable std::vector<MovingBody> moving_;
   double time_s_ = 0.0;
   mutable long long moving_updates_ = 0;
+  RayCaster caster_;
+  // The moving obstacles where they stand at moving_now_s_, for caster_ (computed on the first
+  // RayCastExact after a SetTime).
+  mutable std::vector<Obstacle> moving_now_;
+  mutable double moving_now_s_ = -1.0;
 };
 
 }  // namespace dronerl

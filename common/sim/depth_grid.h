@@ -3,8 +3,9 @@
 //   azimuth(c)   = hfov/2 - (c + 0.5) hfov/width    (positive towards +y, the left)
 //   elevation(r) = vfov/2 - (r + 0.5) vfov/height   (positive up)
 //   direction    = (cos el cos az, cos el sin az, sin el)
-// Each ray is measured as a RangeSensor (range limits, noise, body_fixed), so a grid of W x H
-// costs W x H ray casts per decision.
+// Each ray is measured as a RangeSensor (range limits, noise, body_fixed) cast by the exact
+// caster (CollisionWorld::RayCastExact), so a grid of W x H costs W x H casts of ~0.13 us
+// per decision.
 #pragma once
 
 #include <Eigen/Core>

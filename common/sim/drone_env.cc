@@ -223,8 +223,9 @@ void DroneEnv::WriteObservation(std::span<float> obs, bool first) {
   obs[kObsYaw] = static_cast<float>(s.yaw_rad);
   obs[kObsRoll] = static_cast<float>(s.roll_rad);
   obs[kObsAltitude] = static_cast<float>(s.position.z());
+  const RangeSensor::Attitude attitude = RangeSensor::Attitude::Of(s);
   for (size_t i = 0; i < range_.size(); ++i)
-    obs[kObsFirstRange + i] = static_cast<float>(range_[i].Measure(*collision_, s));
+    obs[kObsFirstRange + i] = static_cast<float>(range_[i].Measure(*collision_, s, attitude));
   if (history_.empty()) return;
   // obs = [frame t, frames t-1 .. t-H+1]; history_ keeps the previous frames, newest first.
   // An episode's first observation repeats its first frame.

@@ -8,18 +8,24 @@
 
 namespace dronerl {
 
-RangeSensor::RangeSensor(const SensorOptions& options, const Eigen::Vector3d& direction_body)
-    : options_(options), direction_body_(direction_body.normalized()) {}
+RangeSensor::RangeSensor(const SensorOptions& options, const Eigen::Vector3d& direction_body,
+                         Caster caster)
+    : options_(options), direction_body_(direction_body.normalized()), caster_(caster) {}
 
 void RangeSensor::SeedNoise(uint64_t seed) {
   noise_.Seed(seed);
 }
 
-Eigen::Vector3d RangeSensor::DirectionWorld(const DroneState& state) const {
+RangeSensor::Attitude RangeSensor::Attitude::Of(const DroneState& state) {
+  return {std::sin(state.pitch_rad), std::cos(state.pitch_rad), std::sin(state.roll_rad),
+          std::cos(state.roll_rad)};
+}
+
+Eigen::Vector3d RangeSensor::DirectionWorld(const Attitude& attitude) const {
   if (!options_.body_fixed) return direction_body_;
   // R = Ry(pitch) * Rx(roll) (yaw is fixed at 0).
-  const double sp = std::sin(state.pitch_rad), cp = std::cos(state.pitch_rad);
-  const double sr = std::sin(state.roll_rad), cr = std::cos(state.roll_rad);
+  const double sp = attitude.sin_pitch, cp = attitude.cos_pitch;
+  const double sr = attitude.sin_roll, cr = attitude.cos_roll;
   const Eigen::Vector3d& d = direction_body_;
   const Eigen::Vector3d after_roll(d.x(), cr * d.y() - sr * d.z(), sr * d.y() + cr * d.z());
   return Eigen::Vector3d(cp * after_roll.x() + sp * after_roll.z(), after_roll.y(),
@@ -28,12 +34,15 @@ Eigen::Vector3d RangeSensor::DirectionWorld(const DroneState& state) const {
 
 double RangeSensor::ExactDistance(const CollisionWorld& world, const Eigen::Vector3d& origin,
                                   const Eigen::Vector3d& direction_world) const {
-  const auto hit = world.RayCast(origin, origin + options_.range_max_m * direction_world);
+  const Eigen::Vector3d to = origin + options_.range_max_m * direction_world;
+  const auto hit =
+      caster_ == Caster::kExact ? world.RayCastExact(origin, to) : world.RayCast(origin, to);
   return hit ? hit->distance_m : options_.range_max_m;
 }
 
-double RangeSensor::Measure(const CollisionWorld& world, const DroneState& state) {
-  double d = ExactDistance(world, state.position, DirectionWorld(state));
+double RangeSensor::Measure(const CollisionWorld& world, const DroneState& state,
+                            const Attitude& attitude) {
+  double d = ExactDistance(world, state.position, DirectionWorld(attitude));
   if (options_.noise && options_.noise_sigma_m > 0 && d < options_.range_max_m)
     d += options_.noise_sigma_m * noise_.Next();
   return std::clamp(d, options_.range_min_m, options_.range_max_m);
@@ -44,7 +53,7 @@ std::vector<RangeSensor> RangeSensorSuite(const SensorOptions& options) {
   for (const RangeSensorOptions& r : options.range)
     sensors.emplace_back(options, Eigen::Vector3d(r.direction[0], r.direction[1], r.direction[2]));
   for (const Eigen::Vector3d& d : DepthGridDirections(options.depth))
-    sensors.emplace_back(options, d);
+    sensors.emplace_back(options, d, RangeSensor::Caster::kExact);
   return sensors;
 }
 

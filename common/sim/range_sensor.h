@@ -16,8 +16,14 @@ namespace dronerl {
 
 class RangeSensor {
  public:
+  // Which of CollisionWorld's ray casts measures: Bullet's (RayCast: env.sensors.range, as
+  // trained and reported so far) or the exact geometric one (RayCastExact: the depth grid,
+  // whose tens of rays per decision would cost ~1 us each in Bullet).
+  enum class Caster : uint8_t { kBullet = 0, kExact = 1 };
+
   // `direction_body` (unit vector in the body frame): +x is the front sensor, -z the bottom one.
-  RangeSensor(const SensorOptions& options, const Eigen::Vector3d& direction_body);
+  RangeSensor(const SensorOptions& options, const Eigen::Vector3d& direction_body,
+              Caster caster = Caster::kBullet);
 
   static RangeSensor Front(const SensorOptions& options) {
     return RangeSensor(options, Eigen::Vector3d::UnitX());
@@ -29,25 +35,39 @@ class RangeSensor {
   // Seeds the noise; the same seed gives the same noise sequence on any run.
   void SeedNoise(uint64_t seed);
 
+  // The sines and cosines of a drone's pitch and roll: computed once per decision for a whole
+  // suite (a depth grid's tens of rays would otherwise each pay four trigonometric calls).
+  struct Attitude {
+    double sin_pitch, cos_pitch, sin_roll, cos_roll;
+    static Attitude Of(const DroneState& state);
+  };
+
   // Distance from the drone's centre along the sensor's direction (rotated by pitch and roll
   // when sensors.body_fixed), with noise when sensors.noise, clamped to the range.
-  double Measure(const CollisionWorld& world, const DroneState& state);
+  double Measure(const CollisionWorld& world, const DroneState& state) {
+    return Measure(world, state, Attitude::Of(state));
+  }
+  double Measure(const CollisionWorld& world, const DroneState& state, const Attitude& attitude);
 
   // The exact distance along `direction_world` from `origin`: range_max_m when nothing is hit.
   double ExactDistance(const CollisionWorld& world, const Eigen::Vector3d& origin,
                        const Eigen::Vector3d& direction_world) const;
 
   // The sensor's direction in the world frame for this attitude.
-  Eigen::Vector3d DirectionWorld(const DroneState& state) const;
+  Eigen::Vector3d DirectionWorld(const DroneState& state) const {
+    return DirectionWorld(Attitude::Of(state));
+  }
+  Eigen::Vector3d DirectionWorld(const Attitude& attitude) const;
 
  private:
   SensorOptions options_;
   Eigen::Vector3d direction_body_;
+  Caster caster_;
   GaussianStream noise_;
 };
 
-// A drone's whole suite in frame order (observation_layout.h): env.sensors.range, then the
-// depth grid's rays row-major (depth_grid.h).
+// A drone's whole suite in frame order (observation_layout.h): env.sensors.range (Bullet),
+// then the depth grid's rays row-major (depth_grid.h; exact casts).
 std::vector<RangeSensor> RangeSensorSuite(const SensorOptions& options);
 
 }  // namespace dronerl
