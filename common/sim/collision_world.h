@@ -45,8 +45,9 @@ class CollisionWorld {
   // The first surface (obstacle or ground) on the segment from -> to, or nothing.
   std::optional<RayHit> RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
   // The same query by geometry alone (ray_caster.h): the exact shapes, about a tenth of
-  // Bullet's cost. The depth grid casts its rays here; the paper's range sensors and the
-  // LiDAR stay on Bullet, so the default config's results do not move by a bit.
+  // Bullet's cost. The depth grid and the A* agent's LiDAR cast their rays here; the paper's
+  // range sensors stay on Bullet, so the A2C drone's observations, as trained and reported,
+  // do not move by a bit.
   std::optional<RayHit> RayCastExact(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
   // Whether a sphere at `centre` touches an obstacle (checked first) or the ground.

@@ -1,4 +1,4 @@
-// LiDAR: one level ray cast per direction of the sweep.
+// LiDAR: one level exact ray cast per direction of the sweep.
 #include "common/sim/lidar.h"
 
 #include <cmath>
@@ -24,7 +24,7 @@ void Lidar::Scan(const CollisionWorld& world, const Eigen::Vector3d& origin,
   scan->hit.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d end = origin + range_m_ * directions_[i];
-    const auto hit = world.RayCast(origin, end);
+    const auto hit = world.RayCastExact(origin, end);
     scan->hit[i] = hit.has_value();
     scan->ranges_m[i] = hit ? hit->distance_m : range_m_;
     scan->hit_points[i] = hit ? hit->point : end;

@@ -18,7 +18,7 @@ class RangeSensor {
  public:
   // Which of CollisionWorld's ray casts measures: Bullet's (RayCast: env.sensors.range, as
   // trained and reported so far) or the exact geometric one (RayCastExact: the depth grid,
-  // whose tens of rays per decision would cost ~1 us each in Bullet).
+  // whose tens of rays per decision would cost ~1.4 us each in Bullet).
   enum class Caster : uint8_t { kBullet = 0, kExact = 1 };
 
   // `direction_body` (unit vector in the body frame): +x is the front sensor, -z the bottom one.

@@ -159,6 +159,10 @@ TEST(PoolEval, AKilledWorkersRoutesAreFlownOnceByAnother) {
   for (int id = 0; id < 20; ++id) job.add_route_ids(id);  // two tasks: one per worker
   PoolEvalAnswer answer;
   std::string failure;
+  // Worker 0, frozen but still live (its last heartbeat is within the liveness window), is
+  // handed one of the two tasks and cannot finish it however fast A* flies; it is killed
+  // before the learner would miss its heartbeats.
+  cluster.worker(0).Signal(SIGSTOP);
   std::thread client([&] {
     try {
       answer = RunPoolEvaluation(cluster.control(), job, 60000);
@@ -166,7 +170,7 @@ TEST(PoolEval, AKilledWorkersRoutesAreFlownOnceByAnother) {
       failure = e.what();
     }
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both tasks are flying
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));  // both tasks are handed out
   cluster.worker(0).Signal(SIGKILL);
   client.join();
   ASSERT_TRUE(failure.empty()) << failure << "\n" << cluster.LearnerLog();
