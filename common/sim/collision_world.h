@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -101,7 +102,7 @@ class CollisionWorld {
   // The moving obstacles where they stand at moving_now_s_, for caster_ (computed on the first
   // RayCastExact after a SetTime).
   mutable std::vector<Obstacle> moving_now_;
-  mutable double moving_now_s_ = -1.0;
+  mutable double moving_now_s_ = std::numeric_limits<double>::quiet_NaN();  // none yet
 };
 
 }  // namespace dronerl

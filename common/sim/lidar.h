@@ -1,7 +1,7 @@
 // The A* agent's LiDAR: a horizontal sweep of sensors.lidar_rays ray casts at the drone's
 // altitude, level whatever the attitude (a gimballed scanner), no noise.
 //   drone position -> lidar_rays exact casts (CollisionWorld::RayCastExact) -> LidarScan
-// (360 rays: ~50 us a scan, where Bullet's ray tests took ~500 us).
+// (360 rays: ~30-50 us a scan, where Bullet's ray tests took ~500 us).
 //   e.g. Lidar lidar(options.sensors); lidar.Scan(env.collision_world(), env.position(), &scan);
 // Threading: as the CollisionWorld it scans (one thread at a time); a Lidar itself is const.
 #pragma once

@@ -51,13 +51,14 @@ std::optional<double> CylinderEntry(const Eigen::Vector3d& c, double r, double h
   const double radial2 = ox * ox + oy * oy - r * r;     // > 0: outside the infinite cylinder
   if (radial2 <= 0.0 && std::abs(oz) <= h) return 0.0;  // inside
   double best = kInf;
-  // The side, entered from outside.
+  // The side, entered from outside: the nearer root of a t^2 + 2 b t + radial2, written
+  // so that a nearly vertical ray (a tiny) keeps its precision.
   const double a = d.x() * d.x() + d.y() * d.y();
-  if (radial2 > 0.0 && a > kTiny) {
+  if (radial2 > 0.0 && a > 0.0) {
     const double b = ox * d.x() + oy * d.y();
     const double disc = b * b - a * radial2;
     if (b < 0.0 && disc >= 0.0) {
-      const double t = (-b - std::sqrt(disc)) / a;
+      const double t = radial2 / (-b + std::sqrt(disc));
       if (std::abs(oz + t * d.z()) <= h) best = t;
     }
   }
@@ -102,7 +103,11 @@ RayCaster::RayCaster(const Town& town) : obstacles_(town.obstacles) {
   }
   // About four cells per obstacle: a ray then meets few obstacles per cell and few empty
   // cells between them (default town: 4.2 m cells, 25 x 15).
-  const Eigen::Vector2d span = (hi - lo).cwiseMax(1e-3);
+  // A millimetre of margin: the outermost faces then lie inside the grid, not on its edge,
+  // whatever the rounding of a ray's entry into it.
+  lo.array() -= 1e-3;
+  hi.array() += 1e-3;
+  const Eigen::Vector2d span = hi - lo;
   cell_m_ = std::max(0.25, std::sqrt(span.x() * span.y() / (4.0 * obstacles_.size())));
   nx_ = std::max(1, static_cast<int>(std::ceil(span.x() / cell_m_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(span.y() / cell_m_)));
@@ -139,13 +144,15 @@ RayCaster::RayCaster(const Town& town) : obstacles_(town.obstacles) {
 std::optional<RayHit> RayCaster::Cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                                       std::span<const Obstacle> moving) const {
   const double length = (to - from).norm();
-  if (!(length > 0.0)) return std::nullopt;
+  if (!(length > 0.0) || !std::isfinite(length)) return std::nullopt;
   const Eigen::Vector3d d = (to - from) / length;
   double best = kInf;
   int best_index = kGroundIndex;
+  // The nearest surface; at a tie the lower index (the ground first), whatever the order
+  // of the tests, so the grid walk answers as testing every obstacle in order would.
   auto consider = [&](const Obstacle& shape, int index, double max_m) {
     const std::optional<double> t = RayEntry(shape, from, d, max_m);
-    if (t && *t < best) {
+    if (t && (*t < best || (*t == best && index < best_index))) {
       best = *t;
       best_index = index;
     }
@@ -154,14 +161,16 @@ std::optional<RayHit> RayCaster::Cast(const Eigen::Vector3d& from, const Eigen::
   // The ground, which also bounds how far the obstacles need looking for.
   if (from.z() <= 0.0) {
     best = 0.0;
-  } else if (d.z() < -kTiny && -from.z() / d.z() <= length) {
+  } else if (d.z() < 0.0 && -from.z() / d.z() <= length) {
     best = -from.z() / d.z();
   }
+  // How far the grid walk goes: above every static obstacle and not descending, the ray
+  // meets none after that. Only the walk stops there; each shape is tested to min(length,
+  // best), so a hit on the tallest roof survives the rounding of this bound.
   double reach = std::min(length, best);
-  // Above every static obstacle and not descending, the ray meets none after that.
-  if (d.z() > kTiny) {
-    reach = std::min(reach, std::max(0.0, (max_top_z_ - from.z()) / d.z()));
-  } else if (d.z() >= -kTiny && from.z() > max_top_z_) {
+  if (d.z() > 0.0) {
+    reach = std::min(reach, std::max(0.0, (max_top_z_ - from.z()) / d.z()) + 1e-6);
+  } else if (d.z() == 0.0 && from.z() > max_top_z_) {
     reach = -1.0;
   }
 
@@ -207,10 +216,12 @@ std::optional<RayHit> RayCaster::Cast(const Eigen::Vector3d& from, const Eigen::
           const uint32_t n = cell_obstacles_[k];
           if (tested_[n] == ray_) continue;
           tested_[n] = ray_;
-          consider(obstacles_[n], static_cast<int>(n), std::min(reach, best));
+          consider(obstacles_[n], static_cast<int>(n), std::min(length, best));
         }
+        // Past this cell's exit lies nothing nearer than `best` (a tie at the exit may
+        // still have a lower index in the next cell).
         const double t_exit = std::min(t_next_x, t_next_y);
-        if (best <= t_exit || t_exit > t_out) break;
+        if (best < t_exit || t_exit > t_out) break;
         if (t_next_x < t_next_y) {
           i += step_i;
           t_next_x += dt_x;

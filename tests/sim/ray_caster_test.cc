@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -145,6 +146,38 @@ TEST(RayCasterTest, TheGridWalkReturnsWhatTestingEveryObstacleReturns) {
       }
     }
   }
+}
+
+// Edge cases found in review, each once wrong: a hit on the tallest roof lost to the rounding
+// of the walk's height bound; two shapes entered at the same distance named in walk order;
+// a nearly vertical ray past a cylinder's side; a non-finite end.
+TEST(RayCasterTest, RoofsTiesNearVerticalRaysAndBadEndsAnswerAsTestingEveryObstacle) {
+  const Town roof = OpenTown({Obstacle::Box(Eigen::Vector3d(8, 0, 2), Eigen::Vector3d(1, 1, 2))});
+  const Eigen::Vector3d from(0, 0, 2.5), to(28, 0, 8.5);
+  const auto grid = RayCaster(roof).Cast(from, to, {});
+  const auto all = BruteForce(roof, from, to);
+  ASSERT_TRUE(grid && all);
+  EXPECT_EQ(grid->distance_m, all->distance_m);
+  EXPECT_EQ(grid->obstacle, 0);
+
+  const Town tie = OpenTown({Obstacle::Box(Eigen::Vector3d(11, 0, 5), Eigen::Vector3d(1, 5, 5)),
+                             Obstacle::Box(Eigen::Vector3d(10, 0, 1), Eigen::Vector3d(10, 5, 1))});
+  const Eigen::Vector3d tie_from(0, 0, 12), tie_to(20, 0, -8);
+  const auto tie_grid = RayCaster(tie).Cast(tie_from, tie_to, {});
+  const auto tie_all = BruteForce(tie, tie_from, tie_to);
+  ASSERT_TRUE(tie_grid && tie_all);
+  EXPECT_EQ(tie_grid->distance_m, tie_all->distance_m);
+  EXPECT_EQ(tie_grid->obstacle, tie_all->obstacle);
+
+  const Obstacle post = Obstacle::Cylinder(Eigen::Vector3d(0, 0, 5), 1.0, 5.0);
+  const Eigen::Vector3d steep = Eigen::Vector3d(-5e-7, 0, -1).normalized();
+  const auto side = RayEntry(post, Eigen::Vector3d(1 + 2e-6, 0, 9.9), steep, 40);
+  ASSERT_TRUE(side);
+  EXPECT_NEAR(*side, 4.0, 1e-3);
+
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(RayCaster(roof).Cast(from, Eigen::Vector3d(inf, 0, 2.5), {}));
+  EXPECT_FALSE(RayCaster(roof).Cast(from, from, {}));
 }
 
 // Sensor rays as flown: from route altitudes, level or up to 30 degrees off, 40 m long.
