@@ -24,12 +24,22 @@ std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& set
   return "";
 }
 
-TEST(ConfigTest, ShippedConfigsLoad) {
-  for (const char* name : {"default.yaml", "smoke.yaml", "cartpole.yaml", "multitown.yaml",
-                           "windy.yaml", "sensors5.yaml", "depth.yaml"}) {
-    SCOPED_TRACE(name);
-    EXPECT_NO_THROW(LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/" + name));
+// Every file in configs/ (none can be forgotten): it loads, and it neither flies nor trains
+// on a held-out town.
+TEST(ConfigTest, ShippedConfigsLoadAndKeepOffTheHeldOutTowns) {
+  int shipped = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(DRONERL_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    ++shipped;
+    Config config;
+    ASSERT_NO_THROW(config = LoadConfig(entry.path().string()));
+    EXPECT_LT(config.env.town.seed, kHeldOutTownSeed);
+    for (int seed : config.env.town.train_seeds)
+      EXPECT_LT(static_cast<uint64_t>(seed), kHeldOutTownSeed);
   }
+  EXPECT_GE(shipped, 9);  // default, smoke, cartpole, multitown, the harder worlds ...
 }
 
 TEST(ConfigTest, OverridesApplyInOrder) {
