@@ -42,10 +42,16 @@ train_s=$(( BUDGET_S - built - RESERVE_S ))
 echo "main job: built in ${built} s; training for ${train_s} s of wall time; run dir ${RUN}"
 mkdir -p "$RUN"
 
-# 16 envs per worker: 32 in all, the batch configs/default.yaml was tuned with in serial mode
-# (the distributed learner then computes exactly serial mode's updates).
+# The config's train.num_envs (after the extra sets) split over the two workers, since
+# train.num_envs is per worker in a cluster: configs/default.yaml's 32 become 16 + 16, the
+# batch serial mode trains with, so the distributed learner computes exactly serial mode's
+# updates (MAIN_JOB_CONFIG=configs/depth_multitown.yaml: 64 become 32 + 32).
+total_envs=$("$B/dronerl" config --config "$CONFIG" "${SETS[@]}" |
+  awk '/^train:/{t=1} t && /^  num_envs:/{print $2; exit}')
+envs_per_worker=$(( (total_envs + 1) / 2 ))
 "$B/dronerl" train --workers 2 --config "$CONFIG" --run-dir "$RUN" \
-  --set train.num_envs=16 --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
+  --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
+  --set "train.num_envs=${envs_per_worker}" \
   >"$RUN/train.log" 2>&1 &
 cluster_pid=$!
 stop_cluster() {
