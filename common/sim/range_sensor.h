@@ -54,9 +54,6 @@ class RangeSensor {
                        const Eigen::Vector3d& direction_world) const;
 
   // The sensor's direction in the world frame for this attitude.
-  Eigen::Vector3d DirectionWorld(const DroneState& state) const {
-    return DirectionWorld(Attitude::Of(state));
-  }
   Eigen::Vector3d DirectionWorld(const Attitude& attitude) const;
 
  private:

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace dronerl {
 namespace {
@@ -12,10 +13,15 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTiny = 1e-12;  // a direction component below this is taken as zero
 
-std::optional<double> BoxEntry(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                               const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_m) {
+// The stretch [t0, t1] of the ray within [0, max_m] that lies inside the slabs
+// lo[k] <= x[k] <= hi[k] of the first `axes` axes; nothing when it misses them.
+std::optional<std::pair<double, double>> SlabSpan(const Eigen::Vector3d& lo,
+                                                  const Eigen::Vector3d& hi,
+                                                  const Eigen::Vector3d& o,
+                                                  const Eigen::Vector3d& d, double max_m,
+                                                  int axes) {
   double t0 = 0.0, t1 = max_m;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < axes; ++k) {
     if (std::abs(d[k]) < kTiny) {
       if (o[k] < lo[k] || o[k] > hi[k]) return std::nullopt;
       continue;
@@ -27,7 +33,7 @@ std::optional<double> BoxEntry(const Eigen::Vector3d& lo, const Eigen::Vector3d&
     t1 = std::min(t1, tb);
     if (t0 > t1) return std::nullopt;
   }
-  return t0;
+  return std::make_pair(t0, t1);
 }
 
 std::optional<double> SphereEntry(const Eigen::Vector3d& c, double r, const Eigen::Vector3d& o,
@@ -80,9 +86,12 @@ std::optional<double> CylinderEntry(const Eigen::Vector3d& c, double r, double h
 std::optional<double> RayEntry(const Obstacle& shape, const Eigen::Vector3d& origin,
                                const Eigen::Vector3d& direction, double max_m) {
   switch (shape.kind) {
-    case ObstacleKind::kBox:
-      return BoxEntry(shape.centre - shape.half_extents, shape.centre + shape.half_extents, origin,
-                      direction, max_m);
+    case ObstacleKind::kBox: {
+      const auto span = SlabSpan(shape.centre - shape.half_extents,
+                                 shape.centre + shape.half_extents, origin, direction, max_m, 3);
+      if (!span) return std::nullopt;
+      return span->first;
+    }
     case ObstacleKind::kSphere:
       return SphereEntry(shape.centre, shape.half_extents.x(), origin, direction, max_m);
     case ObstacleKind::kCylinder:
@@ -179,21 +188,11 @@ std::optional<RayHit> RayCaster::Cast(const Eigen::Vector3d& from, const Eigen::
 
   if (nx_ > 0 && reach >= 0.0 && best > 0.0) {
     // The ray's stretch over the grid's plan-view rectangle.
-    double t_in = 0.0, t_out = reach;
-    const double lo[2] = {x0_, y0_}, hi[2] = {x0_ + nx_ * cell_m_, y0_ + ny_ * cell_m_};
-    bool over = true;
-    for (int k = 0; k < 2 && over; ++k) {
-      if (std::abs(d[k]) < kTiny) {
-        over = from[k] >= lo[k] && from[k] <= hi[k];
-      } else {
-        double ta = (lo[k] - from[k]) / d[k], tb = (hi[k] - from[k]) / d[k];
-        if (ta > tb) std::swap(ta, tb);
-        t_in = std::max(t_in, ta);
-        t_out = std::min(t_out, tb);
-        over = t_in <= t_out;
-      }
-    }
+    const auto over =
+        SlabSpan(Eigen::Vector3d(x0_, y0_, 0.0),
+                 Eigen::Vector3d(x0_ + nx_ * cell_m_, y0_ + ny_ * cell_m_, 0.0), from, d, reach, 2);
     if (over) {
+      const auto [t_in, t_out] = *over;
       if (++ray_ == 0) {  // the stamp wrapped: forget every mark
         std::fill(tested_.begin(), tested_.end(), 0);
         ray_ = 1;

@@ -47,10 +47,6 @@ class RayCaster {
   std::optional<RayHit> Cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                              std::span<const Obstacle> moving) const;
 
-  double cell_m() const { return cell_m_; }
-  int cells_x() const { return nx_; }
-  int cells_y() const { return ny_; }
-
  private:
   std::vector<Obstacle> obstacles_;
   double max_top_z_ = 0.0;  // no static obstacle reaches above this
