@@ -270,7 +270,8 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
   for (int e = 0; e < envs_per_peer; ++e) envs.push_back(MakeEnv(config));
   const int obs_size = envs[0]->observation_size();
   const int action_count = envs[0]->action_count();
-  const NetworkShape shape = ShapeFor(config.network, obs_size, action_count);
+  const NetworkShape shape =
+      ShapeFor(config.network, obs_size, action_count, envs[0]->actor_observation_size());
   RolloutCollector collector(std::move(envs), config.a2c.n_steps, config.train.seed, 0);
   A2CLearner initial(config.network, config.a2c, shape, config.train.seed,
                      config.train.total_env_steps, 1);

@@ -40,11 +40,13 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
   {
     const auto probe = MakeEnv(config_);  // the env's sizes shape the network
     obs_size_ = probe->observation_size();
+    actor_obs_size_ = probe->actor_observation_size();
     action_count_ = probe->action_count();
   }
   learner_ = std::make_unique<A2CLearner>(
-      config_.network, config_.a2c, ShapeFor(config_.network, obs_size_, action_count_),
-      config_.train.seed, config_.train.total_env_steps,
+      config_.network, config_.a2c,
+      ShapeFor(config_.network, obs_size_, action_count_, actor_obs_size_), config_.train.seed,
+      config_.train.total_env_steps,
       learner_threads > 0 ? learner_threads : config_.cluster.learner_threads);
   if (resume) {
     proto::Checkpoint checkpoint;

@@ -101,6 +101,7 @@ class TrainingSession {
   RunDirectory run_;
   CheckpointStore store_;
   int obs_size_ = 0;
+  int actor_obs_size_ = 0;
   int action_count_ = 0;
   std::unique_ptr<A2CLearner> learner_;
   EpisodeWindow window_;

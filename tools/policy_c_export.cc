@@ -74,7 +74,9 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
   const auto params = policy.net.params();
   const bool tanh = shape.activation == Activation::kTanh;
   const auto& layers = actor.layers();
-  const int obs = shape.obs_size, actions = shape.action_count;
+  // What flies reads only the actor's floats: the first actor_input() of the observation (a
+  // critic-only depth grid is not needed on the drone).
+  const int obs = shape.actor_input(), actions = shape.action_count;
 
   int widest = obs;
   long long weights = 0, macs = 0, activations = 0;
@@ -96,7 +98,9 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
   h << "/* dronerl policy, exported by `dronerl export --format c` from " << origin << ".\n"
     << " * Network: " << shape.ToString() << ", policy version " << policy.version << ".\n"
     << " * C99, float only, no allocation, nothing beyond <math.h>; observation normaliser\n"
-    << " * folded in (pass raw observations, in the order of the dronerl README).\n"
+    << " * folded in (pass raw observations, in the order of the dronerl README"
+    << (obs != shape.obs_size ? ", the first " + std::to_string(obs) + " floats only" : "")
+    << ").\n"
     << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"
     << " *   plus the code (about 1 KB at -O2). Stack: " << 2 * widest * 4 + obs * 4 << " bytes.\n"
     << " * Per decision: " << e.flops_per_decision << " flops (" << macs << " multiply-adds, "

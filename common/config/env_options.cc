@@ -75,6 +75,10 @@ void EnvOptions::Validate() const {
         "env.sensors.depth",
         std::to_string(sensors.depth.width) + " x " + std::to_string(sensors.depth.height),
         "at most " + std::to_string(kMaxDepthRays) + " rays (width * height)");
+  // The actor reads a prefix of the observation, so the grid must close it: one frame.
+  if (sensors.depth.critic_only && !(sensors.depth.enabled() && sensors.history == 1))
+    throw ConfigError("env.sensors.depth.critic_only", "true",
+                      "needs a depth grid (width and height > 0) and env.sensors.history 1");
   const bool has_front = std::any_of(range.begin(), range.end(),
                                      [](const RangeSensorOptions& r) { return r.name == "front"; });
   Require(reward.proximity_penalty == 0 || has_front, "reward.proximity_penalty",

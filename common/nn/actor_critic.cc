@@ -9,7 +9,9 @@ namespace dronerl {
 
 std::string NetworkShape::ToString() const {
   std::ostringstream out;
-  out << "obs " << obs_size << ", actions " << action_count << ", hidden [";
+  out << "obs " << obs_size;
+  if (actor_input() != obs_size) out << " (actor " << actor_input() << ")";
+  out << ", actions " << action_count << ", hidden [";
   for (size_t i = 0; i < hidden.size(); ++i) out << (i ? ", " : "") << hidden[i];
   out << "], " << ActivationName(activation);
   return out.str();
@@ -17,12 +19,15 @@ std::string NetworkShape::ToString() const {
 
 ActorCritic::ActorCritic(const NetworkShape& shape)
     : shape_(shape),
-      actor_(shape.obs_size, shape.hidden, shape.action_count, shape.activation, 0),
+      actor_(shape.actor_input(), shape.hidden, shape.action_count, shape.activation, 0),
       critic_(shape.obs_size, shape.hidden, 1, shape.activation, actor_.param_count()),
-      params_(actor_.param_count() + critic_.param_count(), 0.0f) {}
+      params_(actor_.param_count() + critic_.param_count(), 0.0f) {
+  if (shape.actor_obs_size < 0 || shape.actor_obs_size > shape.obs_size)
+    throw std::invalid_argument("ActorCritic: actor_obs_size outside [0, obs_size]");
+}
 
 size_t ActorCritic::ActorParamCount(const NetworkShape& shape) {
-  return Mlp(shape.obs_size, shape.hidden, shape.action_count, shape.activation).param_count();
+  return Mlp(shape.actor_input(), shape.hidden, shape.action_count, shape.activation).param_count();
 }
 
 size_t ActorCritic::ParamCount(const NetworkShape& shape) {

@@ -1,7 +1,10 @@
 // The paper's actor-critic: two MLPs over the same (normalised) observation, an actor with
 // action_count logits and a critic with one value, their parameters packed in one flat vector
-// (actor first). A categorical policy over the logits: sampling, log-probability, entropy and
-// the greedy action, all from a numerically stable log-softmax.
+// (actor first). The actor may read only the observation's first floats, where the rest is
+// information for the critic alone (an asymmetric actor-critic: a critic may use what the
+// drone cannot sense in flight, since it only shapes the updates). A categorical policy over the
+// logits: sampling, log-probability, entropy and the greedy action, all from a numerically stable
+// log-softmax.
 #pragma once
 
 #include <cstdint>
@@ -18,8 +21,15 @@ struct NetworkShape {
   int action_count = 0;
   std::vector<int> hidden = {64, 64};
   Activation activation = Activation::kTanh;
-  bool operator==(const NetworkShape&) const = default;
-  std::string ToString() const;  // "obs 12, actions 6, hidden [64, 64], tanh"
+  int actor_obs_size = 0;  // the actor reads floats [0, actor_obs_size); 0: all obs_size
+
+  int actor_input() const { return actor_obs_size > 0 ? actor_obs_size : obs_size; }
+  bool operator==(const NetworkShape& o) const {
+    return obs_size == o.obs_size && actor_input() == o.actor_input() &&
+           action_count == o.action_count && hidden == o.hidden && activation == o.activation;
+  }
+  // "obs 12, actions 6, hidden [64, 64], tanh"; "obs 76 (actor 12), ..." for a prefix actor.
+  std::string ToString() const;
 };
 
 class ActorCritic {
@@ -43,8 +53,9 @@ class ActorCritic {
   std::span<const float> params() const { return params_; }
   bool AllFinite() const;
 
-  // Inference on a batch of normalised observations [B][obs_size]. Logits are row-exact
-  // (Mlp::InferRows): a row's logits do not depend on the batch it came in.
+  // Inference on a batch of normalised observations [B][obs_size] (the actor reads each row's
+  // first actor_input() floats). Logits are row-exact (Mlp::InferRows): a row's logits do not
+  // depend on the batch it came in.
   void Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits) const;
   void Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf* values) const;
 

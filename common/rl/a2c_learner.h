@@ -30,7 +30,9 @@ struct A2CStats {
 };
 
 // The shape of the network a config asks for, for an env with these sizes.
-NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count);
+// `actor_obs_size` < obs_size: the actor reads only the observation's first floats (0: all).
+NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_count,
+                      int actor_obs_size = 0);
 
 // Owns the policy (networks + normaliser), the optimizer and the update counters.
 // One caller at a time. The update is data-parallel: the batch is cut into chunks of

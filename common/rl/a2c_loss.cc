@@ -19,7 +19,8 @@ void CheckSizes(Eigen::Index rows, size_t batch_rows, size_t per_row, const Matr
 
 void ActorForward(const ActorCritic& net, const Eigen::Ref<const MatrixRM>& obs,
                   A2CLossWorkspace* ws) {
-  net.actor().Forward(net.params(), obs, &ws->logits, &ws->actor_cache);
+  net.actor().Forward(net.params(), obs.leftCols(net.actor().in_size()), &ws->logits,
+                      &ws->actor_cache);
 }
 
 void CriticForward(const ActorCritic& net, const Eigen::Ref<const MatrixRM>& obs,
@@ -57,7 +58,8 @@ A2CLossSums ActorBackward(const ActorCritic& net, const Eigen::Ref<const MatrixR
             .matrix();
     d(a) -= static_cast<float>(adv * inv_b);
   }
-  net.actor().Backward(net.params(), obs, ws->actor_cache, ws->d_logits, grad);
+  net.actor().Backward(net.params(), obs.leftCols(net.actor().in_size()), ws->actor_cache,
+                       ws->d_logits, grad);
   return sums;
 }
 

@@ -10,6 +10,7 @@ namespace dronerl {
 proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape) {
   proto::PolicyArchitecture a;
   a.set_obs_size(shape.obs_size);
+  if (shape.actor_input() != shape.obs_size) a.set_actor_obs_size(shape.actor_input());
   a.set_action_count(shape.action_count);
   for (int h : shape.hidden) a.add_hidden(h);
   a.set_activation(ActivationName(shape.activation));
@@ -48,8 +49,11 @@ NetworkShape ShapeFromProto(const proto::PolicyArchitecture& a) {
     throw std::invalid_argument("architecture: obs_size/action_count out of range");
   if (a.hidden().empty() || a.hidden_size() > 16)
     throw std::invalid_argument("architecture: 1 to 16 hidden layers expected");
+  if (a.actor_obs_size() < 0 || a.actor_obs_size() > a.obs_size())
+    throw std::invalid_argument("architecture: actor_obs_size outside [0, obs_size]");
   NetworkShape shape;
   shape.obs_size = a.obs_size();
+  shape.actor_obs_size = a.actor_obs_size() == a.obs_size() ? 0 : a.actor_obs_size();
   shape.action_count = a.action_count();
   shape.hidden.clear();
   for (int h : a.hidden()) {

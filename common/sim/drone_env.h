@@ -39,6 +39,7 @@ class DroneEnv : public Env {
                     std::shared_ptr<const TrainingTowns> towns = nullptr);
 
   int observation_size() const override { return observation_size_; }
+  int actor_observation_size() const override { return DroneActorObservationSize(options_); }
   int action_count() const override { return kDroneActionCount; }
 
   // A training episode: the town (with training towns) and the route, train_routes()[uniform

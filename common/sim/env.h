@@ -48,6 +48,8 @@ class Env {
  public:
   virtual ~Env() = default;
   virtual int observation_size() const = 0;
+  // The floats at the start of each observation that the actor reads (the critic reads all).
+  virtual int actor_observation_size() const { return observation_size(); }
   virtual int action_count() const = 0;
 
   // Starts a training episode chosen by `episode_seed` (the drone picks a training route and

@@ -25,6 +25,9 @@ std::string DescribeObservationLayout(const EnvOptions& options) {
   out << "# observation: " << frame * history << " floats, " << history << " frame(s) of " << frame
       << " (env.sensors.history), newest first; frame k holds floats "
       << "[k * " << frame << ", (k + 1) * " << frame << ")\n";
+  if (options.sensors.depth.critic_only)
+    out << "# the actor reads floats [0, " << DroneActorObservationSize(options)
+        << "); the depth grid feeds the critic only (env.sensors.depth.critic_only)\n";
   const size_t named = kDroneStateSize + options.sensors.range.size();
   const std::vector<Eigen::Vector3d> depth = DepthGridDirections(options.sensors.depth);
   for (size_t i = 0; i < names.size(); ++i) {
@@ -56,7 +59,8 @@ std::string ObservationLayoutKey(const EnvOptions& options) {
   const DepthGridOptions& depth = options.sensors.depth;
   if (depth.enabled())
     out << "; depth " << depth.width << " x " << depth.height << " over "
-        << depth.horizontal_fov_deg << " x " << depth.vertical_fov_deg << " deg";
+        << depth.horizontal_fov_deg << " x " << depth.vertical_fov_deg << " deg"
+        << (depth.critic_only ? ", critic only" : "");
   return out.str();
 }
 

@@ -42,6 +42,13 @@ inline int DroneObservationSize(const EnvOptions& options) {
   return DroneFrameSize(options) * options.sensors.history;
 }
 
+// The floats the actor reads: the whole observation, or with env.sensors.depth.critic_only
+// the frame before the grid (the critic reads it all).
+inline int DroneActorObservationSize(const EnvOptions& options) {
+  return options.sensors.depth.critic_only ? DroneFrameSize(options) - options.sensors.depth.rays()
+                                           : DroneObservationSize(options);
+}
+
 // A frame's float names, in order: dx, dy, dz, vx, vy, vz, pitch, yaw, roll, altitude, then
 // range.NAME per range sensor, then depth[r,c] per depth ray.
 std::vector<std::string> DroneFrameNames(const EnvOptions& options);

@@ -2,6 +2,7 @@
 // bootstrapping included), optimizer steps against hand values, and the learner's guards.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -271,6 +272,71 @@ TEST(A2CLearnerTest, ChunkedUpdateFollowsTheWholeBatchGradient) {
   double sq = 0.0;
   for (float g : grad) sq += static_cast<double>(g) * g;
   EXPECT_NEAR(stats.grad_norm, std::sqrt(sq), 1e-4 * std::sqrt(sq));
+}
+
+// An actor that reads the first 5 of 7 floats (the rest are the critic's alone) is the full-width
+// actor whose weights from floats 5 and 6 are zero: the same logits, the same loss and the same
+// gradient on every shared parameter; the critic reads all 7.
+TEST(A2CLearnerTest, APrefixActorIsTheFullActorWithZeroWeightsOnTheCriticsFloats) {
+  NetworkOptions net;
+  net.hidden = {16, 12};
+  const NetworkShape prefix_shape = ShapeFor(net, 7, 4, 5), full_shape = ShapeFor(net, 7, 4);
+  EXPECT_EQ(prefix_shape.actor_input(), 5);
+  EXPECT_EQ(ShapeFor(net, 7, 4, 7), full_shape);  // a prefix of all floats is no prefix
+  EXPECT_FALSE(prefix_shape == full_shape);
+  EXPECT_EQ(prefix_shape.ToString(), "obs 7 (actor 5), actions 4, hidden [16, 12], tanh");
+  ActorCritic prefix(prefix_shape), full(full_shape);
+  prefix.Initialize(3);
+  EXPECT_EQ(prefix.actor().in_size(), 5);
+  EXPECT_EQ(prefix.critic().in_size(), 7);
+  EXPECT_EQ(prefix.param_count(), ActorCritic::ParamCount(prefix_shape));
+  EXPECT_EQ(full.param_count() - prefix.param_count(), 2u * 16);  // the two inputs' weight rows
+  // full = prefix with zero rows for floats 5 and 6 of the first layer.
+  std::vector<size_t> index(prefix.param_count());  // prefix parameter -> full parameter
+  const auto& pl = prefix.actor().layers();
+  const auto& fl = full.actor().layers();
+  for (size_t l = 0; l < pl.size(); ++l) {
+    for (size_t i = 0; i < static_cast<size_t>(pl[l].in) * pl[l].out; ++i)
+      index[pl[l].weight_offset + i] = fl[l].weight_offset + i;  // row-major [in][out]: rows 0..4
+    for (int j = 0; j < pl[l].out; ++j) index[pl[l].bias_offset + j] = fl[l].bias_offset + j;
+  }
+  for (size_t i = 0; i < prefix.critic().param_count(); ++i)
+    index[prefix.critic().offset() + i] = full.critic().offset() + i;
+  std::fill(full.params().begin(), full.params().end(), 0.0f);
+  for (size_t i = 0; i < index.size(); ++i) full.params()[index[i]] = prefix.params()[i];
+
+  const Rollout r = RandomRollout(6, 5, 7, 4, 11);
+  Eigen::Map<const MatrixRM> obs(r.obs.data(), 30, 7);
+  MatrixRM logits_prefix, logits_full;
+  prefix.Logits(obs, &logits_prefix);
+  full.Logits(obs, &logits_full);
+  EXPECT_TRUE(logits_prefix.isApprox(logits_full, 1e-6f));
+  // The critic's floats do not move the actor: change them, the logits stay bit for bit.
+  MatrixRM changed = obs;
+  changed.rightCols(2).setConstant(-3.0f);
+  MatrixRM logits_changed;
+  prefix.Logits(changed, &logits_changed);
+  EXPECT_EQ(logits_changed, logits_prefix);
+  Eigen::VectorXf v_before, v_after;
+  prefix.Values(obs, &v_before);
+  prefix.Values(changed, &v_after);
+  EXPECT_FALSE(v_before.isApprox(v_after));
+
+  std::vector<float> adv(30), ret(30);
+  for (int i = 0; i < 30; ++i) adv[i] = r.rewards[i] - 0.5f, ret[i] = 2 * r.rewards[i];
+  std::vector<float> g_prefix(prefix.param_count()), g_full(full.param_count());
+  A2CLossWorkspace ws;
+  const A2CLossTerms tp =
+      A2CLossAndGradient(prefix, obs, r.actions, adv, ret, 0.5, 0.01, g_prefix, &ws);
+  const A2CLossTerms tf =
+      A2CLossAndGradient(full, obs, r.actions, adv, ret, 0.5, 0.01, g_full, &ws);
+  EXPECT_NEAR(tp.policy_loss, tf.policy_loss, 1e-6);
+  EXPECT_NEAR(tp.value_loss, tf.value_loss, 1e-6);
+  double scale = 0;
+  for (float g : g_full) scale = std::max(scale, std::fabs(static_cast<double>(g)));
+  ASSERT_GT(scale, 0);
+  for (size_t i = 0; i < index.size(); ++i)
+    ASSERT_NEAR(g_prefix[i], g_full[index[i]], 1e-5 * scale) << "parameter " << i;
 }
 
 TEST(A2CLearnerTest, FitsTheValuesOfAFixedBatch) {

@@ -206,5 +206,32 @@ TEST(PolicyWeightsTest, ActorOnlyWeightsActAsTheFullOnes) {
   EXPECT_EQ(untouched.net.param_count(), 0u);
 }
 
+// An actor that reads a prefix of the observation (a critic-only depth grid) keeps its shape
+// through the wire: the broadcast holds the narrow actor, a worker configured for the full-width
+// actor refuses it, and a prefix longer than the observation is refused.
+TEST(PolicyWeightsTest, APrefixActorKeepsItsShapeAndIsRefusedWhereItDoesNotFit) {
+  NetworkOptions net;
+  const NetworkShape shape = ShapeFor(net, 20, 6, 12);
+  A2CLearner learner(net, A2COptions{}, shape, 1, 1000);
+  const proto::PolicyWeights actor =
+      ToProto(learner.net(), learner.normalizer(), learner.version(), /*actor_only=*/true);
+  EXPECT_EQ(actor.architecture().actor_obs_size(), 12);
+  EXPECT_EQ(static_cast<size_t>(actor.params_size()), ActorCritic::ActorParamCount(shape));
+  PolicySnapshot snapshot;
+  ASSERT_TRUE(FromProto(actor, &snapshot, &shape).ok());
+  EXPECT_EQ(snapshot.net.shape(), shape);
+  EXPECT_EQ(snapshot.net.actor().in_size(), 12);
+  const NetworkShape full = ShapeFor(net, 20, 6);
+  const Status other = FromProto(actor, &snapshot, &full);
+  EXPECT_FALSE(other.ok());
+  EXPECT_NE(other.message().find("(actor 12)"), std::string::npos) << other.message();
+  // A full-width actor's weights say nothing of a prefix: the field stays 0 on the wire.
+  EXPECT_EQ(ToProto(MakeLearner().net(), learner.normalizer(), 0).architecture().actor_obs_size(),
+            0);
+  proto::PolicyWeights too_long = actor;
+  too_long.mutable_architecture()->set_actor_obs_size(21);
+  EXPECT_NE(FromProto(too_long, &snapshot).message().find("actor_obs_size"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace dronerl

@@ -114,6 +114,20 @@ TEST(SensorSuiteTest, TheLayoutFollowsTheListAndHistoryRepeatsWholeFrames) {
   turned.sensors.range[4].direction = {0, 0.6, 0.8};
   EXPECT_NE(ObservationLayoutKey(turned), ObservationLayoutKey(ExactSensors5()));
   EXPECT_NE(ObservationLayoutKey(EnvOptions{}), ObservationLayoutKey(ExactSensors5()));
+  // A critic-only depth grid: the same floats, but the actor reads those before the grid, and
+  // a policy trained so is another layout than one whose actor saw the grid.
+  EnvOptions grid = ExactSensors5();
+  grid.sensors.depth.width = 4;
+  grid.sensors.depth.height = 2;
+  EnvOptions critic_only = grid;
+  critic_only.sensors.depth.critic_only = true;
+  EXPECT_EQ(DroneActorObservationSize(grid), 23);
+  EXPECT_EQ(DroneActorObservationSize(critic_only), 15);
+  EXPECT_EQ(DroneEnv(SceneWorld({}, {kAlongX}, critic_only)).actor_observation_size(), 15);
+  EXPECT_EQ(DroneEnv(SceneWorld({}, {kAlongX}, critic_only)).observation_size(), 23);
+  EXPECT_NE(ObservationLayoutKey(grid), ObservationLayoutKey(critic_only));
+  EXPECT_NE(DescribeObservationLayout(critic_only).find("the actor reads floats [0, 15)"),
+            std::string::npos);
 }
 
 // Each sensor draws its own noise (its stream is seeded by its name): two sensors looking the
@@ -165,6 +179,10 @@ TEST(SensorSuiteTest, ABadSuiteIsRefusedAtLoadNamingTheKey) {
               "env.sensors.range[0].fov = 3", "unknown key");
   ExpectError("    range: {name: left}\n", "env.sensors.range", "list of mappings");
   ExpectError("    range:\n      - left\n", "env.sensors.range[0] = left", "mapping");
+  ExpectError("    depth: {critic_only: true}\n", "env.sensors.depth.critic_only = true",
+              "needs a depth grid");
+  ExpectError("    depth: {width: 4, height: 2, critic_only: true}\n    history: 2\n",
+              "env.sensors.depth.critic_only = true", "history 1");
   const std::string no_front = ErrorOf(
       "    range:\n      - {name: down, direction: [0, 0, -1]}\n"
       "  reward:\n    proximity_penalty: 0.1\n");

@@ -118,6 +118,21 @@ TEST(DistEquivalence, AnyLearnerThreadCountEndsWithSerialModesWeights) {
   }
 }
 
+// An asymmetric actor-critic (env.sensors.depth.critic_only): the workers act with an actor
+// that reads the first 12 of 20 floats, from the actor-only broadcast, and the run still ends
+// with serial mode's bits.
+TEST(DistEquivalence, ACriticOnlyDepthGridEndsWithSerialModesWeights) {
+  TempDir dir;
+  const std::vector<std::string> grid = {"env.sensors.depth.width=4", "env.sensors.depth.height=2",
+                                         "env.sensors.depth.critic_only=true"};
+  RunSerial(dir / "serial", 4, grid);
+  RunDistributed(dir / "dist", 2, 0, grid);
+  const proto::Checkpoint serial = NewestCheckpoint(dir / "serial");
+  EXPECT_EQ(serial.weights().architecture().obs_size(), 20);
+  EXPECT_EQ(serial.weights().architecture().actor_obs_size(), 12);
+  ExpectSameTraining(serial, NewestCheckpoint(dir / "dist"), "critic-only depth grid");
+}
+
 // The periodic check flies beside distributed training and in serial mode's loop, yet both
 // check the same iterations with the same weights, and none is skipped: best.pb is the same
 // checkpoint, chosen by the same rate, in both modes.

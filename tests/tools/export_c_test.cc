@@ -192,6 +192,58 @@ TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
   dlclose(library);
 }
 
+// A policy whose depth grid fed only its critic flies on the paper's 12 floats: the export takes
+// those alone, and its logits on them are the C++ policy's on the whole observation.
+TEST_F(ExportCTest, ACriticOnlyDepthGridIsLeftOffTheDrone) {
+  const fs::path run = dir_ / "critic-only";
+  const Config config =
+      LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/smoke.yaml",
+                 {"env.sensors.depth.width=4", "env.sensors.depth.height=2",
+                  "env.sensors.depth.critic_only=true", "train.total_env_steps=6000"});
+  const std::string checkpoint =
+      RunSerialTraining(config, {(run / "run").string(), false}).last_checkpoint;
+  const fs::path out = run / "c";
+  ASSERT_EQ(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " + checkpoint +
+                       " --format c --out " + out.string()),
+            0);
+  std::stringstream header;
+  header << std::ifstream(out / "policy.h").rdbuf();
+  EXPECT_NE(header.str().find("#define DRONERL_OBS_SIZE 12\n"), std::string::npos) << header.str();
+  EXPECT_NE(header.str().find("obs 20 (actor 12)"), std::string::npos) << header.str();
+  ASSERT_EQ(
+      RunQuietly("gcc -std=c99 -Wall -Wextra -Werror -O2 -fPIC -shared " +
+                 (out / "policy.c").string() + " -o " + (out / "libpolicy.so").string() + " -lm"),
+      0);
+  void* library = dlopen((out / "libpolicy.so").c_str(), RTLD_NOW | RTLD_LOCAL);
+  ASSERT_NE(library, nullptr) << dlerror();
+  auto c_logits = reinterpret_cast<LogitsFn>(dlsym(library, "dronerl_policy_logits"));
+  ASSERT_TRUE(c_logits);
+  proto::Checkpoint saved;
+  ASSERT_TRUE(ReadCheckpointFile(checkpoint, &saved).ok());
+  PolicySnapshot policy;
+  ASSERT_TRUE(FromProto(saved.weights(), &policy).ok());
+  DroneEnv env(SharedWorld(config.env));
+  ASSERT_EQ(env.observation_size(), 20);
+  std::mt19937_64 rng(3);
+  std::vector<float> obs(20), norm(20), c_out(kDroneActionCount);
+  MatrixRM cpp_out;
+  env.Reset(rng(), obs);
+  double worst_relative = 0;
+  for (int i = 0; i < 5000; ++i) {
+    policy.norm.Normalize(obs, norm);
+    policy.net.Logits(Eigen::Map<const MatrixRM>(norm.data(), 1, 20), &cpp_out);
+    const std::vector<float> paper_floats(obs.begin(), obs.begin() + 12);
+    c_logits(paper_floats.data(), c_out.data());
+    for (int a = 0; a < kDroneActionCount; ++a)
+      worst_relative =
+          std::max(worst_relative, static_cast<double>(std::fabs(cpp_out(0, a) - c_out[a]) /
+                                                       std::max(std::fabs(cpp_out(0, a)), 1e-30f)));
+    if (env.Step(static_cast<int>(rng() % kDroneActionCount), obs).done()) env.Reset(rng(), obs);
+  }
+  EXPECT_LE(worst_relative, 1e-5);
+  dlclose(library);
+}
+
 TEST_F(ExportCTest, RefusesAMissingCheckpoint) {
   EXPECT_NE(
       RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
