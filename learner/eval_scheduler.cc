@@ -88,6 +88,7 @@ std::vector<std::pair<uint32_t, wire::Task>> EvalScheduler::Assign(
     task.set_task_id(ref.task_id);
     task.set_agent(job.out.spec.agent);
     task.set_route_set(job.out.spec.route_set);
+    task.set_sample_actions(job.out.spec.sample_actions);
     if (job.out.spec.town_seed) task.set_town_seed(*job.out.spec.town_seed);
     for (size_t p : job.tasks[ref.task_id]) task.add_route_ids(job.out.spec.route_ids[p]);
     if (job.out.spec.agent == "policy") {

@@ -28,8 +28,9 @@ struct EvalJobSpec {
   std::string route_set = "eval";     // "eval" or "train"
   std::optional<uint64_t> town_seed;  // another town than the config's (dronerl eval --towns)
   std::vector<int> route_ids;
-  wire::Weights weights;  // the policy's; empty for astar
-  std::string client;     // the requester's control-socket routing id; "" = the learner's own
+  wire::Weights weights;        // the policy's; empty for astar
+  bool sample_actions = false;  // the policy agent draws its actions (Task.sample_actions)
+  std::string client;           // the requester's control-socket routing id; "" = the learner's own
 };
 
 struct FinishedEvalJob {

@@ -21,6 +21,7 @@ GreedyValidation::GreedyValidation(const Config& config, const std::filesystem::
   routes_ = std::min<int>(config.eval.routes_during_training,
                           static_cast<int>(world_->train_routes().size()));
   threads_ = config.eval.threads;
+  sample_actions_ = config.eval.sample_actions;
   if (const auto towns = SharedTrainingTowns(config.env)) {
     for (int i = 0; i < std::min(towns->size(), kValidationTowns); ++i)
       towns_.push_back(towns->Get(i));
@@ -45,8 +46,9 @@ EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm
                                 static_cast<int>(towns_[t]->train_routes().size())});
     std::vector<int> ids(count);
     std::iota(ids.begin(), ids.end(), 0);
-    const auto flown = FlyRoutes(towns_[t], "train", ids, threads_,
-                                 [&] { return std::make_unique<PolicyAgent>(policy); });
+    const auto flown = FlyRoutes(towns_[t], "train", ids, threads_, [&] {
+      return std::make_unique<PolicyAgent>(policy, sample_actions_);
+    });
     results.insert(results.end(), flown.begin(), flown.end());
   }
   const double took =

@@ -42,6 +42,7 @@ class GreedyValidation {
   int every_iters_ = 0;
   int routes_ = 0;
   int threads_ = 0;
+  bool sample_actions_ = false;  // eval.sample_actions
   std::ofstream csv_;
 };
 

@@ -69,6 +69,7 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
   EvalJobSpec spec;
   spec.agent = job.agent();
   spec.route_set = job.route_set();
+  spec.sample_actions = job.sample_actions();
   if (job.has_town_seed()) spec.town_seed = job.town_seed();
   spec.route_ids.assign(job.route_ids().begin(), job.route_ids().end());
   if (spec.agent == "policy") spec.weights = job.has_weights() ? job.weights() : current;
@@ -111,6 +112,7 @@ bool PoolEvaluation::StartIfDue(const wire::Weights& weights, WorkerRegistry& re
   EvalJobSpec spec;
   spec.agent = "policy";
   spec.route_set = "train";
+  spec.sample_actions = config_.eval.sample_actions;
   spec.route_ids.resize(PeriodicRouteCount());
   std::iota(spec.route_ids.begin(), spec.route_ids.end(), 0);
   spec.weights = weights;
@@ -143,8 +145,9 @@ bool PoolEvaluation::StartLocal(const wire::Weights& weights) {
     try {
       std::vector<int> ids(count);
       std::iota(ids.begin(), ids.end(), 0);
-      const auto results = FlyRoutes(SharedWorld(config_.env), "train", ids, 1,
-                                     [&] { return std::make_unique<PolicyAgent>(policy); });
+      const auto results = FlyRoutes(SharedWorld(config_.env), "train", ids, 1, [&] {
+        return std::make_unique<PolicyAgent>(policy, config_.eval.sample_actions);
+      });
       int reached = 0;
       for (const auto& r : results) reached += r.outcome == Outcome::kSuccess;
       rate = count > 0 ? static_cast<double>(reached) / count : 0.0;

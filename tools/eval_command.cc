@@ -104,6 +104,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     if (config.env.kind != "drone")
       throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
                                config.env.kind);
+    const bool sample = config.eval.sample_actions;  // this command's, also for pool jobs
     if (!astar && !f->checkpoint.empty() && !f->config.empty()) {
       // The policy must read the observation this config's sensors give.
       if (const Status s = CheckCheckpointObservation(checkpoint, config.env); !s.ok())
@@ -134,29 +135,31 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       const std::vector<uint64_t> seeds = ParseTownRange(f->towns);
       if (!astar) PolicyAgent probe(policy);
       if (!f->learner.empty()) UseClientKeys(f->keys);
-      const TownSweep sweep =
-          RunTownSweep(seeds, f->agent, f->routes, [&](uint64_t seed, Config* flown) {
-            if (!f->learner.empty()) {  // one job per town on the learner's pool
-              wire::EvalJob job;
-              job.set_agent(f->agent);
-              job.set_route_set(f->routes);
-              job.set_town_seed(seed);
-              for (int id : ids) job.add_route_ids(id);
-              if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
-              PoolEvalAnswer answer =
-                  RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
-              *flown = ParseConfig(answer.config_yaml, "the learner's config");
-              flown->env.town.seed = seed;
-              return std::move(answer.results);
-            }
-            *flown = config;
-            flown->env.town.seed = seed;
-            const auto world = SharedWorld(flown->env);
-            return FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
-              if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-              return std::make_unique<PolicyAgent>(policy);
-            });
-          });
+      TownSweep sweep = RunTownSweep(seeds, f->agent, f->routes, [&](uint64_t seed, Config* flown) {
+        if (!f->learner.empty()) {  // one job per town on the learner's pool
+          wire::EvalJob job;
+          job.set_agent(f->agent);
+          job.set_route_set(f->routes);
+          job.set_town_seed(seed);
+          job.set_sample_actions(sample);
+          for (int id : ids) job.add_route_ids(id);
+          if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
+          PoolEvalAnswer answer =
+              RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
+          *flown = ParseConfig(answer.config_yaml, "the learner's config");
+          flown->env.town.seed = seed;
+          return std::move(answer.results);
+        }
+        *flown = config;
+        flown->env.town.seed = seed;
+        const auto world = SharedWorld(flown->env);
+        return FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
+          if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
+          return std::make_unique<PolicyAgent>(policy, sample);
+        });
+      });
+      sweep.pooled.sample_actions = sample && !astar;
+      for (EvalReport& town : sweep.towns) town.sample_actions = sweep.pooled.sample_actions;
       std::cout << MarkdownTable({&sweep.pooled, 1});
       spdlog::info("{} towns: pooled reached {:.1f}%, worst town {:.1f}%", seeds.size(),
                    sweep.pooled.reached_pct, sweep.worst_town_reached_pct);
@@ -178,6 +181,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       wire::EvalJob job;
       job.set_agent(f->agent);
       job.set_route_set(f->routes);
+      job.set_sample_actions(sample);
       for (int id : ids) job.add_route_ids(id);
       if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
       ProgressLine progress("eval " + f->agent + " (pool)", "routes", count);
@@ -200,7 +204,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
           world, f->routes, ids, threads,
           [&]() -> std::unique_ptr<RouteAgent> {
             if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-            return std::make_unique<PolicyAgent>(policy);
+            return std::make_unique<PolicyAgent>(policy, sample);
           },
           [&](size_t done) { progress.Update(static_cast<long long>(done)); });
       progress.Finish();
@@ -208,7 +212,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     AddReferenceLengths(world, config.eval.astar, f->routes, results);
-    const EvalReport report = Aggregate(f->agent, f->routes, results, wall);
+    EvalReport report = Aggregate(f->agent, f->routes, results, wall);
+    report.sample_actions = sample && !astar;
     std::cout << MarkdownTable({&report, 1});
     const std::string json = ReportToJson(report);
     if (!f->json.empty()) {
@@ -222,8 +227,9 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     } else if (f->traces > 0) {
       const std::filesystem::path traces = TracesPathFor(f->json.empty() ? "eval" : f->json);
       const std::span<const int> traced(ids.data(), std::min<size_t>(f->traces, ids.size()));
-      const auto flown = WriteRouteTraces(traces, world, f->routes, traced,
-                                          MakeAgentFactory(f->agent, *world, config, weights));
+      const auto flown =
+          WriteRouteTraces(traces, world, f->routes, traced,
+                           MakeAgentFactory(f->agent, *world, config, weights, sample));
       for (size_t i = 0; i < flown.size(); ++i)
         if (flown[i].outcome != results[i].outcome || flown[i].steps != results[i].steps)
           spdlog::warn("trace of route {} differs from its evaluated flight", flown[i].route);

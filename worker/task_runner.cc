@@ -18,7 +18,8 @@ namespace dronerl {
 std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string& agent,
                                                               const World& world,
                                                               const Config& config,
-                                                              const wire::Weights& weights) {
+                                                              const wire::Weights& weights,
+                                                              bool sample_actions) {
   if (agent == "astar") {
     const World* w = &world;
     const AStarOptions options = config.eval.astar;
@@ -31,7 +32,7 @@ std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string&
     throw std::invalid_argument("the task's weights: " + s.message());
   policy->version = weights.version();
   PolicyAgent probe(policy);  // refuses a policy that does not fit the drone
-  return [policy] { return std::make_unique<PolicyAgent>(policy); };
+  return [policy, sample_actions] { return std::make_unique<PolicyAgent>(policy, sample_actions); };
 }
 
 wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> world,
@@ -40,7 +41,8 @@ wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> wo
   out.set_job_id(task.job_id());
   out.set_task_id(task.task_id());
   try {
-    const auto factory = MakeAgentFactory(task.agent(), *world, config, task.weights());
+    const auto factory =
+        MakeAgentFactory(task.agent(), *world, config, task.weights(), task.sample_actions());
     const std::vector<int> ids(task.route_ids().begin(), task.route_ids().end());
     const std::string set = task.route_set().empty() ? "eval" : task.route_set();
     for (const RouteResult& r : FlyRoutes(world, set, ids, threads, factory))

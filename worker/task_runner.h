@@ -20,13 +20,15 @@
 
 namespace dronerl {
 
-// The agent factory FlyRoutes needs for `agent` ("policy": greedy PolicyAgent over `weights`;
+// The agent factory FlyRoutes needs for `agent` ("policy": PolicyAgent over `weights`, greedy
+// or with `sample_actions` drawing its actions;
 // "astar": AStarAgent with config.eval.astar). Throws std::invalid_argument for an unknown
 // agent or weights that do not fit the drone.
 std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string& agent,
                                                               const World& world,
                                                               const Config& config,
-                                                              const wire::Weights& weights);
+                                                              const wire::Weights& weights,
+                                                              bool sample_actions = false);
 
 // Flies the task's routes on `threads` threads. Never throws: a task that cannot run comes
 // back with `error` set and no results.

@@ -86,6 +86,7 @@ std::string ReportToJson(const EvalReport& r) {
   };
   out << "{\n  \"agent\": \"" << r.agent << "\",\n  \"route_set\": \"" << r.route_set
       << "\",\n  \"routes\": " << r.routes << ",\n";
+  if (r.sample_actions) out << "  \"sample_actions\": true,\n";
   field("reached_pct", r.reached_pct);
   field("crash_obstacle_pct", r.crash_obstacle_pct);
   field("crash_floor_pct", r.crash_floor_pct);

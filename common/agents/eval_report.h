@@ -28,8 +28,9 @@ struct RouteResult {
 };
 
 struct EvalReport {
-  std::string agent;      // "policy", "astar", ...
-  std::string route_set;  // "eval", "train"
+  std::string agent;            // "policy", "astar", ...
+  std::string route_set;        // "eval", "train"
+  bool sample_actions = false;  // the policy drew its actions (eval.sample_actions)
   int routes = 0;
   double reached_pct = 0, crash_obstacle_pct = 0, crash_floor_pct = 0, timeout_pct = 0,
          out_of_bounds_pct = 0;

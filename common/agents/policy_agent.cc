@@ -1,14 +1,18 @@
 // PolicyAgent: greedy actions of the actor over normalised observations.
 #include "common/agents/policy_agent.h"
 
+#include <random>
 #include <stdexcept>
+
+#include "common/base/uniform_unit.h"
 
 namespace dronerl {
 
-PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy)
+PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy, bool sample)
     : policy_(std::move(policy)),
       obs_(static_cast<size_t>(policy_->net.shape().obs_size)),
-      norm_obs_(obs_.size()) {
+      norm_obs_(obs_.size()),
+      sample_(sample) {
   const NetworkShape& shape = policy_->net.shape();
   // A drone frame holds the state and the suite's range sensors (observation_layout.h); Fly
   // checks the whole size against the env it flies.
@@ -27,12 +31,16 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
   env.Reset(route, noise_seed, obs_);
   trajectory_.clear();
   StepResult step;
+  // Its own stream, apart from the sensor noise's (which noise_seed also seeds).
+  std::mt19937_64 actions(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
   do {
     policy_->norm.Normalize(obs_, norm_obs_);
     policy_->net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), 1,
                                                    static_cast<Eigen::Index>(norm_obs_.size())),
                         &logits_);
-    step = env.Step(GreedyAction({logits_.data(), static_cast<size_t>(logits_.cols())}), obs_);
+    const std::span<const float> logits{logits_.data(), static_cast<size_t>(logits_.cols())};
+    step =
+        env.Step(sample_ ? SampleAction(logits, UniformUnit(actions)) : GreedyAction(logits), obs_);
     if (record_) trajectory_.push_back(env.position());
   } while (!step.done());
   const EpisodeSummary s = env.summary();

@@ -1,5 +1,6 @@
 // The trained policy as a RouteAgent: normalise the observation with the snapshot's
-// normaliser, take the greedy (most probable) action, step, until the episode ends.
+// normaliser, take the greedy (most probable) action, or one drawn from the actor's
+// distribution, step, until the episode ends.
 #pragma once
 
 #include <memory>
@@ -13,7 +14,9 @@ class PolicyAgent : public RouteAgent {
  public:
   // Shares the snapshot (read-only) with the other threads' agents. Throws
   // std::invalid_argument when the policy does not fit the drone's observation/action sizes.
-  explicit PolicyAgent(std::shared_ptr<const PolicySnapshot> policy);
+  // `sample`: draw each action from softmax(logits) with an RNG seeded by the route's
+  // noise_seed, so a route flies the same way every time (eval.sample_actions).
+  explicit PolicyAgent(std::shared_ptr<const PolicySnapshot> policy, bool sample = false);
   RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
 
   // Records the drone's position after every control step of the next flights (for traces).
@@ -24,6 +27,7 @@ class PolicyAgent : public RouteAgent {
   std::shared_ptr<const PolicySnapshot> policy_;
   std::vector<float> obs_, norm_obs_;
   MatrixRM logits_;
+  bool sample_ = false;
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;
 };

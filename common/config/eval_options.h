@@ -80,6 +80,11 @@ struct EvalOptions {
   // routes (learner/eval_scheduler.h).
   double task_timeout_s = 120.0;
   int max_task_attempts = 3;
+  // The policy agent's actions: false, the most probable one (greedy, as the paper's
+  // evaluation); true, drawn from the actor's distribution, seeded per route (the same route
+  // flies the same way). Every policy flight follows it: the periodic check behind best.pb,
+  // `dronerl eval` and its pool jobs.
+  bool sample_actions = false;
   AStarOptions astar;
 
   template <class V>
@@ -89,6 +94,7 @@ struct EvalOptions {
     v.Field("routes_during_training", routes_during_training, Positive());
     v.Field("task_timeout_s", task_timeout_s, Positive());
     v.Field("max_task_attempts", max_task_attempts, InRange(1, 1000));
+    v.Field("sample_actions", sample_actions);
     v.Section("astar", astar);
   }
 };

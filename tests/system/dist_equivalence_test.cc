@@ -6,6 +6,7 @@
 // order that no thread count changes, and the weights travel as raw floats and doubles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 
@@ -159,6 +160,40 @@ TEST(DistEquivalence, PeriodicChecksChooseSerialModesBestCheckpoint) {
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("check 6)"), std::string::npos) << text;
   EXPECT_EQ(text.find("check 7)"), std::string::npos) << text;
+}
+
+// The checks' outcomes without their wall-clock column: env_steps, version and the rates.
+std::string CheckOutcomes(const std::filesystem::path& csv_path) {
+  std::ifstream csv(csv_path);
+  std::string out, line;
+  while (std::getline(csv, line)) {
+    const auto first = line.find(','), second = line.find(',', first + 1);
+    out += line.substr(0, first) + line.substr(second) + "\n";
+  }
+  return out;
+}
+
+// With eval.sample_actions the checks draw the policy's actions: the workers' check beside
+// training and serial mode's own fly each route alike (the same best.pb), and not as the
+// greedy checks do.
+TEST(DistEquivalence, SampledChecksChooseTheSameBestCheckpointInBothModes) {
+  TempDir dir;
+  std::vector<std::string> checks = {"eval.every_iters=5", "eval.routes_during_training=10"};
+  RunSerial(dir / "greedy", 4, checks);
+  checks.push_back("eval.sample_actions=true");
+  RunSerial(dir / "serial", 4, checks);
+  RunDistributed(dir / "dist", 2, 0, checks);
+  proto::Checkpoint serial, dist;
+  ASSERT_TRUE(ReadCheckpointFile(dir / "serial/checkpoints/best.pb", &serial).ok());
+  ASSERT_TRUE(ReadCheckpointFile(dir / "dist/checkpoints/best.pb", &dist).ok());
+  EXPECT_EQ(dist.counters().iterations(), serial.counters().iterations());
+  EXPECT_EQ(dist.counters().best_eval_rate(), serial.counters().best_eval_rate());
+  ASSERT_EQ(dist.weights().params_size(), serial.weights().params_size());
+  for (int i = 0; i < serial.weights().params_size(); ++i)
+    ASSERT_EQ(serial.weights().params(i), dist.weights().params(i)) << i;
+  const std::string sampled = CheckOutcomes(dir / "serial/greedy_eval.csv");
+  EXPECT_EQ(std::count(sampled.begin(), sampled.end(), '\n'), 1 + kIterations / 5);
+  EXPECT_NE(sampled, CheckOutcomes(dir / "greedy/greedy_eval.csv"));
 }
 
 }  // namespace

@@ -108,6 +108,36 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
   EXPECT_NE(cluster.LearnerLog().find("evaluation job 2 done"), std::string::npos);
 }
 
+// eval.sample_actions: the policy draws its actions, seeded per route, so the pool's workers fly
+// each route as this process does; the flights are not the greedy ones, and the JSON says so.
+TEST(PoolEval, SampledActionsFlyTheSameOnThePoolAndLocally) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  StartServingCluster(cluster, 1);
+  const std::string checkpoint = cluster.Status().last_checkpoint();
+  ASSERT_FALSE(checkpoint.empty());
+  const std::vector<std::string> common = {
+      "eval", "--agent", "policy", "--checkpoint", checkpoint, "--routes", "eval", "--count", "20"};
+  auto pool = common, sampled = common, greedy = common;
+  pool.insert(pool.end(),
+              {"--learner", cluster.control(), "--timeout-s", "60", "--set",
+               "eval.sample_actions=true", "--csv", dir / "pool.csv", "--json", dir / "pool.json"});
+  sampled.insert(sampled.end(), {"--local", "--set", "eval.sample_actions=true", "--csv",
+                                 dir / "sampled.csv", "--json", dir / "sampled.json"});
+  greedy.insert(greedy.end(),
+                {"--local", "--csv", dir / "greedy.csv", "--json", dir / "greedy.json"});
+  ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
+  ASSERT_EQ(RunDronerl(sampled, dir / "sampled.out"), 0) << ReadFile(dir / "sampled.out");
+  ASSERT_EQ(RunDronerl(greedy, dir / "greedy.out"), 0) << ReadFile(dir / "greedy.out");
+  EXPECT_EQ(ReadFile(dir / "pool.csv"), ReadFile(dir / "sampled.csv"));
+  EXPECT_NE(ReadFile(dir / "sampled.csv"), ReadFile(dir / "greedy.csv"));
+  EXPECT_EQ(WithoutWallTime(ReadFile(dir / "pool.json")),
+            WithoutWallTime(ReadFile(dir / "sampled.json")));
+  EXPECT_NE(ReadFile(dir / "sampled.json").find("\"sample_actions\": true"), std::string::npos);
+  EXPECT_EQ(ReadFile(dir / "greedy.json").find("sample_actions"), std::string::npos);
+}
+
 // --towns flies each town's own routes, here and on the pool alike; the JSON has each town
 // and the pooled figures. Held-out seeds (1,000,000 up) need no training config of their own.
 TEST(PoolEval, TownSweepIsTheSameLocallyAndOnThePool) {
