@@ -41,10 +41,11 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
                          learner.env_steps(), session.wall_s());
       const bool best = report.reached_pct / 100.0 > session.best_eval_rate();
       spdlog::info(
-          "greedy on {} training routes: reached {:.1f}%, crash obstacle {:.1f}%, "
+          "{} on {} training routes: reached {:.1f}%, crash obstacle {:.1f}%, "
           "crash floor {:.1f}%, failed {:.1f}%{}",
-          report.routes, report.reached_pct, report.crash_obstacle_pct, report.crash_floor_pct,
-          report.failed_pct, best ? " (best so far)" : "");
+          config.eval.sample_actions ? "sampled" : "greedy", report.routes, report.reached_pct,
+          report.crash_obstacle_pct, report.crash_floor_pct, report.failed_pct,
+          best ? " (best so far)" : "");
       session.NoteEvalSuccess(report.reached_pct / 100.0);
     }
   }
