@@ -4,7 +4,7 @@
 # bottom distance); the grid is cast in training and evaluation but never read by the actor,
 # and `dronerl export` leaves it off the drone. The actor's actions are drawn from its
 # distribution (eval.sample_actions), in the periodic check behind best.pb and in `dronerl
-# eval`: this actor's greedy action is unreliable (one seed in three reached 34 % greedy,
+# eval`: this actor's greedy action is unreliable (one seed of two reached 34 % greedy,
 # 79 % sampled). Three seeds at the default budget: 78.8 % on the default town, 72.3 % pooled
 # and 61.4 % in the worst of held-out towns 1000000-1000009, against 73.5 / 70.4 / 57.8 for
 # configs/default.yaml (README: "Harder worlds"). Trains on town 1 only.
