@@ -46,8 +46,13 @@ mkdir -p "$RUN"
 # train.num_envs is per worker in a cluster: configs/default.yaml's 32 become 16 + 16, the
 # batch serial mode trains with, so the distributed learner computes exactly serial mode's
 # updates (MAIN_JOB_CONFIG=configs/depth_multitown.yaml: 64 become 32 + 32).
+# awk reads to the end: stopping at the match would close the pipe under `dronerl config`,
+# whose SIGPIPE would then fail the pipeline (pipefail) and end this script without a word.
 total_envs=$("$B/dronerl" config --config "$CONFIG" "${SETS[@]}" |
-  awk '/^train:/{t=1} t && /^  num_envs:/{print $2; exit}')
+  awk '/^train:/{t=1} t && !n && /^  num_envs:/{n=$2} END{print n}') || {
+  echo "main job: cannot read train.num_envs from $CONFIG" >&2
+  exit 1
+}
 envs_per_worker=$(( (total_envs + 1) / 2 ))
 "$B/dronerl" train --workers 2 --config "$CONFIG" --run-dir "$RUN" \
   --set cluster.serve_after_training=true --set "train.max_wall_s=${train_s}" "${SETS[@]}" \
