@@ -134,6 +134,19 @@ TEST(DistEquivalence, ACriticOnlyDepthGridEndsWithSerialModesWeights) {
   ExpectSameTraining(serial, NewestCheckpoint(dir / "dist"), "critic-only depth grid");
 }
 
+// best.pb of both runs: the same iteration, chosen by the same rate, with the same weights.
+void ExpectSameBestCheckpoint(const std::filesystem::path& serial_dir,
+                              const std::filesystem::path& dist_dir) {
+  proto::Checkpoint serial, dist;
+  ASSERT_TRUE(ReadCheckpointFile(serial_dir / "checkpoints/best.pb", &serial).ok());
+  ASSERT_TRUE(ReadCheckpointFile(dist_dir / "checkpoints/best.pb", &dist).ok());
+  EXPECT_EQ(dist.counters().iterations(), serial.counters().iterations());
+  EXPECT_EQ(dist.counters().best_eval_rate(), serial.counters().best_eval_rate());
+  ASSERT_EQ(dist.weights().params_size(), serial.weights().params_size());
+  for (int i = 0; i < serial.weights().params_size(); ++i)
+    ASSERT_EQ(serial.weights().params(i), dist.weights().params(i)) << i;
+}
+
 // The periodic check flies beside distributed training and in serial mode's loop, yet both
 // check the same iterations with the same weights, and none is skipped: best.pb is the same
 // checkpoint, chosen by the same rate, in both modes.
@@ -142,14 +155,7 @@ TEST(DistEquivalence, PeriodicChecksChooseSerialModesBestCheckpoint) {
   const std::vector<std::string> checks = {"eval.every_iters=5", "eval.routes_during_training=10"};
   RunSerial(dir / "serial", 4, checks);
   RunDistributed(dir / "dist", 2, 0, checks);
-  proto::Checkpoint serial, dist;
-  ASSERT_TRUE(ReadCheckpointFile(dir / "serial/checkpoints/best.pb", &serial).ok());
-  ASSERT_TRUE(ReadCheckpointFile(dir / "dist/checkpoints/best.pb", &dist).ok());
-  EXPECT_EQ(dist.counters().iterations(), serial.counters().iterations());
-  EXPECT_EQ(dist.counters().best_eval_rate(), serial.counters().best_eval_rate());
-  ASSERT_EQ(dist.weights().params_size(), serial.weights().params_size());
-  for (int i = 0; i < serial.weights().params_size(); ++i)
-    ASSERT_EQ(serial.weights().params(i), dist.weights().params(i)) << i;
+  ExpectSameBestCheckpoint(dir / "serial", dir / "dist");
   // Every check ran: 30 iterations / 5 = 6, in both modes (the last one before the stop).
   std::ifstream csv(dir / "serial/greedy_eval.csv");
   std::string line;
@@ -183,14 +189,7 @@ TEST(DistEquivalence, SampledChecksChooseTheSameBestCheckpointInBothModes) {
   checks.push_back("eval.sample_actions=true");
   RunSerial(dir / "serial", 4, checks);
   RunDistributed(dir / "dist", 2, 0, checks);
-  proto::Checkpoint serial, dist;
-  ASSERT_TRUE(ReadCheckpointFile(dir / "serial/checkpoints/best.pb", &serial).ok());
-  ASSERT_TRUE(ReadCheckpointFile(dir / "dist/checkpoints/best.pb", &dist).ok());
-  EXPECT_EQ(dist.counters().iterations(), serial.counters().iterations());
-  EXPECT_EQ(dist.counters().best_eval_rate(), serial.counters().best_eval_rate());
-  ASSERT_EQ(dist.weights().params_size(), serial.weights().params_size());
-  for (int i = 0; i < serial.weights().params_size(); ++i)
-    ASSERT_EQ(serial.weights().params(i), dist.weights().params(i)) << i;
+  ExpectSameBestCheckpoint(dir / "serial", dir / "dist");
   const std::string sampled = CheckOutcomes(dir / "serial/greedy_eval.csv");
   EXPECT_EQ(std::count(sampled.begin(), sampled.end(), '\n'), 1 + kIterations / 5);
   EXPECT_NE(sampled, CheckOutcomes(dir / "greedy/greedy_eval.csv"));
