@@ -104,7 +104,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     if (config.env.kind != "drone")
       throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
                                config.env.kind);
-    const bool sample = config.eval.sample_actions;  // this command's, also for pool jobs
+    // This command's, also for its pool jobs; A* has no actions to sample.
+    const bool sample = config.eval.sample_actions && !astar;
     if (!astar && !f->checkpoint.empty() && !f->config.empty()) {
       // The policy must read the observation this config's sensors give.
       if (const Status s = CheckCheckpointObservation(checkpoint, config.env); !s.ok())
@@ -158,8 +159,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
           return std::make_unique<PolicyAgent>(policy, sample);
         });
       });
-      sweep.pooled.sample_actions = sample && !astar;
-      for (EvalReport& town : sweep.towns) town.sample_actions = sweep.pooled.sample_actions;
+      sweep.pooled.sample_actions = sample;
+      for (EvalReport& town : sweep.towns) town.sample_actions = sample;
       std::cout << MarkdownTable({&sweep.pooled, 1});
       spdlog::info("{} towns: pooled reached {:.1f}%, worst town {:.1f}%", seeds.size(),
                    sweep.pooled.reached_pct, sweep.worst_town_reached_pct);
@@ -213,7 +214,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     AddReferenceLengths(world, config.eval.astar, f->routes, results);
     EvalReport report = Aggregate(f->agent, f->routes, results, wall);
-    report.sample_actions = sample && !astar;
+    report.sample_actions = sample;
     std::cout << MarkdownTable({&report, 1});
     const std::string json = ReportToJson(report);
     if (!f->json.empty()) {

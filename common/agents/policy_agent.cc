@@ -1,4 +1,4 @@
-// PolicyAgent: greedy actions of the actor over normalised observations.
+// PolicyAgent: the actor's greedy (or sampled) actions over normalised observations.
 #include "common/agents/policy_agent.h"
 
 #include <random>

@@ -63,7 +63,7 @@ NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_co
                       int actor_obs_size) {
   NetworkShape shape;
   shape.obs_size = obs_size;
-  shape.actor_obs_size = actor_obs_size == obs_size ? 0 : actor_obs_size;
+  shape.actor_obs_size = actor_obs_size;
   shape.action_count = action_count;
   shape.hidden = network.hidden;
   shape.activation = ParseActivation(network.activation);

@@ -53,7 +53,7 @@ NetworkShape ShapeFromProto(const proto::PolicyArchitecture& a) {
     throw std::invalid_argument("architecture: actor_obs_size outside [0, obs_size]");
   NetworkShape shape;
   shape.obs_size = a.obs_size();
-  shape.actor_obs_size = a.actor_obs_size() == a.obs_size() ? 0 : a.actor_obs_size();
+  shape.actor_obs_size = a.actor_obs_size();
   shape.action_count = a.action_count();
   shape.hidden.clear();
   for (int h : a.hidden()) {
