@@ -22,8 +22,8 @@
 #include "bench/learner_process.h"
 #include "bench/netns_link.h"
 #include "bench/wire_peers.h"
+#include "common/app/config.h"
 #include "common/base/resident_memory.h"
-#include "common/config/config.h"
 #include "common/rl/checkpoint.h"
 
 namespace dronerl {

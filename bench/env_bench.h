@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 
 namespace dronerl {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 
 namespace dronerl {
 

@@ -14,9 +14,9 @@
 #include <zmq.hpp>
 
 #include "bench/bench_scratch.h"
+#include "common/app/config.h"
 #include "common/base/child_process.h"
 #include "common/base/thread_team.h"
-#include "common/config/config.h"
 #include "common/net/status_client.h"
 #include "common/net/wire.h"
 #include "common/net/zmq_sockets.h"
@@ -267,7 +267,7 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
   // 1. One worker core: a collector of envs_per_peer envs with the initial policy.
   std::vector<std::unique_ptr<Env>> envs;
   envs.reserve(envs_per_peer);
-  for (int e = 0; e < envs_per_peer; ++e) envs.push_back(MakeEnv(config));
+  for (int e = 0; e < envs_per_peer; ++e) envs.push_back(MakeEnv(config.env));
   const int obs_size = envs[0]->observation_size();
   const int action_count = envs[0]->action_count();
   const NetworkShape shape =

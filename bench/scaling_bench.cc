@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "bench/bench_scratch.h"
+#include "common/app/config.h"
 #include "common/base/child_process.h"
-#include "common/config/config.h"
 #include "common/net/status_client.h"
 #include "learner/serial_trainer.h"
 

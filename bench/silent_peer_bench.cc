@@ -10,7 +10,7 @@
 #include "bench/bench_scratch.h"
 #include "bench/learner_process.h"
 #include "bench/wire_peers.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 
 namespace dronerl {
 namespace {

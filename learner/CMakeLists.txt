@@ -5,6 +5,6 @@
 # The metrics endpoint's HTTP server is Debian's cpp-httplib (a shared library, via pkg-config).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-dronerl_folder_library(learner dronerl_net CLI11::CLI11 PkgConfig::HTTPLIB)
+dronerl_folder_library(learner dronerl_app CLI11::CLI11 PkgConfig::HTTPLIB)
 add_executable(dronerl-learner learner_main.cc)
 target_link_libraries(dronerl-learner PRIVATE learner)

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/agents/eval_report.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/nn/actor_critic.h"
 #include "common/nn/running_norm.h"
 #include "common/sim/world.h"

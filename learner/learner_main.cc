@@ -4,8 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 
+#include "common/app/config.h"
 #include "common/base/stop_signal.h"
-#include "common/config/config.h"
 #include "learner/learner_server.h"
 
 int main(int argc, char** argv) {

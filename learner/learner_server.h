@@ -13,7 +13,7 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/net/socket_security.h"
 #include "common/net/wire.h"
 #include "learner/metrics_server.h"

@@ -20,7 +20,7 @@
 #include <string>
 #include <thread>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "learner/eval_scheduler.h"
 #include "learner/worker_registry.h"
 #include "wire.pb.h"

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "learner/run_directory_lock.h"
 
 namespace spdlog {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 
 namespace dronerl {
 

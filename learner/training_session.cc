@@ -38,7 +38,7 @@ TrainingSession::TrainingSession(const Config& config, const std::string& run_di
       window_(config.train.success_window),
       config_yaml_(ConfigToYaml(config)) {
   {
-    const auto probe = MakeEnv(config_);  // the env's sizes shape the network
+    const auto probe = MakeEnv(config_.env);  // the env's sizes shape the network
     obs_size_ = probe->observation_size();
     actor_obs_size_ = probe->actor_observation_size();
     action_count_ = probe->action_count();

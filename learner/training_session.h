@@ -12,7 +12,7 @@
 #include <span>
 #include <string>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/checkpoint.h"
 #include "common/rl/rollout.h"

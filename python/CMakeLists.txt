@@ -16,7 +16,7 @@ file(GLOB py_core_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER py_core_srcs EXCLUDE REGEX "module\\.cc$")
 # The C++ side (no Python in it), also linked by tests; module.cc only binds it.
 add_library(dronerl_python_core STATIC ${py_core_srcs})
-target_link_libraries(dronerl_python_core PUBLIC dronerl_net)
+target_link_libraries(dronerl_python_core PUBLIC dronerl_app)
 target_include_directories(dronerl_python_core PUBLIC ${PROJECT_SOURCE_DIR})
 
 pybind11_add_module(dronerl_python MODULE NO_EXTRAS module.cc)

@@ -10,7 +10,7 @@
 
 namespace dronerl {
 
-GymEnv::GymEnv(const Config& config) : config_(config), env_(MakeEnv(config_)) {
+GymEnv::GymEnv(const Config& config) : config_(config), env_(MakeEnv(config_.env)) {
   drone_ = dynamic_cast<DroneEnv*>(env_.get());
 }
 

@@ -11,7 +11,7 @@
 #include <span>
 #include <string>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/env.h"
 

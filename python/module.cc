@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common/agents/eval_report.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/net/status_client.h"
 #include "python/gym_env.h"
 #include "python/policy_model.h"

@@ -16,6 +16,7 @@ endfunction()
 
 dronerl_test_binary(base dronerl_base)
 dronerl_test_binary(config dronerl_config)
+dronerl_test_binary(app dronerl_app)
 dronerl_test_binary(sim dronerl_sim)
 dronerl_test_binary(plan dronerl_plan)
 dronerl_test_binary(rl dronerl_rl)

@@ -17,7 +17,7 @@
 #include "common/agents/eval_report.h"
 #include "common/agents/known_town_grid.h"
 #include "common/agents/route_eval.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/sim/env_factory.h"
 #include "tools/commands.h"
 

@@ -7,7 +7,7 @@
 
 #include "bench/env_bench.h"
 #include "bench/learner_bench.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "tools/commands.h"
 
 namespace dronerl {

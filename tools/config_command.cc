@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/sim/observation_layout.h"
 #include "tools/commands.h"
 

@@ -23,7 +23,7 @@
 #include "common/agents/known_town_grid.h"
 #include "common/agents/policy_agent.h"
 #include "common/agents/route_eval.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/net/socket_security.h"
 #include "common/rl/checkpoint.h"
 #include "common/rl/training_state.h"

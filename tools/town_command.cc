@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/sim/world.h"
 #include "tools/commands.h"
 

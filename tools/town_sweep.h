@@ -12,7 +12,7 @@
 
 #include "common/agents/eval_report.h"
 #include "common/agents/route_eval.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 
 namespace dronerl {
 

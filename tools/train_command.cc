@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "learner/serial_trainer.h"
 #include "tools/commands.h"
 #include "tools/local_launcher.h"

@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "common/agents/route_eval.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/sim/world.h"
 #include "wire.pb.h"
 

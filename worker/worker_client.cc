@@ -125,7 +125,7 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
   weights_endpoint_ = "tcp://" + learner_host_ + ":" + port;
   if (!same_setup) {
     std::vector<std::unique_ptr<Env>> envs;
-    for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_));
+    for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_.env));
     collector_ = std::make_unique<RolloutCollector>(std::move(envs), config_.a2c.n_steps,
                                                     CollectorSeed(config_.train.seed), env_offset_);
   }

@@ -11,7 +11,7 @@
 #include <string>
 #include <zmq.hpp>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/net/wire.h"
 #include "common/rl/policy_weights.h"
 #include "common/rl/rollout_collector.h"

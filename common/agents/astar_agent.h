@@ -15,10 +15,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/agents/eval_options.h"
 #include "common/agents/lidar_grid_map.h"
 #include "common/agents/path_follower.h"
 #include "common/agents/route_eval.h"
-#include "common/config/eval_options.h"
 #include "common/plan/grid_planner.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/lidar.h"

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "common/agents/eval_options.h"
 #include "common/agents/eval_report.h"
-#include "common/config/eval_options.h"
 #include "common/plan/grid_planner.h"
 #include "common/plan/occupancy_grid.h"
 #include "common/sim/town.h"

@@ -17,8 +17,8 @@
 #include <string>
 #include <zmq.hpp>
 
-#include "common/config/security_options.h"
 #include "common/net/curve_keys.h"
+#include "common/net/security_options.h"
 #include "common/net/zap_authenticator.h"
 
 namespace dronerl {

@@ -10,11 +10,12 @@
 #include <vector>
 
 #include "common/base/thread_team.h"
-#include "common/config/a2c_options.h"
 #include "common/nn/actor_critic.h"
+#include "common/nn/network_options.h"
 #include "common/nn/optimizer.h"
 #include "common/nn/running_norm.h"
 #include "common/rl/a2c_loss.h"
+#include "common/rl/a2c_options.h"
 #include "common/rl/rollout.h"
 
 namespace dronerl {

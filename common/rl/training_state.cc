@@ -3,7 +3,7 @@
 
 #include <stdexcept>
 
-#include "common/config/config.h"
+#include "common/config/options_yaml.h"
 #include "common/rl/policy_weights.h"
 #include "common/sim/observation_layout.h"
 
@@ -58,7 +58,9 @@ Status CheckCheckpointObservation(const proto::Checkpoint& c, const EnvOptions& 
   if (c.config_yaml().empty()) return Status::Ok();
   EnvOptions trained;
   try {
-    trained = ParseConfig(c.config_yaml(), "the checkpoint's saved config").env;
+    // Only the env section decides what the policy reads; the rest is the programs' business.
+    trained =
+        ParseOptionsSection<EnvOptions>(c.config_yaml(), "env", "the checkpoint's saved config");
   } catch (const ConfigError& e) {
     return Status::InvalidArgument(e.what());
   }

@@ -6,9 +6,9 @@
 
 #include "checkpoint.pb.h"
 #include "common/base/status.h"
-#include "common/config/env_options.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/training_progress.h"
+#include "common/sim/env_options.h"
 
 namespace dronerl {
 

@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "common/config/cartpole_options.h"
+#include "common/sim/cartpole_options.h"
 #include "common/sim/env.h"
 
 namespace dronerl {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/depth_grid_options.h"
+#include "common/sim/depth_grid_options.h"
 
 namespace dronerl {
 

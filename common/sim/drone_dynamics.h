@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "common/config/world_options.h"
+#include "common/sim/world_options.h"
 
 namespace dronerl {
 

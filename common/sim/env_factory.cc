@@ -1,4 +1,4 @@
-// MakeEnv: env.kind -> a concrete Env; SharedWorld: one World per env config per process.
+// MakeEnv: env.kind -> a concrete Env; SharedWorld: one World per env options per process.
 #include "common/sim/env_factory.h"
 
 #include <map>
@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config/options_key.h"
 #include "common/sim/cartpole.h"
 #include "common/sim/drone_env.h"
 
@@ -14,9 +15,7 @@ namespace dronerl {
 std::shared_ptr<const World> SharedWorld(const EnvOptions& options) {
   static std::mutex mutex;
   static std::map<std::string, std::weak_ptr<const World>> cache;
-  Config key_config;
-  key_config.env = options;
-  const std::string key = ConfigToYaml(key_config);  // the env section decides the world
+  const std::string key = OptionsKey(options);  // the env options decide the world
   std::lock_guard<std::mutex> lock(mutex);
   if (auto world = cache[key].lock()) return world;
   auto world = World::Build(options);
@@ -28,10 +27,9 @@ std::shared_ptr<const TrainingTowns> SharedTrainingTowns(const EnvOptions& optio
   if (options.town.train_seeds.empty()) return nullptr;
   static std::mutex mutex;
   static std::map<std::string, std::weak_ptr<const TrainingTowns>> cache;
-  Config key_config;
-  key_config.env = options;
-  key_config.env.town.seed = 0;  // the evaluation town does not change the training towns
-  const std::string key = ConfigToYaml(key_config);
+  EnvOptions key_options = options;
+  key_options.town.seed = 0;  // the evaluation town does not change the training towns
+  const std::string key = OptionsKey(key_options);
   std::lock_guard<std::mutex> lock(mutex);
   if (auto towns = cache[key].lock()) return towns;
   auto towns = std::make_shared<const TrainingTowns>(options);
@@ -39,11 +37,11 @@ std::shared_ptr<const TrainingTowns> SharedTrainingTowns(const EnvOptions& optio
   return towns;
 }
 
-std::unique_ptr<Env> MakeEnv(const Config& config) {
-  if (config.env.kind == "cartpole") return std::make_unique<CartPoleEnv>(config.env.cartpole);
-  if (config.env.kind == "drone")
-    return std::make_unique<DroneEnv>(SharedWorld(config.env), SharedTrainingTowns(config.env));
-  throw std::invalid_argument("env.kind '" + config.env.kind + "' is not known");
+std::unique_ptr<Env> MakeEnv(const EnvOptions& options) {
+  if (options.kind == "cartpole") return std::make_unique<CartPoleEnv>(options.cartpole);
+  if (options.kind == "drone")
+    return std::make_unique<DroneEnv>(SharedWorld(options), SharedTrainingTowns(options));
+  throw std::invalid_argument("env.kind '" + options.kind + "' is not known");
 }
 
 }  // namespace dronerl

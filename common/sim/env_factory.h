@@ -1,19 +1,20 @@
-// Makes the environment a config names (env.kind): the drone world or CartPole. Drone envs
-// of one process share one immutable World per distinct env config (built once, cached).
+// Makes the environment the env options name (env.kind): the drone world or CartPole. Drone
+// envs of one process share one immutable World per distinct env options (built once, cached,
+// keyed on the options' own fields: common/config/options_key.h).
 #pragma once
 
 #include <memory>
 
-#include "common/config/config.h"
 #include "common/sim/env.h"
+#include "common/sim/env_options.h"
 #include "common/sim/training_towns.h"
 #include "common/sim/world.h"
 
 namespace dronerl {
 
 // One env instance for one thread. Throws std::invalid_argument for an unknown kind, and the
-// World's ConfigError when the drone world cannot be built from the config.
-std::unique_ptr<Env> MakeEnv(const Config& config);
+// World's ConfigError when the drone world cannot be built from the options.
+std::unique_ptr<Env> MakeEnv(const EnvOptions& options);
 
 // The process's World for these options: built on first use, shared while anyone holds it.
 // Thread-safe.

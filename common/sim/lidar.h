@@ -9,8 +9,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "common/config/world_options.h"
 #include "common/sim/collision_world.h"
+#include "common/sim/world_options.h"
 
 namespace dronerl {
 

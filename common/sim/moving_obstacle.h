@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/config/world_options.h"
 #include "common/sim/obstacle.h"
+#include "common/sim/world_options.h"
 
 namespace dronerl {
 

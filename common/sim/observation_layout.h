@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 
 namespace dronerl {
 

@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/config/world_options.h"
 #include "common/sim/collision_world.h"
 #include "common/sim/drone_dynamics.h"
 #include "common/sim/gaussian_stream.h"
+#include "common/sim/world_options.h"
 
 namespace dronerl {
 

@@ -7,9 +7,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "common/config/world_options.h"
 #include "common/sim/moving_obstacle.h"
 #include "common/sim/obstacle.h"
+#include "common/sim/world_options.h"
 
 namespace dronerl {
 

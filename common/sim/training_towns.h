@@ -10,7 +10,7 @@
 #include <mutex>
 #include <vector>
 
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 #include "common/sim/world.h"
 
 namespace dronerl {

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "common/config/wind_options.h"
 #include "common/sim/gaussian_stream.h"
+#include "common/sim/wind_options.h"
 
 namespace dronerl {
 

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 #include "common/sim/town.h"
 
 namespace dronerl {

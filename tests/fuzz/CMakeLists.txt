@@ -39,7 +39,8 @@ add_library(fuzz_decoders STATIC
   ${root}/common/net/wire.cc ${root}/common/net/wire_bounds.cc ${root}/common/net/eval_wire.cc
   ${root}/common/net/curve_keys.cc
   ${root}/common/rl/checkpoint.cc
-  ${root}/common/config/config.cc ${root}/common/config/env_options.cc
+  ${root}/common/config/options_yaml.cc ${root}/common/app/config.cc
+  ${root}/common/sim/env_options.cc
   ${root}/common/plan/movingai.cc ${root}/common/plan/occupancy_grid.cc
   ${root}/common/plan/grid_planner.cc)
 target_link_libraries(fuzz_decoders PUBLIC fuzz_proto yaml-cpp PkgConfig::ZMQ spdlog::spdlog)

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/net/wire.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/rollout_collector.h"
@@ -137,7 +137,7 @@ TEST(DistMerge, MergedWorkersEqualOneProcess) {
                                    {"env.cartpole.max_episode_steps=7"});
   auto envs = [&](int n) {
     std::vector<std::unique_ptr<Env>> v;
-    for (int i = 0; i < n; ++i) v.push_back(MakeEnv(config));
+    for (int i = 0; i < n; ++i) v.push_back(MakeEnv(config.env));
     return v;
   };
   RolloutCollector whole(envs(4), 10, 5, 0);

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/rl/checkpoint.h"
 #include "learner/run_directory_lock.h"
 #include "learner/serial_trainer.h"

@@ -9,7 +9,7 @@
 
 #include "common/agents/policy_agent.h"
 #include "common/agents/route_eval.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/rl/checkpoint.h"
 #include "common/rl/policy_weights.h"
 #include "common/rl/training_progress.h"

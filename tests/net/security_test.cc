@@ -14,7 +14,7 @@
 #include <fstream>
 #include <thread>
 
-#include "common/config/config.h"
+#include "common/config/options_yaml.h"
 #include "common/net/curve_keys.h"
 #include "common/net/socket_security.h"
 
@@ -183,11 +183,11 @@ TEST(SecurityKeysTest, AllowListReadsKeysNamesAndCommentsAndRejectsGarbage) {
 }
 
 TEST(SecurityConfigTest, SectionParsesAndEnabledWithoutKeysNamesTheKey) {
-  const Config c =
-      ParseConfig("security:\n  enabled: false\n  allow_loopback_status: false\n", "t");
-  EXPECT_FALSE(c.security.allow_loopback_status);
+  const SecurityOptions c = ParseOptionsSection<SecurityOptions>(
+      "security:\n  enabled: false\n  allow_loopback_status: false\n", "security", "t");
+  EXPECT_FALSE(c.allow_loopback_status);
   try {
-    ParseConfig("security:\n  enabled: true\n", "t.yaml");
+    ParseOptionsSection<SecurityOptions>("security:\n  enabled: true\n", "security", "t.yaml");
     FAIL() << "security without keys was accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("security.server_secret_key_file"), std::string::npos)

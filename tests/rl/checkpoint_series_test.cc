@@ -9,8 +9,9 @@
 #include <sstream>
 #include <thread>
 
-#include "common/config/config.h"
+#include "common/nn/network_options.h"
 #include "common/rl/a2c_learner.h"
+#include "common/rl/a2c_options.h"
 #include "common/rl/checkpoint.h"
 #include "common/rl/training_state.h"
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/config/config.h"
+#include "common/config/options_yaml.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/policy_weights.h"
 #include "common/rl/training_state.h"
@@ -113,39 +113,51 @@ TEST(CheckpointTest, OtherArchitectureIsRefusedWithAClearReason) {
   EXPECT_EQ(out.counters().iterations(), 1);
 }
 
+// The env section of a run's saved config, the part a checkpoint's check reads.
+struct SavedEnv {
+  EnvOptions env;
+  template <class V>
+  void Visit(V& v) {
+    v.Section("env", env);
+  }
+};
+
+EnvOptions EnvOf(const std::string& path, const std::vector<std::string>& overrides = {}) {
+  return LoadOptionsSection<EnvOptions>(path, "env", overrides);
+}
+
 // A checkpoint's policy reads the observation of its run's sensor suite: a config with another
 // suite, even one of the same size, is refused naming both layouts.
 TEST(CheckpointTest, AnotherSensorSuiteIsRefusedWithBothLayouts) {
   const std::string sensors5 = std::string(DRONERL_SOURCE_DIR) + "/configs/sensors5.yaml";
-  const Config five = LoadConfig(sensors5);
+  const EnvOptions five = EnvOf(sensors5);
   const A2CLearner learner = MakeLearner();
   EpisodeWindow window(1);
   const proto::Checkpoint c =
-      MakeCheckpoint(learner, TrainingCounters{}, window, "rng", ConfigToYaml(five));
-  EXPECT_TRUE(CheckCheckpointObservation(c, five.env).ok());
-  EXPECT_TRUE(CheckCheckpointObservation(c, LoadConfig(sensors5, {"env.sensors.noise=false"}).env)
+      MakeCheckpoint(learner, TrainingCounters{}, window, "rng", OptionsToYaml(SavedEnv{five}));
+  EXPECT_TRUE(CheckCheckpointObservation(c, five).ok());
+  EXPECT_TRUE(CheckCheckpointObservation(c, EnvOf(sensors5, {"env.sensors.noise=false"}))
                   .ok());  // noise and range limits are the world's, not the layout's
-  const Status paper = CheckCheckpointObservation(c, Config{}.env);
+  const Status paper = CheckCheckpointObservation(c, EnvOptions{});
   EXPECT_EQ(paper.code(), Status::Code::kMismatch);
   EXPECT_NE(paper.message().find("env.sensors.range"), std::string::npos) << paper.ToString();
   EXPECT_NE(paper.message().find("range.left"), std::string::npos) << paper.ToString();
-  Config turned = five;
-  turned.env.sensors.range[3] = {"down", {0, 0, -1}};
-  EXPECT_EQ(CheckCheckpointObservation(c, turned.env).code(), Status::Code::kMismatch);
+  EnvOptions turned = five;
+  turned.sensors.range[3] = {"down", {0, 0, -1}};
+  EXPECT_EQ(CheckCheckpointObservation(c, turned).code(), Status::Code::kMismatch);
   turned = five;
-  turned.env.sensors.range[2].direction = {0.6, 0.8, 0};  // same names, another direction
-  EXPECT_EQ(CheckCheckpointObservation(c, turned.env).code(), Status::Code::kMismatch);
-  Config history = five;
-  history.env.sensors.history = 2;
-  EXPECT_EQ(CheckCheckpointObservation(c, history.env).code(), Status::Code::kMismatch);
+  turned.sensors.range[2].direction = {0.6, 0.8, 0};  // same names, another direction
+  EXPECT_EQ(CheckCheckpointObservation(c, turned).code(), Status::Code::kMismatch);
+  EnvOptions history = five;
+  history.sensors.history = 2;
+  EXPECT_EQ(CheckCheckpointObservation(c, history).code(), Status::Code::kMismatch);
   // A cartpole run is another env altogether; a checkpoint without a saved config is judged
   // by its sizes alone.
-  EXPECT_NE(CheckCheckpointObservation(c, ParseConfig("", "t", {"env.kind=cartpole"}).env)
-                .message()
-                .find("cartpole"),
-            std::string::npos);
+  EnvOptions cartpole;
+  cartpole.kind = "cartpole";
+  EXPECT_NE(CheckCheckpointObservation(c, cartpole).message().find("cartpole"), std::string::npos);
   const proto::Checkpoint bare = MakeCheckpoint(learner, TrainingCounters{}, window, "rng", "");
-  EXPECT_TRUE(CheckCheckpointObservation(bare, Config{}.env).ok());
+  EXPECT_TRUE(CheckCheckpointObservation(bare, EnvOptions{}).ok());
 }
 
 TEST(CheckpointTest, NonFiniteWeightsAreNeverSaved) {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/observation_layout.h"
+#include "tests/sim/env_yaml.h"
 #include "tests/sim/test_scenes.h"
 
 namespace dronerl {
@@ -77,7 +77,7 @@ TEST(DepthGridTest, FacingAWallEachRayReadsItsSlantDistance) {
 
 std::string ErrorOf(const std::string& yaml) {
   try {
-    ParseConfig(yaml, "depth.yaml");
+    testing::EnvFromYaml(yaml, "depth.yaml");
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -85,8 +85,9 @@ std::string ErrorOf(const std::string& yaml) {
 }
 
 TEST(DepthGridTest, TheShippedGridAndBadGrids) {
-  const Config shipped = LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/depth.yaml");
-  EXPECT_EQ(DroneObservationSize(shipped.env), 12 + 64);
+  const EnvOptions shipped =
+      testing::EnvFromFile(std::string(DRONERL_SOURCE_DIR) + "/configs/depth.yaml");
+  EXPECT_EQ(DroneObservationSize(shipped), 12 + 64);
   EXPECT_NE(ErrorOf("env:\n  sensors:\n    depth: {width: 64, height: 32}\n").find("at most 1024"),
             std::string::npos);
   EXPECT_NE(ErrorOf("env:\n  sensors:\n    depth: {width: 4, height: 2, horizontal_fov_deg: 180}\n")
@@ -94,8 +95,7 @@ TEST(DepthGridTest, TheShippedGridAndBadGrids) {
             std::string::npos);
   EXPECT_NE(ErrorOf("env:\n  sensors:\n    depth: {width: -1}\n").find(">= 0"), std::string::npos);
   // Round trip keeps the grid.
-  EXPECT_EQ(ObservationLayoutKey(ParseConfig(ConfigToYaml(shipped), "t").env),
-            ObservationLayoutKey(shipped.env));
+  EXPECT_EQ(ObservationLayoutKey(testing::EnvRoundTrip(shipped)), ObservationLayoutKey(shipped));
 }
 
 }  // namespace

@@ -5,10 +5,10 @@
 #include <set>
 #include <vector>
 
-#include "common/config/config.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/env_factory.h"
 #include "common/sim/training_towns.h"
+#include "tests/sim/env_yaml.h"
 #include "tests/sim/test_scenes.h"
 
 namespace dronerl {
@@ -66,12 +66,14 @@ TEST(TrainingTownsTest, TrainingFliesManyTownsAndEvaluationFliesItsOwn) {
 }
 
 TEST(TrainingTownsTest, ConfigValidatesTheRangeAndSingleTownTrainingIsUnchanged) {
-  EXPECT_THROW(ParseConfig("env:\n  town:\n    train_seeds: [5]\n", "t.yaml"), ConfigError);
-  EXPECT_THROW(ParseConfig("env:\n  town:\n    train_seeds: [5, 2]\n", "t.yaml"), ConfigError);
-  const Config c = ParseConfig("env:\n  town:\n    train_seeds: [3, 9]\n", "t.yaml");
-  EXPECT_EQ(c.env.town.train_seeds, (std::vector<int>{3, 9}));
-  EXPECT_EQ(ParseConfig(ConfigToYaml(c), "again").env.town.train_seeds, c.env.town.train_seeds);
-  EXPECT_EQ(SharedTrainingTowns(ParseConfig("", "defaults").env), nullptr);
+  EXPECT_THROW(testing::EnvFromYaml("env:\n  town:\n    train_seeds: [5]\n", "t.yaml"),
+               ConfigError);
+  EXPECT_THROW(testing::EnvFromYaml("env:\n  town:\n    train_seeds: [5, 2]\n", "t.yaml"),
+               ConfigError);
+  const EnvOptions c = testing::EnvFromYaml("env:\n  town:\n    train_seeds: [3, 9]\n", "t.yaml");
+  EXPECT_EQ(c.town.train_seeds, (std::vector<int>{3, 9}));
+  EXPECT_EQ(testing::EnvRoundTrip(c).town.train_seeds, c.town.train_seeds);
+  EXPECT_EQ(SharedTrainingTowns(testing::EnvFromYaml("", "defaults")), nullptr);
 }
 
 TEST(ObservationHistoryTest, FramesAreNewestFirstAndTheFirstRepeats) {

@@ -12,10 +12,10 @@
 #include <cstring>
 #include <vector>
 
-#include "common/config/config.h"
 #include "common/sim/collision_world.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/town.h"
+#include "tests/sim/env_yaml.h"
 #include "tests/sim/test_scenes.h"
 
 namespace dronerl {
@@ -218,7 +218,7 @@ TEST(MovingObstacleTest, FlightsRepeatBySeedAndTheFrontSensorSeesThem) {
 
 std::string ErrorOf(const std::string& yaml) {
   try {
-    ParseConfig(yaml, "moving.yaml");
+    testing::EnvFromYaml(yaml, "moving.yaml");
   } catch (const ConfigError& e) {
     return e.what();
   }

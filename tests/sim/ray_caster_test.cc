@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "common/config/env_options.h"
 #include "common/sim/collision_world.h"
+#include "common/sim/env_options.h"
 #include "common/sim/town.h"
 #include "tests/sim/test_scenes.h"
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/observation_layout.h"
+#include "tests/sim/env_yaml.h"
 #include "tests/sim/test_scenes.h"
 
 namespace dronerl {
@@ -22,7 +22,7 @@ const Route kAlongX{Eigen::Vector3d(0, 0, 5), Eigen::Vector3d(40, 0, 5)};
 const std::string kSensors5 = std::string(DRONERL_SOURCE_DIR) + "/configs/sensors5.yaml";
 
 EnvOptions ExactSensors5() {
-  EnvOptions o = LoadConfig(kSensors5, {"env.sensors.noise=false"}).env;
+  EnvOptions o = testing::EnvFromFile(kSensors5, {"env.sensors.noise=false"});
   o.routes.train_routes = 1;
   o.routes.eval_routes = 1;
   return o;
@@ -42,12 +42,11 @@ TEST(SensorSuiteTest, TheDefaultSuiteIsThePapersFrontAndBottom) {
   EXPECT_EQ(names[kObsFront], "range.front");
   EXPECT_EQ(names[kObsBottom], "range.bottom");
   // Writing the paper's suite out in a config changes nothing, noise included.
-  EnvOptions spelled = ParseConfig(
-                           "env:\n  sensors:\n    range:\n"
-                           "      - {name: front, direction: [1, 0, 0]}\n"
-                           "      - {name: bottom, direction: [0, 0, -1]}\n",
-                           "t")
-                           .env;
+  EnvOptions spelled = testing::EnvFromYaml(
+      "env:\n  sensors:\n    range:\n"
+      "      - {name: front, direction: [1, 0, 0]}\n"
+      "      - {name: bottom, direction: [0, 0, -1]}\n",
+      "t");
   spelled.routes = o.routes;
   spelled.routes.train_routes = 20;
   EnvOptions plain = o;
@@ -147,7 +146,7 @@ TEST(SensorSuiteTest, EachSensorHasItsOwnNoiseStream) {
 
 std::string ErrorOf(const std::string& sensors_yaml) {
   try {
-    ParseConfig("env:\n  sensors:\n" + sensors_yaml, "suite.yaml");
+    testing::EnvFromYaml("env:\n  sensors:\n" + sensors_yaml, "suite.yaml");
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -189,15 +188,14 @@ TEST(SensorSuiteTest, ABadSuiteIsRefusedAtLoadNamingTheKey) {
   EXPECT_NE(no_front.find("env.reward.proximity_penalty"), std::string::npos) << no_front;
   EXPECT_NE(no_front.find("front"), std::string::npos) << no_front;
   // No range sensors at all is a valid ablation: a 10-float frame.
-  const Config none = ParseConfig("", "t", {"env.sensors.range=[]"});
-  EXPECT_EQ(DroneObservationSize(none.env), kDroneStateSize);
+  const EnvOptions none = testing::EnvFromYaml("", "t", {"env.sensors.range=[]"});
+  EXPECT_EQ(DroneObservationSize(none), kDroneStateSize);
   // The resolved config keeps the suite: it round-trips.
-  const Config five = LoadConfig(kSensors5);
-  const Config back = ParseConfig(ConfigToYaml(five), "t");
-  EXPECT_EQ(ObservationLayoutKey(back.env), ObservationLayoutKey(five.env));
-  EXPECT_EQ(ConfigToYaml(back), ConfigToYaml(five));
-  EXPECT_EQ(ObservationLayoutKey(ParseConfig(ConfigToYaml(none), "t").env),
-            ObservationLayoutKey(none.env));
+  const EnvOptions five = testing::EnvFromFile(kSensors5);
+  const EnvOptions back = testing::EnvRoundTrip(five);
+  EXPECT_EQ(ObservationLayoutKey(back), ObservationLayoutKey(five));
+  EXPECT_EQ(OptionsToYaml(back), OptionsToYaml(five));
+  EXPECT_EQ(ObservationLayoutKey(testing::EnvRoundTrip(none)), ObservationLayoutKey(none));
 }
 
 }  // namespace

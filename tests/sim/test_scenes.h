@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 #include "common/sim/world.h"
 
 namespace dronerl::testing {

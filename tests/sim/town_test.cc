@@ -11,7 +11,7 @@
 #include <set>
 #include <utility>
 
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 #include "common/sim/world.h"
 
 namespace dronerl {

@@ -9,8 +9,8 @@
 #include <cstring>
 #include <vector>
 
-#include "common/config/config.h"
 #include "common/sim/drone_env.h"
+#include "tests/sim/env_yaml.h"
 #include "tests/sim/test_scenes.h"
 
 namespace dronerl {
@@ -233,7 +233,7 @@ TEST(WindTest, GustsHaveTheConfiguredMeanStdevAndCorrelationTime) {
 
 std::string ErrorOf(const std::string& yaml) {
   try {
-    ParseConfig(yaml, "windy.yaml");
+    testing::EnvFromYaml(yaml, "windy.yaml");
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -252,8 +252,9 @@ TEST(WindTest, BadWindIsRefusedAtLoadNamingTheKey) {
   EXPECT_NE(no_drag.find("env.drone.drag_per_s = 0"), std::string::npos) << no_drag;
   EXPECT_NE(no_drag.find("wind"), std::string::npos) << no_drag;
   EXPECT_EQ(ErrorOf("env:\n  wind:\n    steady_mps: [0.5, -2, 0]\n"), "");
-  const Config windy = LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/windy.yaml");
-  EXPECT_TRUE(windy.env.wind.enabled());
+  const EnvOptions windy =
+      testing::EnvFromFile(std::string(DRONERL_SOURCE_DIR) + "/configs/windy.yaml");
+  EXPECT_TRUE(windy.wind.enabled());
 }
 
 }  // namespace

@@ -1,15 +1,15 @@
 // The world's config errors: one line naming the file, the key, the value and the problem.
 #include <gtest/gtest.h>
 
-#include "common/config/config.h"
 #include "common/sim/world.h"
+#include "tests/sim/env_yaml.h"
 
 namespace dronerl {
 namespace {
 
 std::string ErrorOf(const std::string& yaml) {
   try {
-    ParseConfig(yaml, "world.yaml");
+    testing::EnvFromYaml(yaml, "world.yaml");
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -19,7 +19,7 @@ std::string ErrorOf(const std::string& yaml) {
 // Route capacity needs the generated town, so World::Build checks it (not the config loader).
 std::string WorldErrorOf(const std::string& yaml) {
   try {
-    World::Build(ParseConfig(yaml, "world.yaml").env);
+    World::Build(testing::EnvFromYaml(yaml, "world.yaml"));
   } catch (const ConfigError& e) {
     return e.what();
   }

@@ -16,7 +16,7 @@
 #include <fstream>
 
 #include "bench/wire_peers.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/rl/checkpoint.h"
 #include "tests/system/dist_harness.h"
 

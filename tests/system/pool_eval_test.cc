@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/net/eval_wire.h"
 #include "common/rl/checkpoint.h"
 #include "common/sim/env_factory.h"

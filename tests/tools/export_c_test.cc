@@ -20,7 +20,7 @@
 
 #include "common/agents/policy_agent.h"
 #include "common/agents/route_eval.h"
-#include "common/config/config.h"
+#include "common/app/config.h"
 #include "common/rl/checkpoint.h"
 #include "common/sim/env_factory.h"
 #include "learner/serial_trainer.h"

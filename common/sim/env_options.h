@@ -4,10 +4,10 @@
 
 #include <string>
 
-#include "common/config/cartpole_options.h"
 #include "common/config/config_fields.h"
-#include "common/config/wind_options.h"
-#include "common/config/world_options.h"
+#include "common/sim/cartpole_options.h"
+#include "common/sim/wind_options.h"
+#include "common/sim/world_options.h"
 
 namespace dronerl {
 

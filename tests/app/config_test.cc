@@ -1,5 +1,5 @@
 // Config loading: defaults, overrides, round trip, and one clear line for every bad input.
-#include "common/config/config.h"
+#include "common/app/config.h"
 
 #include <gtest/gtest.h>
 

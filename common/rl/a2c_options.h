@@ -1,29 +1,13 @@
-// Options of the networks, the A2C algorithm and a training run. Algorithm names and defaults
-// follow Stable-Baselines3's A2C unless the drone task needs others (then the comment says why).
+// Options of the A2C algorithm (the a2c section). Names and defaults follow Stable-Baselines3's
+// A2C unless the drone task needs others (then the comment says why). The networks' options are
+// nn's (common/nn/network_options.h), a training run's common/rl/train_options.h.
 #pragma once
 
-#include <cstdint>
 #include <string>
-#include <vector>
 
 #include "common/config/config_fields.h"
 
 namespace dronerl {
-
-struct NetworkOptions {
-  std::vector<int> hidden = {64, 64};  // hidden layer sizes, the same for actor and critic
-  std::string activation = "tanh";     // "tanh" or "relu"
-  bool normalize_observations = true;  // running mean/variance, saved with the weights
-  double obs_clip = 10.0;              // normalised observations are clipped to +-obs_clip
-
-  template <class V>
-  void Visit(V& v) {
-    v.Field("hidden", hidden, PositiveList());
-    v.Field("activation", activation, OneOf({"tanh", "relu"}));
-    v.Field("normalize_observations", normalize_observations);
-    v.Field("obs_clip", obs_clip, Positive());
-  }
-};
 
 struct A2COptions {
   int n_steps = 5;                       // steps per env per update (the rollout length)
@@ -65,31 +49,6 @@ struct A2COptions {
     v.Field("adam_eps", adam_eps, Positive());
     v.Field("normalize_advantage", normalize_advantage);
     v.Field("max_abs_observation", max_abs_observation, Positive());
-  }
-};
-
-struct TrainOptions {
-  uint64_t seed = 1;  // network initialisation, action sampling, route choice: same seed, same run
-  int num_envs = 16;  // envs in serial mode; in distributed mode, envs per worker
-  int64_t total_env_steps = 5'000'000;  // stop criteria: whichever comes first
-  double max_wall_s = 1200.0;
-  double target_success_rate = 1.01;  // over the recent episodes; > 1 never stops early
-  int success_window = 200;           // episodes in "recent"
-  double log_every_s = 5.0;           // progress line and metrics row
-  int checkpoint_every_iters = 2000;  // plus one at the end of the run
-  int keep_checkpoints = 3;           // the newest K checkpoint-<iteration>.pb files
-
-  template <class V>
-  void Visit(V& v) {
-    v.Field("seed", seed);
-    v.Field("num_envs", num_envs, Positive());
-    v.Field("total_env_steps", total_env_steps, Positive());
-    v.Field("max_wall_s", max_wall_s, Positive());
-    v.Field("target_success_rate", target_success_rate, Positive());
-    v.Field("success_window", success_window, Positive());
-    v.Field("log_every_s", log_every_s, Positive());
-    v.Field("checkpoint_every_iters", checkpoint_every_iters, Positive());
-    v.Field("keep_checkpoints", keep_checkpoints, Positive());
   }
 };
 

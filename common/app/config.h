@@ -1,17 +1,21 @@
 // The whole configuration of a run: one struct of sections, read from YAML (configs/*.yaml),
 // overridden by `--set section.key=value`, validated once at start-up and saved beside the
-// run's outputs. Every section lists its fields in Visit() (see config_fields.h).
+// run's outputs. Every section is owned by the library that uses it and lists its fields in
+// Visit() (common/config/config_fields.h); only the programs (learner, worker, tools, bench,
+// python) see them all, here, and hand each library its own section.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "common/config/a2c_options.h"
-#include "common/config/cluster_options.h"
+#include "common/agents/eval_options.h"
 #include "common/config/config_fields.h"
-#include "common/config/env_options.h"
-#include "common/config/eval_options.h"
-#include "common/config/security_options.h"
+#include "common/net/cluster_options.h"
+#include "common/net/security_options.h"
+#include "common/nn/network_options.h"
+#include "common/rl/a2c_options.h"
+#include "common/rl/train_options.h"
+#include "common/sim/env_options.h"
 
 namespace dronerl {
 

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "common/config/config_fields.h"
-#include "common/config/depth_grid_options.h"
-#include "common/config/moving_obstacle_options.h"
-#include "common/config/range_sensor_options.h"
+#include "common/sim/depth_grid_options.h"
+#include "common/sim/moving_obstacle_options.h"
+#include "common/sim/range_sensor_options.h"
 
 namespace dronerl {
 

@@ -1,6 +1,6 @@
 // Cross-field checks of the drone world's options, run once when a config is loaded: each
 // failure is a ConfigError naming the key, its value and what it must satisfy.
-#include "common/config/env_options.h"
+#include "common/sim/env_options.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,14 +1,36 @@
-// YAML reading and writing for Config, driven by each section's Visit().
-#include "common/config/config.h"
+// Reading and writing any options struct as YAML, driven by its Visit() (config_fields.h):
+// YAML text or file -> `--set` overrides applied to the tree -> fields read and checked ->
+// each section's Validate(). The whole program's Config (common/app/config.h) is one root;
+// a library or its test reads only its own top-level section of the same file.
+//
+// Errors are ConfigError with one line naming the source (file, "--set"), the key, the value
+// and the problem. A missing key keeps its default; an unknown key inside a section read is an
+// error. Stateless; any thread.
+#pragma once
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
 #include <set>
-#include <sstream>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "common/config/config_fields.h"
 
 namespace dronerl {
-namespace {
+
+// The YAML document of `path`; throws ConfigError ("PATH: cannot open config file", "PATH: not
+// valid YAML: ...").
+YAML::Node LoadYamlFile(const std::string& path);
+
+// The YAML document of `text`; `source` names it in the error.
+YAML::Node ParseYamlText(const std::string& text, const std::string& source);
+
+// "a.b.c=value" -> root[a][b][c] = value (parsed as YAML, so lists work too); in order.
+void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides);
+
+namespace options_yaml {
 
 template <class T>
 struct TypeName {
@@ -29,12 +51,8 @@ void ValidateIfPresent(const S& s) {
   if constexpr (requires { s.Validate(); }) s.Validate();
 }
 
-std::string Describe(const YAML::Node& node) {
-  if (node.IsScalar()) return node.Scalar();
-  YAML::Emitter out;
-  out << YAML::Flow << node;
-  return out.c_str();
-}
+// A node as one line of text, for error messages.
+std::string Describe(const YAML::Node& node);
 
 // Reads fields from one YAML map; remembers which keys it used so leftovers are errors.
 class YamlReader {
@@ -101,13 +119,7 @@ class YamlReader {
     items = std::move(read);
   }
 
-  void RejectUnknownKeys() const {
-    if (!node_ || !node_.IsMap()) return;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!used_.count(k)) throw ConfigError(prefix_ + k, Describe(kv.second), "unknown key");
-    }
-  }
+  void RejectUnknownKeys() const;
 
  private:
   template <class T, class C>
@@ -121,7 +133,8 @@ class YamlReader {
   std::set<std::string> used_;
 };
 
-// Writes every field into a YAML map, in declaration order.
+// Writes every field into a YAML map, in declaration order (doubles with 17 digits, so that
+// reading the text back gives the same bits).
 class YamlWriter {
  public:
   explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
@@ -159,87 +172,73 @@ class YamlWriter {
   YAML::Emitter& out_;
 };
 
-// "a.b.c=value" -> sets root[a][b][c] = value (parsed as YAML, so lists work too).
-void ApplyOverride(YAML::Node& root, const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set " + assignment + ": expected key=value, e.g. a2c.gamma=0.99");
-  const std::string path = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
-  YAML::Node value;
-  try {
-    value = YAML::Load(text);
-  } catch (const YAML::Exception&) {
-    value = YAML::Node(text);
-  }
-  std::vector<std::string> parts;
-  std::stringstream ss(path);
-  for (std::string part; std::getline(ss, part, '.');) {
-    if (part.empty()) throw ConfigError("--set " + assignment + ": empty key segment");
-    parts.push_back(part);
-  }
-  // yaml-cpp nodes are handles: walk by reassigning, then set the leaf.
-  std::vector<YAML::Node> chain{root};
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (!next || next.IsNull()) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = chain.back()[parts[i]];
-    }
-    chain.push_back(next);
-  }
-  chain.back()[parts.back()] = value;
-}
-
-Config Parse(YAML::Node root, const std::string& source,
-             const std::vector<std::string>& overrides) {
-  Config config;
+// Runs `read` with the overrides applied to `root`; a ConfigError or YAML error comes back as
+// one ConfigError prefixed with the source ("SOURCE (with --set)" when there were overrides).
+template <class Read>
+void ReadWithOverrides(YAML::Node root, const std::string& source,
+                       const std::vector<std::string>& overrides, Read read) {
   std::string where = source;
   try {
     if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    for (const auto& o : overrides) ApplyOverride(root, o);
+    ApplyOverrides(root, overrides);
     if (!overrides.empty()) where = source + " (with --set)";
-    YamlReader reader(root, "");
-    config.Visit(reader);
-    reader.RejectUnknownKeys();
+    read(root);
   } catch (const ConfigError& e) {
     throw ConfigError(where + ": " + e.what());
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": " + e.what());
   }
-  return config;
 }
 
-}  // namespace
+}  // namespace options_yaml
 
-Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open config file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": not valid YAML: " + e.what());
-  }
-  return Parse(root, path, overrides);
+// The whole document `root` as S: every top-level key must be one of S's fields or sections.
+template <class S>
+S ReadOptions(YAML::Node root, const std::string& source,
+              const std::vector<std::string>& overrides = {}) {
+  S options;
+  options_yaml::ReadWithOverrides(root, source, overrides, [&](const YAML::Node& tree) {
+    options_yaml::YamlReader reader(tree, "");
+    options.Visit(reader);
+    reader.RejectUnknownKeys();
+  });
+  return options;
 }
 
-Config ParseConfig(const std::string& yaml_text, const std::string& source,
-                   const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ": not valid YAML: " + e.what());
-  }
-  return Parse(root, source, overrides);
+// Only the top-level section `name` of `root` as S (keys named "name.field" in errors); the
+// document's other sections belong to other libraries and are not read. Overrides address the
+// whole document ("env.town.seed=3").
+template <class S>
+S ReadOptionsSection(YAML::Node root, const char* name, const std::string& source,
+                     const std::vector<std::string>& overrides = {}) {
+  S options;
+  options_yaml::ReadWithOverrides(root, source, overrides, [&](const YAML::Node& tree) {
+    options_yaml::YamlReader reader(tree, "");
+    reader.Section(name, options);
+  });
+  return options;
 }
 
-std::string ConfigToYaml(const Config& config) {
+// ReadOptionsSection of a file, and of YAML text (`source` names it in errors).
+template <class S>
+S LoadOptionsSection(const std::string& path, const char* name,
+                     const std::vector<std::string>& overrides = {}) {
+  return ReadOptionsSection<S>(LoadYamlFile(path), name, path, overrides);
+}
+template <class S>
+S ParseOptionsSection(const std::string& yaml_text, const char* name, const std::string& source,
+                      const std::vector<std::string>& overrides = {}) {
+  return ReadOptionsSection<S>(ParseYamlText(yaml_text, source), name, source, overrides);
+}
+
+// Every field of `options` as a YAML map, in declaration order, ending in a newline;
+// ReadOptions<S>(ParseYamlText(OptionsToYaml(s))) gives s back.
+template <class S>
+std::string OptionsToYaml(const S& options) {
   YAML::Emitter out;
   out << YAML::BeginMap;
-  YamlWriter writer(out);
-  const_cast<Config&>(config).Visit(writer);
+  options_yaml::YamlWriter writer(out);
+  const_cast<S&>(options).Visit(writer);  // Visit is shared with the reader; the writer only reads
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
