@@ -15,15 +15,15 @@
 
 #include "bench/bench_scratch.h"
 #include "common/app/config.h"
+#include "common/app/status_client.h"
 #include "common/base/child_process.h"
 #include "common/base/thread_team.h"
-#include "common/net/status_client.h"
-#include "common/net/wire.h"
 #include "common/net/zmq_sockets.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/policy_weights.h"
 #include "common/rl/rollout_collector.h"
 #include "common/sim/env_factory.h"
+#include "common/wire/wire.h"
 #include "learner/rollout_merge.h"
 
 namespace dronerl {

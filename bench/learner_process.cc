@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "common/net/status_client.h"
+#include "common/app/status_client.h"
 
 namespace dronerl {
 

@@ -13,8 +13,8 @@
 
 #include "bench/bench_scratch.h"
 #include "common/app/config.h"
+#include "common/app/status_client.h"
 #include "common/base/child_process.h"
-#include "common/net/status_client.h"
 #include "learner/serial_trainer.h"
 
 namespace dronerl {

@@ -6,8 +6,8 @@
 #include <chrono>
 #include <zmq.hpp>
 
-#include "common/net/wire.h"
 #include "common/rl/rollout.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 namespace {

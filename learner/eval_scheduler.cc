@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "common/net/eval_wire.h"
+#include "common/wire/eval_wire.h"
 
 namespace dronerl {
 

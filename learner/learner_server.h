@@ -15,7 +15,7 @@
 
 #include "common/app/config.h"
 #include "common/net/socket_security.h"
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 #include "learner/metrics_server.h"
 #include "learner/pool_evaluation.h"
 #include "learner/rollout_barrier.h"

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 

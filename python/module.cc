@@ -15,7 +15,7 @@
 
 #include "common/agents/eval_report.h"
 #include "common/app/config.h"
-#include "common/net/status_client.h"
+#include "common/app/status_client.h"
 #include "python/gym_env.h"
 #include "python/policy_model.h"
 #include "python/vector_env.h"

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <thread>
 
+#include "common/app/status_client.h"
 #include "common/base/child_process.h"
-#include "common/net/status_client.h"
 
 namespace dronerl {
 namespace {

@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <zmq.hpp>
 
-#include "common/net/eval_wire.h"
-#include "common/net/wire.h"
 #include "common/net/zmq_sockets.h"
+#include "common/wire/eval_wire.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 

@@ -10,8 +10,8 @@
 #include <iostream>
 #include <thread>
 
+#include "common/app/status_client.h"
 #include "common/net/socket_security.h"
-#include "common/net/status_client.h"
 #include "common/net/zmq_sockets.h"
 #include "tools/commands.h"
 

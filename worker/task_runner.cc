@@ -9,9 +9,9 @@
 #include "common/agents/astar_agent.h"
 #include "common/agents/policy_agent.h"
 #include "common/base/idle_priority.h"
-#include "common/net/eval_wire.h"
 #include "common/rl/policy_weights.h"
 #include "common/sim/env_factory.h"
+#include "common/wire/eval_wire.h"
 
 namespace dronerl {
 

@@ -12,9 +12,9 @@
 #include <zmq.hpp>
 
 #include "common/app/config.h"
-#include "common/net/wire.h"
 #include "common/rl/policy_weights.h"
 #include "common/rl/rollout_collector.h"
+#include "common/wire/wire.h"
 #include "worker/task_runner.h"
 
 namespace dronerl {

@@ -36,7 +36,8 @@ target_link_libraries(fuzz_proto PUBLIC protobuf::libprotobuf)
 # The decoders, each from its own library's sources.
 add_library(fuzz_decoders STATIC
   ${root}/common/base/status.cc
-  ${root}/common/net/wire.cc ${root}/common/net/wire_bounds.cc ${root}/common/net/eval_wire.cc
+  ${root}/common/wire/wire.cc ${root}/common/wire/wire_bounds.cc
+  ${root}/common/wire/eval_wire.cc
   ${root}/common/net/curve_keys.cc
   ${root}/common/rl/checkpoint.cc
   ${root}/common/config/options_yaml.cc ${root}/common/app/config.cc

@@ -4,8 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "common/net/eval_wire.h"
-#include "common/net/wire.h"
+#include "common/wire/eval_wire.h"
+#include "common/wire/wire.h"
 
 namespace {
 

@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "common/app/config.h"
-#include "common/net/wire.h"
 #include "common/rl/a2c_learner.h"
 #include "common/rl/rollout_collector.h"
 #include "common/sim/env_factory.h"
+#include "common/wire/wire.h"
 #include "learner/rollout_barrier.h"
 #include "learner/rollout_merge.h"
 #include "learner/worker_registry.h"

@@ -1,7 +1,7 @@
 // Decoding amplification against a real learner process on loopback: 60 MB messages built to
 // make protobuf materialise tens of millions of empty entries (a hello's capabilities, a
 // rollout's episodes, a task result's results) are refused by the pre-parse bounds
-// (common/net/wire_bounds.h). The learner's peak RSS (VmHWM) must rise by less than twice one
+// (common/wire/wire_bounds.h). The learner's peak RSS (VmHWM) must rise by less than twice one
 // message, and its status socket must answer every query within 200 ms throughout (beyond what
 // the machine's load alone costs, measured first without attempts).
 #include <gtest/gtest.h>
@@ -13,8 +13,8 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "common/app/status_client.h"
 #include "common/base/resident_memory.h"
-#include "common/net/status_client.h"
 #include "tests/system/dist_harness.h"
 #include "wire.pb.h"
 

@@ -10,8 +10,8 @@
 #include <zmq.hpp>
 
 #include "common/base/resident_memory.h"
-#include "common/net/wire.h"
 #include "common/net/zmq_sockets.h"
+#include "common/wire/wire.h"
 #include "tests/system/dist_harness.h"
 
 namespace dronerl {

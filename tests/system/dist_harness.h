@@ -18,10 +18,10 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "common/app/status_client.h"
 #include "common/base/child_process.h"
-#include "common/net/status_client.h"
-#include "common/net/wire.h"
 #include "common/rl/rollout.h"
+#include "common/wire/wire.h"
 #include "wire.pb.h"
 
 namespace dronerl::testing {

@@ -5,7 +5,7 @@
 
 #include <zmq.hpp>
 
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 #include "tests/system/dist_harness.h"
 
 namespace dronerl {

@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "common/app/config.h"
-#include "common/net/eval_wire.h"
 #include "common/rl/checkpoint.h"
 #include "common/sim/env_factory.h"
+#include "common/wire/eval_wire.h"
 #include "learner/eval_scheduler.h"
 #include "tests/system/dist_harness.h"
 #include "tools/pool_eval_client.h"

@@ -5,7 +5,7 @@
 // `capabilities` entries, or a rollout with millions of empty episodes, costs gigabytes and
 // seconds to parse before any check could see it (a 2-byte entry becomes a 32-byte string).
 //
-// What it bounds (WireLimits, common/net/wire_limits.h):
+// What it bounds (WireLimits, common/wire/wire_limits.h):
 // - each body's size: small bodies (hello, heartbeat, weights request, reject) at
 //   max_small_body_bytes; bodies only a learner sends, when the limits refuse them;
 // - each repeated field's count: rollout arrays from max_envs x max_n_steps x max_obs_size,
@@ -20,7 +20,7 @@
 #include <cstddef>
 
 #include "common/base/status.h"
-#include "common/net/wire_limits.h"
+#include "common/wire/wire_limits.h"
 
 namespace dronerl {
 

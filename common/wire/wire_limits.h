@@ -1,5 +1,5 @@
-// The bounds every decode of the wire protocol enforces (common/net/wire.h), in one struct so
-// that the pre-parse scan (common/net/wire_bounds.h) and the checks after parsing agree. The
+// The bounds every decode of the wire protocol enforces (common/wire/wire.h), in one struct so
+// that the pre-parse scan (common/wire/wire_bounds.h) and the checks after parsing agree. The
 // defaults are generous for any real run; the learner tightens them to its own config (its
 // n_steps, observation size and network) so that a hostile peer cannot make it allocate more
 // than a small multiple of what it sent, nor more than a real rollout needs.

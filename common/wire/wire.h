@@ -11,8 +11,8 @@
 #include <utility>
 
 #include "common/base/status.h"
-#include "common/net/wire_limits.h"
 #include "common/rl/rollout.h"
+#include "common/wire/wire_limits.h"
 #include "wire.pb.h"
 
 namespace dronerl {
@@ -28,7 +28,7 @@ struct RolloutShape {
 // Serialises `envelope` after stamping the current protocol version. Never fails.
 std::string EncodeEnvelope(wire::Envelope& envelope);
 
-// Parses `size` bytes into `out`: first the pre-parse bounds (common/net/wire_bounds.h: sizes
+// Parses `size` bytes into `out`: first the pre-parse bounds (common/wire/wire_bounds.h: sizes
 // and counts, before anything is materialised), then protobuf well-formedness, protocol
 // version, a body present, and the body's own checks (a rollout's shape and finiteness, see
 // CheckRollout). `out` is unspecified after an error.

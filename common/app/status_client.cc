@@ -1,5 +1,5 @@
 // QueryStatus: REQ with poll time-outs and fresh sockets per attempt (zguide's Lazy Pirate).
-#include "common/net/status_client.h"
+#include "common/app/status_client.h"
 
 #include <google/protobuf/util/json_util.h>
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 

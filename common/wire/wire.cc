@@ -1,10 +1,10 @@
 // Checked decoding of the wire protocol: every bound before any use.
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 
 #include <cmath>
 #include <limits>
 
-#include "common/net/wire_bounds.h"
+#include "common/wire/wire_bounds.h"
 
 namespace dronerl {
 namespace {

@@ -1,16 +1,16 @@
-// The pre-parse bounds of the wire protocol (common/net/wire_bounds.h) on hand-made wire bytes:
+// The pre-parse bounds of the wire protocol (common/wire/wire_bounds.h) on hand-made wire bytes:
 // amplification attempts (millions of empty entries that protobuf would materialise), merged
 // bodies, unknown fields, oversized small bodies, learner-only bodies and malformed data are
 // refused before parsing, and real messages of every kind pass. Plus the observation bound
 // (a2c.max_abs_observation) of CheckRollout.
-#include "common/net/wire_bounds.h"
+#include "common/wire/wire_bounds.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <string>
 
-#include "common/net/wire.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 namespace {

@@ -1,5 +1,5 @@
 // Field-by-field copies; the checks keep a bad worker's numbers out of a report.
-#include "common/net/eval_wire.h"
+#include "common/wire/eval_wire.h"
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
 // One pass over the wire bytes with CodedInputStream: tags are read, lengths and counts
 // checked, payloads skipped. Counts live in one small node per message instance (singular
 // sub-messages share their node, as protobuf merges them); nothing grows with the input.
-#include "common/net/wire_bounds.h"
+#include "common/wire/wire_bounds.h"
 
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/io/coded_stream.h>
