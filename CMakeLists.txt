@@ -50,7 +50,7 @@ target_link_libraries(dronerl_bullet INTERFACE BulletDynamics BulletCollision Li
 # A folder's library: every .cc of the folder except a program's main (*_main.cc), linked
 # against `deps`; includes are rooted at the project ("common/sim/world.h"). A folder with no
 # sources is an interface library of the same name. The dependency rule between the folders is
-# written in deploy/check-layout.sh, which checks every #include against it.
+# written in deploy/check-layout.sh, which checks every #include and every link line against it.
 function(dronerl_folder_library name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
   list(FILTER srcs EXCLUDE REGEX "_main\\.cc$")

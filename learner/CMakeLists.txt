@@ -1,7 +1,7 @@
 # learner: the learner process only: its server (control, weights and status sockets), the
 # rollout barrier, the worker registry, the evaluation scheduler, pool evaluation, the training
 # session that serial mode shares, the run directory.
-# May depend on: every common/ library and proto; never on worker/.
+# May depend on: app and every common/ library below it, proto; never on worker/.
 # The metrics endpoint's HTTP server is Debian's cpp-httplib (a shared library, via pkg-config).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

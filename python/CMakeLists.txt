@@ -1,7 +1,7 @@
 # python: the dronerl Python module (pybind11): Gymnasium-style envs, a batched VectorEnv, the
 # greedy policy of a checkpoint, the learner's status. Built into build/python/dronerl/, so
 # `PYTHONPATH=build/python python3 -c 'import dronerl'` works after the normal build.
-# May depend on: everything but tools/ (it uses up to net); pybind11, numpy (at run time).
+# May depend on: everything but tools/ (it uses up to app); pybind11, numpy (at run time).
 # Debian's numpy and pybind11 belong to /usr/bin/python3, so the module is built for it.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
