@@ -54,7 +54,7 @@ std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double second
       const auto end = Clock::now() + std::chrono::duration<double>(seconds_per_shape);
       while (Clock::now() < end || times.size() < 5) {
         const auto t0 = Clock::now();
-        learner.Update({&rollout, 1});
+        learner.Update(rollout);
         times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
       }
       std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());

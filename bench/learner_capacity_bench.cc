@@ -156,7 +156,10 @@ void Profile(const Config& config, const std::vector<wire::Envelope>& prepared, 
     wire::Envelope e = prepared[p % prepared.size()];
     messages.push_back(EncodeEnvelope(e));
   }
-  std::vector<Rollout> batch(peers);
+  // As the learner holds them: each decoded rollout moved out of its envelope, then merged.
+  std::vector<wire::Rollout> batch(peers);
+  std::vector<const wire::Rollout*> parts;
+  for (const wire::Rollout& r : batch) parts.push_back(&r);
   Rollout merged;
   double decode = 0, merge = 0, update = 0, encode = 0;
   int iterations = 0;
@@ -165,17 +168,16 @@ void Profile(const Config& config, const std::vector<wire::Envelope>& prepared, 
     auto t = Clock::now();
     for (int p = 0; p < peers; ++p) {
       wire::Envelope e;
-      if (!DecodeEnvelope(messages[p].data(), messages[p].size(), limits, &e).ok() ||
-          !CheckRollout(e.rollout(), limits, rollout_shape).ok())
+      if (!DecodeEnvelope(messages[p].data(), messages[p].size(), limits, rollout_shape, &e).ok())
         throw std::runtime_error("prepared rollout failed its checks");
-      RolloutFromWire(e.rollout(), &batch[p]);
+      batch[p] = std::move(*e.mutable_rollout());
     }
     decode += Since(t);
     t = Clock::now();
-    MergeRollouts(batch, &merged);
+    MergeRollouts(parts, &merged);
     merge += Since(t);
     t = Clock::now();
-    learner.Update({&merged, 1});
+    learner.Update(merged);
     update += Since(t);
     t = Clock::now();
     wire::Envelope weights;

@@ -235,16 +235,26 @@ void LearnerServer::HandleControl() {
       CountBadMessage(routing_id, "message without a payload frame");
       continue;
     }
-    wire::Envelope envelope;
-    const Status status = DecodeEnvelope(frames_[1].data(), frames_[1].size(), limits_, &envelope);
-    if (!status.ok()) {
-      if (WorkerRecord* w = registry_.FindLive(routing_id)) registry_.Heard(*w, NowMs());
-      CountBadMessage(routing_id, status.message());
-      continue;
-    }
     // With CURVE, libzmq attached the sender's authenticated key; a rollout counts for the
     // key that joined on this connection, never for an id a message claims.
     const std::string key = AuthenticatedKey(frames_[1]);
+    // A rollout is checked once, in the decode: against the shape this learner expects of the
+    // sender when it is a member speaking with its own key, else against the limits alone
+    // (it is then refused below for who sent it, not for its shape).
+    WorkerRecord* sender = registry_.FindLive(routing_id);
+    const bool member = sender != nullptr && sender->key == key;
+    wire::Envelope envelope;
+    const Status status =
+        DecodeEnvelope(frames_[1].data(), frames_[1].size(), limits_,
+                       member ? ExpectedRollout(*sender) : RolloutShape{}, &envelope);
+    if (!status.ok()) {
+      if (sender) registry_.Heard(*sender, NowMs());
+      // A member's rollout refused for its contents still shows that the member speaks after
+      // its welcome (its envs are built), as any other message of its does.
+      if (member && envelope.has_rollout()) sender->ready = true;
+      CountBadMessage(routing_id, status.message());
+      continue;
+    }
     if (envelope.has_hello()) {
       if (!security_.MayTrain(frames_[1])) {
         CountBadMessage(routing_id,
@@ -281,7 +291,7 @@ void LearnerServer::HandleControl() {
         SendWeightsTo(routing_id);
         break;
       case wire::Envelope::kRollout:
-        OnRollout(*worker, envelope.rollout());
+        OnRollout(*worker, std::move(*envelope.mutable_rollout()));
         break;
       case wire::Envelope::kTaskResult: {
         const Status s = pool_eval_->OnTaskResult(worker->id, envelope.task_result());
@@ -317,32 +327,32 @@ void LearnerServer::OnHello(const std::string& routing_id, const wire::Hello& he
                key.empty() ? "" : " key ", key);
 }
 
-void LearnerServer::OnRollout(WorkerRecord& worker, const wire::Rollout& rollout) {
+RolloutShape LearnerServer::ExpectedRollout(const WorkerRecord& worker) const {
   RolloutShape shape;
   shape.num_envs = worker.envs;
   shape.n_steps = config_.a2c.n_steps;
   shape.obs_size = session_.obs_size();
   shape.action_count = session_.action_count();
-  const Status status = CheckRollout(rollout, limits_, shape);
-  if (!status.ok()) {
-    CountBadMessage(worker.routing_id, status.message());
-    return;
-  }
+  return shape;
+}
+
+void LearnerServer::OnRollout(WorkerRecord& worker, wire::Rollout&& rollout) {
+  // Checked against ExpectedRollout(worker) when it was decoded.
   const double collect_us = 1e6 * rollout.collect_seconds();
-  RolloutFromWire(rollout, &decoded_);
-  const int64_t steps = decoded_.env_steps();
-  const auto result = barrier_.Offer(worker.id, std::move(decoded_));
+  const int64_t steps = int64_t{rollout.num_envs()} * rollout.n_steps();
+  const uint64_t version = rollout.policy_version();
+  const auto result = barrier_.Offer(worker.id, std::move(rollout));
   if (result == RolloutBarrier::OfferResult::kAccepted) {
     if (NoteDelivered(worker))
       spdlog::info("worker {} re-enters the barrier (rollout of version {} accepted)", worker.id,
-                   rollout.policy_version());
+                   version);
     worker.env_steps += steps;
     split_sums_.collect += collect_us;
     ++split_sums_.rollouts;
   } else {
     ++worker.rollouts_dropped;
     spdlog::debug("worker {}: rollout of version {} dropped (barrier waits for {})", worker.id,
-                  rollout.policy_version(), barrier_.version());
+                  version, barrier_.version());
   }
 }
 
@@ -429,8 +439,8 @@ void LearnerServer::AdvanceBarrier() {
         "barrier no longer waits for it",
         id, config_.cluster.max_missed_barriers);
   const int64_t complete_us = NowUs();
-  const std::vector<Rollout> batch = barrier_.Take();
-  session_.Update(batch);
+  barrier_.TakeMerged(&block_);
+  session_.Update(block_);
   updated_ = true;
   const int64_t updated_us = NowUs();
   PublishWeights();

@@ -68,7 +68,8 @@ class LearnerServer {
   void HandleControl();
   void HandleStatus();
   void OnHello(const std::string& routing_id, const wire::Hello& hello, const std::string& key);
-  void OnRollout(WorkerRecord& worker, const wire::Rollout& rollout);
+  RolloutShape ExpectedRollout(const WorkerRecord& worker) const;  // what its rollouts must be
+  void OnRollout(WorkerRecord& worker, wire::Rollout&& rollout);
   void SendTo(const std::string& routing_id, wire::Envelope& envelope);
   void SendWeightsTo(const std::string& routing_id);
   void EncodeWeights();  // weights_message_ from the session's current version
@@ -105,7 +106,7 @@ class LearnerServer {
   LearnerState state_ = LearnerState::kWaitingForWorkers;
   uint32_t bad_messages_ = 0;
   std::set<std::string> logged_peers_;  // peers whose bad message was logged already
-  Rollout decoded_;                     // reused decode buffer
+  Rollout block_;                       // the barrier's rollouts merged, reused
   std::vector<zmq::message_t> frames_;
   // Iteration time split (status iteration_us): sums over the current window, the last
   // window's means.

@@ -1,6 +1,8 @@
 // The rollout barrier: one rollout per worker and version, stale versions refused.
 #include "learner/rollout_barrier.h"
 
+#include "learner/rollout_merge.h"
+
 namespace dronerl {
 
 void RolloutBarrier::Open(uint64_t version, const std::vector<uint32_t>& expected, int64_t now_ms) {
@@ -13,23 +15,25 @@ void RolloutBarrier::Open(uint64_t version, const std::vector<uint32_t>& expecte
     if (!received_.count(id)) pending_.insert(id);
 }
 
-RolloutBarrier::OfferResult RolloutBarrier::Offer(uint32_t worker_id, Rollout&& rollout) {
-  if (rollout.policy_version < version_) return OfferResult::kStale;
-  if (rollout.policy_version != version_ || received_.count(worker_id))
+RolloutBarrier::OfferResult RolloutBarrier::Offer(uint32_t worker_id, wire::Rollout&& rollout) {
+  if (rollout.policy_version() < version_) return OfferResult::kStale;
+  if (rollout.policy_version() != version_ || received_.count(worker_id))
     return OfferResult::kUnexpected;
   pending_.erase(worker_id);
   received_[worker_id] = std::move(rollout);
   return OfferResult::kAccepted;
 }
 
-std::vector<Rollout> RolloutBarrier::Take() {
-  std::vector<Rollout> batch;
-  batch.reserve(received_.size());
-  for (auto& [id, rollout] : received_) batch.push_back(std::move(rollout));
+size_t RolloutBarrier::TakeMerged(Rollout* block) {
+  const size_t taken = received_.size();
+  parts_.clear();
+  for (const auto& [id, rollout] : received_) parts_.push_back(&rollout);
+  if (!parts_.empty()) MergeRollouts(parts_, block);
+  parts_.clear();
   received_.clear();
   pending_.clear();
   open_ = false;
-  return batch;
+  return taken;
 }
 
 }  // namespace dronerl

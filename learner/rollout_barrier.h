@@ -1,8 +1,10 @@
 // The synchronous A2C barrier: for weights version v, collect one rollout from every training
 // worker that was live when v was published, until all delivered or the barrier time-out;
-// then the batch (ordered by worker id, so by global env index) goes to the update. A rollout
-// of v that arrives before the barrier opens (a worker quicker than the last member to join),
-// or from a worker that joined later, is kept but not waited for.
+// then the batch (ordered by worker id, so by global env index) is merged into one block for
+// the update. A rollout of v that arrives before the barrier opens (a worker quicker than the
+// last member to join), or from a worker that joined later, is kept but not waited for.
+// Rollouts are held as decoded (wire form, moved out of their envelope, not copied) and merged
+// straight into the block (learner/rollout_merge.h).
 // Single-threaded (the learner's loop owns it); time comes in as milliseconds.
 #pragma once
 
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "common/rl/rollout.h"
+#include "wire.pb.h"
 
 namespace dronerl {
 
@@ -30,8 +33,9 @@ class RolloutBarrier {
   // held are kept; anything else held is discarded.
   void Open(uint64_t version, const std::vector<uint32_t>& expected, int64_t now_ms);
 
-  // Offers a decoded rollout from `worker_id`; the barrier keeps it when accepted.
-  OfferResult Offer(uint32_t worker_id, Rollout&& rollout);
+  // Offers a decoded rollout (one that passed DecodeEnvelope's check) from `worker_id`; the
+  // barrier takes it over when accepted, and leaves it untouched otherwise.
+  OfferResult Offer(uint32_t worker_id, wire::Rollout&& rollout);
 
   // A member that died: the barrier stops waiting for it (a rollout it already gave stays).
   void Drop(uint32_t worker_id) { pending_.erase(worker_id); }
@@ -46,8 +50,10 @@ class RolloutBarrier {
   size_t received() const { return received_.size(); }
   const std::set<uint32_t>& pending() const { return pending_; }  // members not yet delivered
 
-  // The held rollouts ordered by worker id; closes the barrier (still at its version).
-  std::vector<Rollout> Take();
+  // Merges the held rollouts, ordered by worker id, into `block` (its buffers reused) and
+  // closes the barrier (still at its version). Returns how many it held; with none, `block`
+  // is left as it was.
+  size_t TakeMerged(Rollout* block);
   void Close() { open_ = false; }
 
  private:
@@ -55,7 +61,8 @@ class RolloutBarrier {
   bool open_ = false;
   int64_t opened_ms_ = 0;
   std::set<uint32_t> pending_;
-  std::map<uint32_t, Rollout> received_;  // ordered by worker id
+  std::map<uint32_t, wire::Rollout> received_;  // ordered by worker id
+  std::vector<const wire::Rollout*> parts_;     // received_ in order, for the merge
 };
 
 }  // namespace dronerl

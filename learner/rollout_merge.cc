@@ -3,24 +3,26 @@
 
 #include <stdexcept>
 
+#include "common/net/wire.h"
+
 namespace dronerl {
 
-void MergeRollouts(std::span<const Rollout> parts, Rollout* out) {
+void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   if (parts.empty()) throw std::invalid_argument("MergeRollouts: no rollouts");
-  const Rollout& first = parts.front();
+  const wire::Rollout& first = *parts.front();
   int total_envs = 0;
-  for (const Rollout& p : parts) {
-    if (p.n_steps != first.n_steps || p.obs_size != first.obs_size ||
-        p.policy_version != first.policy_version)
+  for (const wire::Rollout* p : parts) {
+    if (p->n_steps() != first.n_steps() || p->obs_size() != first.obs_size() ||
+        p->policy_version() != first.policy_version())
       throw std::invalid_argument("MergeRollouts: rollouts of different shapes or versions");
-    total_envs += p.num_envs;
+    total_envs += p->num_envs();
   }
-  const size_t obs = static_cast<size_t>(first.obs_size);
-  const size_t n = static_cast<size_t>(total_envs) * first.n_steps;
+  const size_t obs = static_cast<size_t>(first.obs_size());
+  const size_t n = static_cast<size_t>(total_envs) * first.n_steps();
   out->num_envs = total_envs;
-  out->n_steps = first.n_steps;
-  out->obs_size = first.obs_size;
-  out->policy_version = first.policy_version;
+  out->n_steps = first.n_steps();
+  out->obs_size = first.obs_size();
+  out->policy_version = first.policy_version();
   out->obs.clear();
   out->obs.reserve(n * obs);
   out->actions.clear();
@@ -34,37 +36,42 @@ void MergeRollouts(std::span<const Rollout> parts, Rollout* out) {
   out->truncated_index.clear();
   out->truncated_obs.clear();
   out->last_obs.clear();
+  out->last_obs.reserve(static_cast<size_t>(total_envs) * obs);
   out->episodes.clear();
 
   std::vector<size_t> next_cut(parts.size(), 0);  // per part: first truncation not yet copied
-  for (int t = 0; t < first.n_steps; ++t) {
+  for (int t = 0; t < first.n_steps(); ++t) {
     int offset = 0;
     for (size_t k = 0; k < parts.size(); ++k) {
-      const Rollout& p = parts[k];
-      const size_t begin = static_cast<size_t>(t) * p.num_envs;
-      const size_t end = begin + p.num_envs;
-      out->obs.insert(out->obs.end(), p.obs.begin() + begin * obs, p.obs.begin() + end * obs);
-      out->actions.insert(out->actions.end(), p.actions.begin() + begin, p.actions.begin() + end);
-      out->rewards.insert(out->rewards.end(), p.rewards.begin() + begin, p.rewards.begin() + end);
-      out->terminated.insert(out->terminated.end(), p.terminated.begin() + begin,
-                             p.terminated.begin() + end);
-      out->truncated.insert(out->truncated.end(), p.truncated.begin() + begin,
-                            p.truncated.begin() + end);
+      const wire::Rollout& p = *parts[k];
+      const size_t begin = static_cast<size_t>(t) * p.num_envs();
+      const size_t end = begin + p.num_envs();
+      const float* observations = p.observations().data();
+      out->obs.insert(out->obs.end(), observations + begin * obs, observations + end * obs);
+      const int32_t* actions = p.actions().data();
+      out->actions.insert(out->actions.end(), actions + begin, actions + end);
+      const float* rewards = p.rewards().data();
+      out->rewards.insert(out->rewards.end(), rewards + begin, rewards + end);
+      const char* terminated = p.terminated().data();  // bytes, one 0/1 per step
+      out->terminated.insert(out->terminated.end(), terminated + begin, terminated + end);
+      const char* truncated = p.truncated().data();
+      out->truncated.insert(out->truncated.end(), truncated + begin, truncated + end);
       size_t& c = next_cut[k];
-      while (c < p.truncated_index.size() && static_cast<size_t>(p.truncated_index[c]) < end) {
-        const size_t e = p.truncated_index[c] - begin;
+      while (c < static_cast<size_t>(p.truncated_index_size()) &&
+             static_cast<size_t>(p.truncated_index(static_cast<int>(c))) < end) {
+        const size_t e = p.truncated_index(static_cast<int>(c)) - begin;
         out->truncated_index.push_back(
             static_cast<int32_t>(static_cast<size_t>(t) * total_envs + offset + e));
-        out->truncated_obs.insert(out->truncated_obs.end(), p.truncated_obs.begin() + c * obs,
-                                  p.truncated_obs.begin() + (c + 1) * obs);
+        const float* cut_obs = p.truncated_obs().data() + c * obs;
+        out->truncated_obs.insert(out->truncated_obs.end(), cut_obs, cut_obs + obs);
         ++c;
       }
-      offset += p.num_envs;
+      offset += p.num_envs();
     }
   }
-  for (const Rollout& p : parts) {
-    out->last_obs.insert(out->last_obs.end(), p.last_obs.begin(), p.last_obs.end());
-    out->episodes.insert(out->episodes.end(), p.episodes.begin(), p.episodes.end());
+  for (const wire::Rollout* p : parts) {
+    out->last_obs.insert(out->last_obs.end(), p->last_obs().begin(), p->last_obs().end());
+    for (const wire::Episode& e : p->episodes()) out->episodes.push_back(EpisodeFromWire(e));
   }
 }
 

@@ -32,7 +32,7 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
   while ((result.stop_reason = session.StopReason()).empty()) {
     const A2CLearner& learner = session.learner();
     collector.Collect(learner.net(), learner.normalizer(), learner.version(), &rollout);
-    session.Update({&rollout, 1});
+    session.Update(rollout);
     session.MaybeLog();
     if (validation.due(session.iterations())) {
       session.HoldBestCandidate();

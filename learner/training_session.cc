@@ -8,7 +8,6 @@
 
 #include "common/rl/policy_weights.h"
 #include "common/sim/env_factory.h"
-#include "learner/rollout_merge.h"
 
 namespace dronerl {
 namespace {
@@ -91,16 +90,11 @@ void TrainingSession::RefreshWeights() {
           weights->mutable_policy());
 }
 
-void TrainingSession::Update(std::span<const Rollout> batch) {
-  const Rollout* block = batch.data();
-  if (batch.size() != 1) {  // serial mode's one rollout is already the block
-    MergeRollouts(batch, &merged_);
-    block = &merged_;
-  }
-  last_stats_ = learner_->Update({block, 1});
+void TrainingSession::Update(const Rollout& block) {
+  last_stats_ = learner_->Update(block);
   ++counters_.iterations;
-  for (const EpisodeSummary& e : block->episodes) window_.Add(e.episode_return, e.outcome);
-  counters_.episodes += static_cast<int64_t>(block->episodes.size());
+  for (const EpisodeSummary& e : block.episodes) window_.Add(e.episode_return, e.outcome);
+  counters_.episodes += static_cast<int64_t>(block.episodes.size());
   RefreshWeights();
   if (counters_.iterations % config_.train.checkpoint_every_iters == 0)
     (void)SaveCheckpoint();  // a failure is logged and shown in the status

@@ -1,6 +1,6 @@
 // One training run's loop state, shared by serial mode and the distributed learner: the A2C
 // learner, the run directory, the recent-episode window, metrics.csv, checkpoints, --resume,
-// the stop criteria and best.pb. A batch of rollouts goes in, the next weights version comes
+// the stop criteria and best.pb. A block of experience goes in, the next weights version comes
 // out. Single-threaded (the caller's loop).
 #pragma once
 
@@ -59,10 +59,10 @@ class TrainingSession {
   const wire::Weights& weights() const { return weights_envelope_.weights(); }
   wire::Envelope& weights_envelope() { return weights_envelope_; }
 
-  // One A2C update from a batch's rollouts (a barrier's, ordered by worker id, are merged into
-  // one block so that the update sees exactly serial mode's batch); checkpoints every
-  // checkpoint_every_iters.
-  void Update(std::span<const Rollout> batch);
+  // One A2C update from one block of experience (serial mode's rollout, or a barrier's merged
+  // by learner/rollout_merge.h so that the update sees exactly serial mode's batch);
+  // checkpoints every checkpoint_every_iters.
+  void Update(const Rollout& block);
 
   // A metrics.csv row and a progress line (with the ETA to the stop criterion) when
   // log_every_s has passed (or `force`).
@@ -112,7 +112,6 @@ class TrainingSession {
   std::string last_checkpoint_error_;
   std::string last_metrics_error_;
   wire::Envelope weights_envelope_;
-  Rollout merged_;
   A2CStats last_stats_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double wall_before_s_ = 0.0;

@@ -41,19 +41,27 @@ std::string EncodeEnvelope(wire::Envelope& envelope) {
 }
 
 Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
-                      wire::Envelope* out) {
-  if (Status bounds = CheckEnvelopeBounds(data, size, limits); !bounds.ok()) return bounds;
-  if (!out->ParseFromArray(data, static_cast<int>(size)))
+                      const RolloutShape& expected_rollout, wire::Envelope* out) {
+  if (Status bounds = CheckEnvelopeBounds(data, size, limits); !bounds.ok()) {
+    out->Clear();
+    return bounds;
+  }
+  if (!out->ParseFromArray(data, static_cast<int>(size))) {
+    out->Clear();
     return Status::InvalidArgument("not a dronerl wire envelope (protobuf parse failed)");
-  if (out->protocol_version() != wire::PROTOCOL_VERSION_CURRENT)
-    return Status::InvalidArgument("protocol version " + std::to_string(out->protocol_version()) +
+  }
+  if (out->protocol_version() != wire::PROTOCOL_VERSION_CURRENT) {
+    const auto version = out->protocol_version();
+    out->Clear();
+    return Status::InvalidArgument("protocol version " + std::to_string(version) +
                                    ", this build speaks " +
                                    std::to_string(wire::PROTOCOL_VERSION_CURRENT));
+  }
   switch (out->body_case()) {
     case wire::Envelope::BODY_NOT_SET:
       return Status::InvalidArgument("envelope without a body");
     case wire::Envelope::kRollout:
-      return CheckRollout(out->rollout(), limits);
+      return CheckRollout(out->rollout(), limits, expected_rollout);
     case wire::Envelope::kHello: {
       const auto& h = out->hello();
       if (h.envs() < 0 || h.envs() > limits.max_envs)
@@ -160,6 +168,16 @@ Status CheckRollout(const wire::Rollout& r, const WireLimits& limits,
   return Status::Ok();
 }
 
+EpisodeSummary EpisodeFromWire(const wire::Episode& e) {
+  EpisodeSummary s;
+  s.outcome = static_cast<Outcome>(e.outcome());
+  s.episode_return = e.episode_return();
+  s.steps = e.steps();
+  s.sim_time_s = e.flight_time_s();
+  s.path_length_m = e.path_length_m();
+  return s;
+}
+
 void RolloutFromWire(const wire::Rollout& r, Rollout* out) {
   out->num_envs = r.num_envs();
   out->n_steps = r.n_steps();
@@ -175,15 +193,7 @@ void RolloutFromWire(const wire::Rollout& r, Rollout* out) {
   out->truncated_obs.assign(r.truncated_obs().begin(), r.truncated_obs().end());
   out->episodes.clear();
   out->episodes.reserve(r.episodes().size());
-  for (const auto& e : r.episodes()) {
-    EpisodeSummary s;
-    s.outcome = static_cast<Outcome>(e.outcome());
-    s.episode_return = e.episode_return();
-    s.steps = e.steps();
-    s.sim_time_s = e.flight_time_s();
-    s.path_length_m = e.path_length_m();
-    out->episodes.push_back(s);
-  }
+  for (const auto& e : r.episodes()) out->episodes.push_back(EpisodeFromWire(e));
 }
 
 void RolloutToWire(const Rollout& r, wire::Rollout* out) {

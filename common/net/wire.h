@@ -30,9 +30,17 @@ std::string EncodeEnvelope(wire::Envelope& envelope);
 
 // Parses `size` bytes into `out`: first the pre-parse bounds (common/net/wire_bounds.h: sizes
 // and counts, before anything is materialised), then protobuf well-formedness, protocol
-// version, a body present, and the body's own checks (a rollout's shape and finiteness, see
-// CheckRollout). `out` is unspecified after an error.
-Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits, wire::Envelope* out);
+// version, a body present, and the body's own checks. A rollout body is checked once, here,
+// against `limits` and `expected_rollout` (CheckRollout): the learner passes the shape it
+// expects of the sender, so a rollout that decodes is one it can merge and train on as it is.
+// After an error in a body's own checks `out` holds the parsed envelope (body_case() names the
+// body refused); after any earlier error it is empty.
+Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
+                      const RolloutShape& expected_rollout, wire::Envelope* out);
+inline Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
+                             wire::Envelope* out) {
+  return DecodeEnvelope(data, size, limits, RolloutShape{}, out);
+}
 
 // The structural checks of a wire rollout: dimensions within `limits` and `expected`, every
 // array length equal to what the dimensions declare, flags 0/1, truncation indices valid and
@@ -40,6 +48,9 @@ Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits, w
 // outcomes valid.
 Status CheckRollout(const wire::Rollout& rollout, const WireLimits& limits,
                     const RolloutShape& expected = {});
+
+// One episode summary of a checked wire rollout, as common/sim/env.h has it.
+EpisodeSummary EpisodeFromWire(const wire::Episode& episode);
 
 // Copies a wire rollout that passed CheckRollout into `out` (whose buffers are reused).
 void RolloutFromWire(const wire::Rollout& rollout, Rollout* out);

@@ -25,8 +25,10 @@ OptimizerOptions OptimizerOptionsOf(const A2COptions& a) {
   return o;
 }
 
-void CheckRollout(const Rollout& r, const NetworkShape& shape, size_t index) {
-  const std::string where = "rollout " + std::to_string(index) + ": ";
+// Update's precondition: the block's arrays match its shape and the network's, actions lie in
+// the action space, truncations name truncated steps. Cheap beside the update it guards.
+void AssertFitsNetwork(const Rollout& r, const NetworkShape& shape) {
+  const std::string where = "A2CLearner::Update: block ";
   if (r.obs_size != shape.obs_size)
     throw std::invalid_argument(where + "obs_size " + std::to_string(r.obs_size) +
                                 ", the network expects " + std::to_string(shape.obs_size));
@@ -90,38 +92,26 @@ int A2CLearner::UpdateThreadsFor(int requested) {
 A2CLearner::~A2CLearner() = default;
 A2CLearner::A2CLearner(A2CLearner&&) noexcept = default;
 
-A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
+A2CStats A2CLearner::Update(const Rollout& r) {
   const NetworkShape& shape = net_.shape();
   const int obs_size = shape.obs_size;
-  size_t rows = 0, boot_rows = 0;
-  for (size_t k = 0; k < batch.size(); ++k) {
-    CheckRollout(batch[k], shape, k);
-    rows += static_cast<size_t>(batch[k].num_envs) * batch[k].n_steps;
-    boot_rows += batch[k].num_envs + batch[k].truncated_index.size();
-  }
-  if (rows == 0) throw std::invalid_argument("A2CLearner::Update: empty batch");
+  AssertFitsNetwork(r, shape);
+  const size_t rows = static_cast<size_t>(r.num_envs) * r.n_steps;  // > 0, asserted
+  const size_t boot_rows = r.num_envs + r.truncated_index.size();   // last obs, then cuts
   const ThreadTeam::Burst burst(*team_);  // helpers stay awake between the phases below
 
-  // 1. The normaliser learns from this batch's raw observations (into a copy: a skipped
+  // 1. The normaliser learns from this block's raw observations (into a copy: a skipped
   //    update keeps the old one), then everything is normalised with the new statistics.
   next_norm_ = norm_;
-  for (const Rollout& r : batch) next_norm_.Update(r.obs);
+  next_norm_.Update(r.obs);
   obs_.resize(static_cast<Eigen::Index>(rows), obs_size);
   bootstrap_obs_.resize(static_cast<Eigen::Index>(boot_rows), obs_size);
   actions_.resize(rows);
-  size_t at = 0, boot_at = 0;
-  for (const Rollout& r : batch) {
-    const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
-    next_norm_.Normalize(r.obs, {obs_.data() + at * obs_size, n * obs_size});
-    std::copy(r.actions.begin(), r.actions.end(), actions_.begin() + at);
-    next_norm_.Normalize(r.last_obs,
-                         {bootstrap_obs_.data() + boot_at * obs_size, r.last_obs.size()});
-    boot_at += r.num_envs;
-    next_norm_.Normalize(r.truncated_obs,
-                         {bootstrap_obs_.data() + boot_at * obs_size, r.truncated_obs.size()});
-    boot_at += r.truncated_index.size();
-    at += n;
-  }
+  next_norm_.Normalize(r.obs, {obs_.data(), rows * obs_size});
+  std::copy(r.actions.begin(), r.actions.end(), actions_.begin());
+  next_norm_.Normalize(r.last_obs, {bootstrap_obs_.data(), r.last_obs.size()});
+  next_norm_.Normalize(r.truncated_obs,
+                       {bootstrap_obs_.data() + r.num_envs * obs_size, r.truncated_obs.size()});
 
   // 2. The critic's values of every batch and bootstrap chunk, one chunk per task; the batch
   //    chunks keep their forward pass for the backward one.
@@ -156,20 +146,13 @@ A2CStats A2CLearner::Update(std::span<const Rollout> batch) {
               bootstrap_values_.begin() + b * kChunkRows);
   });
 
-  // 3. Advantages and returns per rollout (cheap: on the caller's thread).
+  // 3. Advantages and returns (cheap: on the caller's thread).
   advantages_.resize(rows);
   returns_.resize(rows);
-  at = 0;
-  boot_at = 0;
-  for (const Rollout& r : batch) {
-    const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
-    const float* boot = bootstrap_values_.data() + boot_at;
-    ComputeAdvantages(r, {values_.data() + at, n}, {boot, static_cast<size_t>(r.num_envs)},
-                      {boot + r.num_envs, r.truncated_index.size()}, options_.gamma,
-                      options_.gae_lambda, {advantages_.data() + at, n}, {returns_.data() + at, n});
-    boot_at += r.num_envs + r.truncated_index.size();
-    at += n;
-  }
+  const float* boot = bootstrap_values_.data();
+  ComputeAdvantages(r, {values_.data(), rows}, {boot, static_cast<size_t>(r.num_envs)},
+                    {boot + r.num_envs, r.truncated_index.size()}, options_.gamma,
+                    options_.gae_lambda, {advantages_.data(), rows}, {returns_.data(), rows});
   if (options_.normalize_advantage && rows > 1) {
     double mean = 0.0, sq = 0.0;
     for (float a : advantages_) mean += a;

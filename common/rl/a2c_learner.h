@@ -1,7 +1,7 @@
-// The A2C update, as Stable-Baselines3's A2C: a batch of rollouts (ordered by worker id, env
-// index) -> normaliser update -> values, GAE advantages and returns -> loss gradient ->
-// global-norm clipping -> optimizer step -> weights version + 1. Serial mode and the
-// distributed learner both call exactly this.
+// The A2C update, as Stable-Baselines3's A2C: one block of experience (serial mode's rollout,
+// or a barrier's rollouts merged in worker-id, env order) -> normaliser update -> values, GAE
+// advantages and returns -> loss gradient -> global-norm clipping -> optimizer step -> weights
+// version + 1. Serial mode and the distributed learner both call exactly this.
 #pragma once
 
 #include <cstdint>
@@ -52,12 +52,13 @@ class A2CLearner {
   ~A2CLearner();
   A2CLearner(A2CLearner&&) noexcept;
 
-  // One update from `batch`. Throws std::invalid_argument when a rollout does not fit the
-  // network (obs size, action range, array lengths); the distributed learner validates
-  // messages before. A non-finite loss, gradient or resulting weights skips the step
+  // One update from `block`. Its fit to the network (obs size, action range, array lengths)
+  // is an invariant asserted here, not a validation: a peer's message was checked when it was
+  // decoded (common/net/wire.h), and a violation throws std::invalid_argument as the
+  // programming error it is. A non-finite loss, gradient or resulting weights skips the step
   // (stats.skipped, counted in skipped_updates(), logged): the weights, the optimizer state,
   // the normaliser, the version and env_steps() stay exactly as they were.
-  A2CStats Update(std::span<const Rollout> batch);
+  A2CStats Update(const Rollout& block);
 
   const ActorCritic& net() const { return net_; }
   const RunningNorm& normalizer() const { return norm_; }

@@ -1,6 +1,7 @@
 // The wire envelope and every body: DecodeEnvelope under a worker's limits and under the
-// learner's (tight shape, learner-only bodies refused), then what each receiver does with a
-// body that passed: a rollout's shape check and copy, each route result's check and copy.
+// learner's (tight shape checked in the decode, learner-only bodies refused), then what each
+// receiver does with a body that passed: a rollout's copy and round trip, each route result's
+// check and copy.
 #include <cstddef>
 #include <cstdint>
 
@@ -51,6 +52,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   learner.max_abs_observation = 1e4;
   learner.allow_learner_bodies = false;
   dronerl::wire::Envelope at_learner;
-  if (dronerl::DecodeEnvelope(data, size, learner, &at_learner).ok()) Use(at_learner, learner);
+  // As the learner decodes a member's message: its rollouts checked against the shape it
+  // expects, so a rollout that decodes must pass that check again (Use).
+  const dronerl::RolloutShape expected{2, 5, 12, 6};
+  if (dronerl::DecodeEnvelope(data, size, learner, expected, &at_learner).ok()) {
+    if (at_learner.has_rollout() &&
+        !dronerl::CheckRollout(at_learner.rollout(), learner, expected).ok())
+      __builtin_trap();
+    Use(at_learner, learner);
+  }
   return 0;
 }

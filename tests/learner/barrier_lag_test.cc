@@ -19,9 +19,9 @@ WorkerRegistry TwoTrainers() {
   return registry;
 }
 
-Rollout OfVersion(uint64_t version) {
-  Rollout r;
-  r.policy_version = version;
+wire::Rollout OfVersion(uint64_t version) {
+  wire::Rollout r;
+  r.set_policy_version(version);
   return r;
 }
 
@@ -35,7 +35,8 @@ TEST(BarrierLag, AWorkerThatMissesTwoBarriersIsNoLongerWaitedFor) {
     EXPECT_FALSE(barrier.complete());  // waits for the silent one until the time-out
     const auto started = NoteMissedBarrier(registry, barrier.pending(), 2);
     EXPECT_EQ(started, v == 1 ? std::vector<uint32_t>{2} : std::vector<uint32_t>{});
-    (void)barrier.Take();
+    Rollout block;
+    (void)barrier.TakeMerged(&block);
   }
   const WorkerRecord& silent = *registry.Find(2);
   EXPECT_TRUE(silent.lagging);

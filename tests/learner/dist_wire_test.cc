@@ -131,6 +131,26 @@ TEST(DistWire, ChecksTheShapeTheLearnerExpects) {
   EXPECT_FALSE(CheckRollout(r, {}, {2, 3, 4, 2}).ok());  // action 2 out of [0, 2)
 }
 
+// The learner's one check happens in the decode, with the shape it expects of the sender; a
+// refused rollout stays in the envelope so the caller can tell which body it was, while an
+// envelope that never parsed comes back empty.
+TEST(DistWire, DecodeChecksARolloutAgainstTheExpectedShape) {
+  const std::string bytes = Encoded(SmallRollout());
+  wire::Envelope out;
+  EXPECT_TRUE(DecodeEnvelope(bytes.data(), bytes.size(), {}, {2, 3, 4, 3}, &out).ok());
+  const Status envs = DecodeEnvelope(bytes.data(), bytes.size(), {}, {3, 3, 4, 3}, &out);
+  EXPECT_NE(envs.message().find("rollout.num_envs 2, expected 3"), std::string::npos)
+      << envs.message();
+  EXPECT_TRUE(out.has_rollout());
+  const Status steps = DecodeEnvelope(bytes.data(), bytes.size(), {}, {2, 5, 4, 3}, &out);
+  EXPECT_NE(steps.message().find("rollout.n_steps 3, expected 5"), std::string::npos);
+  const Status action = DecodeEnvelope(bytes.data(), bytes.size(), {}, {2, 3, 4, 2}, &out);
+  EXPECT_NE(action.message().find("action space"), std::string::npos);
+  EXPECT_FALSE(DecodeEnvelope(bytes.data(), bytes.size() - 3, {}, {2, 3, 4, 3}, &out).ok());
+  EXPECT_FALSE(out.has_rollout());
+  EXPECT_EQ(out.body_case(), wire::Envelope::BODY_NOT_SET);
+}
+
 // Two collectors of 2 envs (global envs 0-1 and 2-3), merged, equal one collector of 4 envs.
 TEST(DistMerge, MergedWorkersEqualOneProcess) {
   const Config config = LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/cartpole.yaml",
@@ -151,7 +171,12 @@ TEST(DistMerge, MergedWorkersEqualOneProcess) {
     whole.Collect(learner.net(), learner.normalizer(), learner.version(), &expected);
     left.Collect(learner.net(), learner.normalizer(), learner.version(), &parts[0]);
     right.Collect(learner.net(), learner.normalizer(), learner.version(), &parts[1]);
-    MergeRollouts(parts, &merged);
+    // As the learner receives them: in wire form, merged straight into the block.
+    wire::Rollout sent[2];
+    RolloutToWire(parts[0], &sent[0]);
+    RolloutToWire(parts[1], &sent[1]);
+    const wire::Rollout* received[] = {&sent[0], &sent[1]};
+    MergeRollouts(received, &merged);
     truncations += expected.truncated_index.size();
     EXPECT_EQ(merged.obs, expected.obs);
     EXPECT_EQ(merged.actions, expected.actions);
@@ -161,15 +186,22 @@ TEST(DistMerge, MergedWorkersEqualOneProcess) {
     EXPECT_EQ(merged.truncated_index, expected.truncated_index);
     EXPECT_EQ(merged.truncated_obs, expected.truncated_obs);
     EXPECT_EQ(merged.last_obs, expected.last_obs);
-    EXPECT_EQ(merged.episodes.size(), expected.episodes.size());
-    learner.Update({&expected, 1});
+    ASSERT_EQ(merged.episodes.size(), expected.episodes.size());
+    for (size_t i = 0; i < merged.episodes.size(); ++i) {
+      EXPECT_EQ(merged.episodes[i].outcome, expected.episodes[i].outcome);
+      EXPECT_EQ(merged.episodes[i].episode_return, expected.episodes[i].episode_return);
+      EXPECT_EQ(merged.episodes[i].steps, expected.episodes[i].steps);
+    }
+    EXPECT_EQ(merged.num_envs, 4);
+    EXPECT_EQ(merged.policy_version, expected.policy_version);
+    learner.Update(expected);
   }
   EXPECT_GT(truncations, 0u);  // the re-indexing of truncations was exercised
 }
 
-Rollout OfVersion(uint64_t version) {
-  Rollout r;
-  r.policy_version = version;
+wire::Rollout OfVersion(uint64_t version) {
+  wire::Rollout r;
+  r.set_policy_version(version);
   return r;
 }
 
@@ -189,7 +221,9 @@ TEST(DistBarrier, WaitsForMembersRefusesStaleAndKeepsEarlyRollouts) {
   barrier.Drop(2);  // died
   EXPECT_TRUE(barrier.complete());
   EXPECT_EQ(barrier.Offer(7, OfVersion(3)), R::kAccepted);  // a late joiner, not waited for
-  EXPECT_EQ(barrier.Take().size(), 3u);
+  Rollout block;
+  EXPECT_EQ(barrier.TakeMerged(&block), 3u);
+  EXPECT_EQ(block.policy_version, 3u);
   EXPECT_FALSE(barrier.is_open());
   barrier.Open(4, {1}, 0);
   EXPECT_EQ(barrier.received(), 0u);  // version 3's rollouts do not carry over

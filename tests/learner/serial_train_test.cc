@@ -53,17 +53,17 @@ TEST(SerialTrainTest, ASkippedUpdateKeepsTheWeightsVersionButAdvancesTheRound) {
   r.terminated.assign(6, 0);
   r.truncated.assign(6, 0);
   r.last_obs.assign(static_cast<size_t>(2 * r.obs_size), 0.25f);
-  session.Update({&r, 1});
+  session.Update(r);
   ASSERT_EQ(session.learner().version(), 1u);
   ASSERT_EQ(session.version(), 1u);
   Rollout bad = r;
   bad.rewards[2] = std::numeric_limits<float>::quiet_NaN();
-  session.Update({&bad, 1});
+  session.Update(bad);
   EXPECT_EQ(session.skipped_updates(), 1);
   EXPECT_EQ(session.learner().version(), 1u);  // the weights did not change
   EXPECT_EQ(session.version(), 2u);            // the next round's broadcast is new
   EXPECT_EQ(session.weights().version(), 2u);
-  session.Update({&r, 1});
+  session.Update(r);
   EXPECT_EQ(session.learner().version(), 2u);
   EXPECT_EQ(session.version(), 3u);
 }

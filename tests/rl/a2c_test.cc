@@ -159,7 +159,7 @@ TEST(A2CLearnerTest, DeterministicAndImproves) {
   A2CLearner a(net, a2c, shape, 7, 1000), b(net, a2c, shape, 7, 1000);
   const Rollout r = RandomRollout(4, 5, 3, 4, 1);
   for (int i = 0; i < 5; ++i) {
-    const A2CStats sa = a.Update({&r, 1}), sb = b.Update({&r, 1});
+    const A2CStats sa = a.Update(r), sb = b.Update(r);
     EXPECT_FALSE(sa.skipped);
     EXPECT_EQ(sa.policy_loss, sb.policy_loss);
     EXPECT_GT(sa.grad_norm, 0.0);
@@ -186,10 +186,10 @@ TEST(A2CLearnerTest, AnyThreadCountGivesTheSameBitsAsOneThread) {
   for (int i = 0; i < 30; ++i) {
     // 90 envs x 7 steps = 630 rows: 9 full chunks and one of 54; 90+ bootstrap rows.
     const Rollout r = RandomRollout(90, 7, 5, 4, 20 + i);
-    const A2CStats serial = learners[0].Update({&r, 1});
+    const A2CStats serial = learners[0].Update(r);
     ASSERT_FALSE(serial.skipped);
     for (size_t t = 1; t < learners.size(); ++t) {
-      const A2CStats s = learners[t].Update({&r, 1});
+      const A2CStats s = learners[t].Update(r);
       EXPECT_EQ(serial.policy_loss, s.policy_loss) << t + 1 << " threads";
       EXPECT_EQ(serial.value_loss, s.value_loss) << t + 1 << " threads";
       EXPECT_EQ(serial.entropy, s.entropy) << t + 1 << " threads";
@@ -254,7 +254,7 @@ TEST(A2CLearnerTest, ChunkedUpdateFollowsTheWholeBatchGradient) {
   r.truncated.assign(r.truncated.size(), 0);
   r.truncated_index.clear();
   r.truncated_obs.clear();
-  const A2CStats stats = learner.Update({&r, 1});
+  const A2CStats stats = learner.Update(r);
   // The same loss by hand: advantages from the critic's values, then one gradient.
   Eigen::Map<const MatrixRM> obs(r.obs.data(), 150, 5);
   Eigen::VectorXf values, last;
@@ -352,9 +352,9 @@ TEST(A2CLearnerTest, FitsTheValuesOfAFixedBatch) {
   episodes.truncated_obs.clear();
   episodes.terminated.assign(20, 0);
   for (int e = 0; e < 4; ++e) episodes.terminated[4 * 4 + e] = 1;
-  const double first = learner.Update({&episodes, 1}).value_loss;
+  const double first = learner.Update(episodes).value_loss;
   double last = first;
-  for (int i = 0; i < 300; ++i) last = learner.Update({&episodes, 1}).value_loss;
+  for (int i = 0; i < 300; ++i) last = learner.Update(episodes).value_loss;
   EXPECT_LT(last, 0.2 * first);
 }
 
@@ -368,8 +368,8 @@ TEST(A2CLearnerTest, NonFiniteRewardSkipsTheUpdateAndTouchesNothing) {
   A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000, 2);
   A2CLearner clean(net, a2c, ShapeFor(net, 3, 4), 7, 1000, 2);
   const Rollout good = RandomRollout(2, 5, 3, 4, 1);
-  ASSERT_FALSE(learner.Update({&good, 1}).skipped);
-  ASSERT_FALSE(clean.Update({&good, 1}).skipped);
+  ASSERT_FALSE(learner.Update(good).skipped);
+  ASSERT_FALSE(clean.Update(good).skipped);
   Rollout bad = RandomRollout(2, 5, 3, 4, 2);
   for (float& o : bad.obs) o += 50.0f;  // would move the normaliser a long way
   bad.rewards[3] = std::numeric_limits<float>::quiet_NaN();
@@ -380,7 +380,7 @@ TEST(A2CLearnerTest, NonFiniteRewardSkipsTheUpdateAndTouchesNothing) {
   const RunningNorm norm = learner.normalizer();
   const uint64_t version = learner.version();
   const int64_t env_steps = learner.env_steps();
-  const A2CStats stats = learner.Update({&bad, 1});
+  const A2CStats stats = learner.Update(bad);
   EXPECT_TRUE(stats.skipped);
   EXPECT_EQ(learner.skipped_updates(), 1);
   EXPECT_TRUE(std::equal(params.begin(), params.end(), learner.net().params().begin()));
@@ -392,8 +392,8 @@ TEST(A2CLearnerTest, NonFiniteRewardSkipsTheUpdateAndTouchesNothing) {
   EXPECT_EQ(learner.env_steps(), env_steps);
   EXPECT_TRUE(learner.net().AllFinite());
   const Rollout next = RandomRollout(2, 5, 3, 4, 3);
-  ASSERT_FALSE(learner.Update({&next, 1}).skipped);
-  ASSERT_FALSE(clean.Update({&next, 1}).skipped);
+  ASSERT_FALSE(learner.Update(next).skipped);
+  ASSERT_FALSE(clean.Update(next).skipped);
   EXPECT_TRUE(std::equal(clean.net().params().begin(), clean.net().params().end(),
                          learner.net().params().begin()));
   EXPECT_EQ(clean.normalizer(), learner.normalizer());
@@ -405,10 +405,10 @@ TEST(A2CLearnerTest, RolloutThatDoesNotFitIsRefused) {
   A2COptions a2c;
   A2CLearner learner(net, a2c, ShapeFor(net, 3, 4), 7, 1000);
   Rollout wrong_obs = RandomRollout(2, 5, 4, 4, 3);
-  EXPECT_THROW(learner.Update({&wrong_obs, 1}), std::invalid_argument);
+  EXPECT_THROW(learner.Update(wrong_obs), std::invalid_argument);
   Rollout wrong_action = RandomRollout(2, 5, 3, 4, 3);
   wrong_action.actions[0] = 4;
-  EXPECT_THROW(learner.Update({&wrong_action, 1}), std::invalid_argument);
+  EXPECT_THROW(learner.Update(wrong_action), std::invalid_argument);
 }
 
 }  // namespace
