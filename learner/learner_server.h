@@ -1,24 +1,26 @@
-// The learner process's event loop: control ROUTER (hello, heartbeats, rollouts, weights
-// requests, evaluation jobs and task results: learner/pool_evaluation.h) -> membership + rollout
-// barrier -> TrainingSession update -> weights PUB; the status REP answers "status" with JSON at
-// any time. Everything runs on the caller's thread.
+// The learner process: binds its sockets and runs one event loop on the caller's thread. Data
+// flow: control ROUTER -> ControlDispatcher (learner/control_dispatcher.h: decode, sender,
+// body) -> membership, evaluation jobs (learner/pool_evaluation.h) and the TrainingLoop
+// (learner/training_loop.h: barrier -> merged block -> TrainingSession update -> weights PUB);
+// the status REP answers "status" with JSON (learner/status_builder.h) at any time. This file
+// holds the socket set-up, the heartbeats and the stop / drain / serve state machine.
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <memory>
-#include <set>
 #include <string>
 #include <string_view>
-#include <vector>
 #include <zmq.hpp>
 
 #include "common/config/config.h"
 #include "common/net/socket_security.h"
 #include "common/net/wire.h"
+#include "learner/control_dispatcher.h"
+#include "learner/learner_clock.h"
 #include "learner/metrics_server.h"
 #include "learner/pool_evaluation.h"
-#include "learner/rollout_barrier.h"
+#include "learner/status_builder.h"
+#include "learner/training_loop.h"
 #include "learner/training_session.h"
 #include "learner/worker_registry.h"
 
@@ -31,16 +33,7 @@ struct LearnerEndpoints {
   std::string metrics;  // http://HOST:PORT/metrics, "" when cluster.metrics_port is -1
 };
 
-// Where the learner is, as status reports it.
-enum class LearnerState {
-  kWaitingForWorkers,  // before the first barrier has enough live training workers
-  kTraining,
-  kServing,  // training is over; evaluation jobs only (cluster.serve_after_training)
-  kDone,
-};
-const char* LearnerStateName(LearnerState state);  // "waiting_for_workers", "training", ...
-
-class LearnerServer {
+class LearnerServer : private ControlHandlers {
  public:
   // Creates (or, with `resume`, continues) the run in `run_dir`, binds the three sockets on
   // cluster.bind_host and the configured ports, and writes RUN_DIR/endpoints.json and
@@ -60,34 +53,36 @@ class LearnerServer {
   wire::StatusReport StatusMessage() const;
 
   // The answer to one status-socket request: the JSON for "status", else a JSON error.
-  std::string StatusReply(std::string_view request) const;
+  std::string StatusReply(std::string_view request) const override;
 
  private:
-  int64_t NowMs() const;
+  // Where the run is beyond training: the loop tells waiting from training before kServing.
+  enum class Stage { kTraining, kServing, kDone };
+  LearnerState State() const;
   int FailClosed();  // the ZAP handler stopped: close every socket, checkpoint, return 3
-  void HandleControl();
   void HandleStatus();
-  void OnHello(const std::string& routing_id, const wire::Hello& hello, const std::string& key);
-  RolloutShape ExpectedRollout(const WorkerRecord& worker) const;  // what its rollouts must be
-  void OnRollout(WorkerRecord& worker, wire::Rollout&& rollout);
-  void SendTo(const std::string& routing_id, wire::Envelope& envelope);
-  void SendWeightsTo(const std::string& routing_id);
-  void EncodeWeights();  // weights_message_ from the session's current version
-  void PublishWeights();
   void SendHeartbeats();
   void DropSilentWorkers();
-  void AdvanceBarrier();
-  void StartDueCheck();  // the periodic check, once due and the previous one has landed
-  void CountBadMessage(const std::string& peer, const std::string& problem);
-  double WallS() const;
+
+  // ControlHandlers: what the control dispatcher hands on.
+  void OnHello(const std::string& identity, const wire::Hello& hello,
+               const std::string& key) override;
+  void OnEvalJob(const std::string& identity, const wire::EvalJob& job) override;
+  RolloutShape ExpectedRollout(const WorkerRecord& member) const override;
+  void OnRollout(WorkerRecord& member, wire::Rollout&& rollout) override;
+  void OnWeightsRequest(const std::string& identity) override;
+  Status OnTaskResult(const WorkerRecord& member, const wire::TaskResult& result) override;
 
   Config config_;
   TrainingSession session_;
   std::string run_dir_;
   WireLimits limits_;
   WorkerRegistry registry_;
-  RolloutBarrier barrier_;
+  LearnerClock clock_;
+  // Built once the sockets are (they hold references to them), torn down after them.
+  std::unique_ptr<ControlDispatcher> dispatcher_;
   std::unique_ptr<PoolEvaluation> pool_eval_;  // evaluation jobs and periodic evaluation
+  std::unique_ptr<TrainingLoop> loop_;
 
   zmq::context_t context_;
   LearnerSecurity security_;  // before the sockets: its ZAP handler must outlive them
@@ -96,32 +91,10 @@ class LearnerServer {
   zmq::socket_t status_;
   LearnerEndpoints endpoints_;
   std::unique_ptr<MetricsServer> metrics_;  // its own thread; fed a status snapshot
-  // The encoded Weights envelope of the current version, shared with libzmq while it sends.
-  std::shared_ptr<const std::string> weights_message_;
 
-  std::chrono::steady_clock::time_point start_;
   int64_t next_heartbeat_ms_ = 0;
   double check_drain_deadline_s_ = 0.0;  // training is over: the last check lands by then
-  bool updated_ = false;  // this process has done an update (min_workers applies before)
-  LearnerState state_ = LearnerState::kWaitingForWorkers;
-  uint32_t bad_messages_ = 0;
-  std::set<std::string> logged_peers_;  // peers whose bad message was logged already
-  Rollout block_;                       // the barrier's rollouts merged, reused
-  std::vector<zmq::message_t> frames_;
-  // Iteration time split (status iteration_us): sums over the current window, the last
-  // window's means.
-  struct TimeSplit {
-    double waiting = 0, collect = 0, update = 0, publish = 0;
-    int64_t iterations = 0, rollouts = 0;
-  };
-  TimeSplit split_sums_;
-  wire::IterationTimes split_means_;
-  int64_t barrier_opened_us_ = 0;
-  int64_t NowUs() const;
-  // steps/s over a sliding window of about two seconds
-  double rate_window_start_s_ = 0.0;
-  int64_t rate_window_steps_ = 0;
-  double steps_per_sec_ = 0.0;
+  Stage stage_ = Stage::kTraining;
 };
 
 }  // namespace dronerl
