@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 
+#include "common/base/cli_table.h"
 #include "common/base/stop_signal.h"
 #include "common/config/config.h"
 #include "learner/learner_server.h"
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "override a field: section.key=value (repeatable)");
   app.add_option("--run-dir", run_dir, "run directory (metrics, checkpoints, endpoints.json)");
   app.add_flag("--resume", resume, "continue from the newest good checkpoint in --run-dir");
+  dronerl::AddCliTableFlag(app);
   CLI11_PARSE(app, argc, argv);
   const std::atomic<bool>& stop = dronerl::InstallStopSignals();
   try {

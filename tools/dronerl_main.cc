@@ -3,6 +3,7 @@
 
 #include <exception>
 
+#include "common/base/cli_table.h"
 #include "common/config/config_fields.h"
 #include "tools/commands.h"
 
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   dronerl::AddKeygenCommand(app, &exit_code);
   dronerl::AddConfigCommand(app, &exit_code);
   dronerl::AddExportCommand(app, &exit_code);
+  dronerl::AddCliTableFlag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 
+#include "common/base/cli_table.h"
 #include "common/base/stop_signal.h"
 #include "common/net/socket_security.h"
 #include "common/net/zmq_sockets.h"
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
                  "the learner's CURVE public key file (security on: with --secret-key)");
   app.add_option("--secret-key", keys.secret_key_file,
                  "this worker's CURVE secret key file; its public key must be on the allow-list");
+  dronerl::AddCliTableFlag(app);
   CLI11_PARSE(app, argc, argv);
   options.role = role == "train"  ? dronerl::wire::ROLE_TRAIN
                  : role == "eval" ? dronerl::wire::ROLE_EVAL
