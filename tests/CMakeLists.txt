@@ -38,3 +38,10 @@ endif()
 add_test(NAME LayoutCheckTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(LayoutCheckTest PROPERTIES TIMEOUT 60)
+
+# Every command README.md and docs/ show is checked against the programs' own option tables
+# (their hidden --print-cli-table), and the check itself is tested on planted faults.
+add_test(NAME DocCommandsTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_commands_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(DocCommandsTest PROPERTIES TIMEOUT 60)
