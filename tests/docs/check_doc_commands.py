@@ -10,7 +10,8 @@ options, whether each takes a value, its positionals and its subcommands. Comman
 fenced code blocks (untagged or sh/bash/shell/console) and from inline `code` that starts with a
 program name, then walked like CLI11 parses them: a word that names a subcommand descends into it,
 a flag must be one of the current command's options, a value follows an option that takes one.
-Also checked: every `bash deploy/X.sh` and `configs/X.yaml` the docs name exists.
+Also checked: every `bash deploy/X.sh` and `configs/X.yaml` the docs name exists, and every
+relative link [text](path#anchor) leads to a file (and a heading of it) that exists.
 
 Notation the docs use and this reads: `\\` line continuations; `[--opt V]`, `(a | b)`, `...` for
 optional, alternative and repeated parts; `--agent policy|astar` (alternatives of a value) and
@@ -206,6 +207,30 @@ def check_paths(text, root, where, problems):
             problems.append(f"{where}: {match.group(1)} does not exist")
 
 
+def slug(heading):
+    """GitHub's anchor of a heading: lower case, punctuation dropped, spaces to hyphens."""
+    text = re.sub(r"[`*_\\]", "", heading.strip().lower())
+    return re.sub(r"[^\w\- ]", "", text).replace(" ", "-")
+
+
+def anchors(path):
+    text = re.sub(r"```.*?```", "", open(path, encoding="utf-8").read(), flags=re.S)
+    return {slug(m.group(1)) for m in re.finditer(r"^#+\s+(.+)$", text, re.M)}
+
+
+def check_links(path, text, where, problems):
+    for match in re.finditer(r"\]\(([^)\s]+)\)", text):
+        target = match.group(1)
+        if re.match(r"^[a-z]+:", target):
+            continue  # http:, https:, mailto:
+        file, _, anchor = target.partition("#")
+        full = os.path.normpath(os.path.join(os.path.dirname(path), file)) if file else path
+        if not os.path.exists(full):
+            problems.append(f"{where}: the link {target} leads to no file")
+        elif anchor and full.endswith(".md") and anchor not in anchors(full):
+            problems.append(f"{where}: the link {target} names no heading of {file or 'this page'}")
+
+
 def main(argv):
     if len(argv) < 3:
         print(__doc__, file=sys.stderr)
@@ -221,6 +246,7 @@ def main(argv):
         shown = os.path.relpath(path, root) if path.startswith(root) else path
         for number, line in enumerate(open(path, encoding="utf-8").read().split("\n"), 1):
             check_paths(line, root, f"{shown}:{number}", problems)
+            check_links(path, line, f"{shown}:{number}", problems)
         for number, command in extract(path):
             for words in segments(split_words(command)):
                 check_command(words, tables, f"{shown}:{number}", problems)

@@ -2,10 +2,11 @@
 # The commands README.md, docs/ and deploy/*/README.md show fit the programs' own option tables
 # (tests/docs/check_doc_commands.py), and the check fails, naming file, line and word, on a
 # page with one planted fault at a time: a misspelt flag, a misspelt subcommand, a flag of
-# another subcommand, a misspelt worker flag, a script and a config that do not exist.
+# another subcommand, a misspelt worker or learner flag, a stray word, a script and a config
+# that do not exist, a link to no file and a link to no heading.
 # Usage: check_doc_commands_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
-src=${1:?usage: check_doc_commands_test.sh SOURCE_DIR BIN_DIR}
+src=$(cd "${1:?usage: check_doc_commands_test.sh SOURCE_DIR BIN_DIR}" && pwd)
 bin=${2:?usage: check_doc_commands_test.sh SOURCE_DIR BIN_DIR}
 check=(python3 "$src/tests/docs/check_doc_commands.py" "$src" "$bin")
 scratch=$(mktemp -d)
@@ -91,4 +92,6 @@ plant missing-script 'Run `bash deploy/run-everything.sh` first.' \
   'deploy/run-everything.sh does not exist'
 plant missing-config $'```sh\ndronerl train --serial --config configs/smok.yaml\n```' \
   'configs/smok.yaml does not exist'
+plant broken-link 'See [the task](docs/tsk.md).' 'the link docs/tsk.md leads to no file'
+plant broken-anchor "See [A*]($src/docs/task.md#a-star)." 'names no heading of'
 echo "ok: every planted fault is caught"
