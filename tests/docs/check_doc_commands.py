@@ -166,12 +166,12 @@ def check_command(words, tables, where, problems):
                 continue
         if word.startswith("-") and not re.match(r"^-\d", word):
             for flag in word.split("|"):
-                name, has_value = (flag.split("=", 1) + [None])[:2] if "=" in flag else (flag, None)
+                name, equals, _ = flag.partition("=")  # --set=a.b=1: the value is inline
                 if name not in node["options"]:
                     problems.append(f"{where}: `{program}{' ' + path if path else ''}` has no "
                                     f"option {name}")
                     continue
-                expect_value = node["options"][name] and has_value is None
+                expect_value = node["options"][name] and not equals
             continue
         if node["subcommands"]:
             choices = word.split("|")
