@@ -7,7 +7,7 @@
 # eval`: this actor's greedy action is unreliable (one seed of two reached 34 % greedy,
 # 79 % sampled). Three seeds at the default budget: 78.8 % on the default town, 72.3 % pooled
 # and 61.4 % in the worst of held-out towns 1000000-1000009, against 73.5 / 70.4 / 57.8 for
-# configs/default.yaml (README: "Harder worlds"). Trains on town 1 only.
+# configs/default.yaml (docs/results/asymmetric-actor-critic.md). Trains on town 1 only.
 env:
   kind: drone
   sensors:

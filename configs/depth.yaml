@@ -5,7 +5,7 @@
 # bottom, then depth[0,0] .. depth[3,15] (`dronerl config --config configs/depth.yaml` prints
 # the layout). The grid's rays are cast by geometry against the town's exact shapes
 # (common/sim/ray_caster.h, ~0.13 us a ray against Bullet's ~1.4 us), so this env steps at
-# about 130,000 steps/s on one core, against ~450,000 for the default (README: performance).
+# about 130,000 steps/s on one core, against ~450,000 for the default (docs/performance.md).
 # Trains on town 1 only (town seeds >= 1,000,000 are held out).
 env:
   kind: drone

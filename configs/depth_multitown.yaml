@@ -2,8 +2,8 @@
 # paper's two range sensors, trained on 200 towns (seeds 1-200, 1,000 training routes each,
 # one town drawn per episode) with 64 envs for 40M env steps, twice the default budget.
 # Measured here (serial, 3 training seeds, best.pb on held-out towns 1000000-1000009, 1,000
-# eval routes each): 89.0 % reached pooled, 84.0 % in the worst town (README: "Harder
-# worlds"). About 12-14 min of training on this 2-core machine.
+# eval routes each): 89.0 % reached pooled, 84.0 % in the worst town (docs/results/
+# depth-grid.md). About 12-14 min of training on this 2-core machine.
 # Town seeds >= 1,000,000 are held out: training refuses them.
 env:
   kind: drone

@@ -32,4 +32,4 @@ eval:
   routes_during_training: 200
   astar:
     map_decay_s: 3.0           # forget a LiDAR hit seen empty and not hit again for 3 s
-    evade_m: 3.0               # back away from the nearest hit inside 3 m (see README)
+    evade_m: 3.0               # back away from the nearest hit inside 3 m (docs/results/harder-worlds.md)

@@ -98,7 +98,7 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
   h << "/* dronerl policy, exported by `dronerl export --format c` from " << origin << ".\n"
     << " * Network: " << shape.ToString() << ", policy version " << policy.version << ".\n"
     << " * C99, float only, no allocation, nothing beyond <math.h>; observation normaliser\n"
-    << " * folded in (pass raw observations, in the order of the dronerl README"
+    << " * folded in (pass raw observations, in the order of dronerl's docs/task.md"
     << (obs != shape.obs_size ? ", the first " + std::to_string(obs) + " floats only" : "")
     << ").\n"
     << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"

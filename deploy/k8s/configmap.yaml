@@ -26,5 +26,5 @@ data:
       server_secret_key_file: /etc/dronerl/keys/learner.secret
       server_public_key_file: /etc/dronerl/keys/learner.public
       allowed_keys_file: /etc/dronerl/keys/allowed_keys
-      # Status through the Service needs an allowed key (the operator's); see the README.
+      # Status through the Service needs an allowed key (the operator's); see docs/operations.md.
       allow_loopback_status: false

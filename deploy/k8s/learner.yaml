@@ -28,7 +28,7 @@ spec:
       labels: {app.kubernetes.io/name: dronerl, app.kubernetes.io/component: learner}
       # Prometheus's Kubernetes discovery scrapes GET /metrics here. The learner serves it on
       # cluster.metrics_port, on loopback while security is on unless cluster.metrics_bind_host
-      # says otherwise (README, "Prometheus metrics").
+      # says otherwise (docs/operations.md, "Prometheus metrics").
       annotations:
         prometheus.io/scrape: "true"
         prometheus.io/port: "9464"

@@ -1,5 +1,5 @@
 # CURVE keys. Do not fill this file in by hand and commit it: create the Secret from the key
-# files written by `dronerl keygen` (see the README's cluster section):
+# files written by `dronerl keygen` (see docs/operations.md, "Keys"):
 #   kubectl create secret generic dronerl-keys --from-file=learner.secret=keys/learner.secret \
 #     --from-file=learner.public=keys/learner.public --from-file=worker.secret=keys/worker.secret \
 #     --from-file=allowed_keys=keys/allowed_keys

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Trains a small PyTorch actor-critic (A2C) on dronerl.VectorEnv: the README's example.
+"""Trains a small PyTorch actor-critic (A2C) on dronerl.VectorEnv: docs/python.md's example.
 
     PYTHONPATH=build/python python3 python/examples/train_torch.py --steps 100000
 

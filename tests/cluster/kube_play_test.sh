@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ClusterKubePlayTest: `podman kube play` runs the manifests that `kubectl kustomize deploy/k8s`
 # renders (offline), with only the image name (this tree's image, built here) and the worker
-# replicas (2) changed, and the dronerl-keys Secret made as the README says (`kubectl create
+# replicas (2) changed, and the dronerl-keys Secret made as docs/operations.md says (`kubectl create
 # secret generic ... --dry-run=client -o yaml`). The learner pod and both worker pods come up
 # and train; then a second play of the worker Deployment adds a replica, which joins the running
 # learner (kubectl scale's growth); SIGTERM stops every pod, every container exits 0, and the

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Asks a dronerl learner for its status once, the Lazy Pirate way: one REQ, a time-out, no
 retry on the same socket. Prints the JSON and exits 0, or exits 1 when no answer came.
-The README's "any ZeroMQ client" in a few lines; the tests use it beside `dronerl status`.
+docs/operations.md's "any ZeroMQ client" in a few lines; the tests use it beside `dronerl status`.
 
     status_probe.py ENDPOINT_OR_RUN_DIR [TIMEOUT_MS]
 """

@@ -10,7 +10,7 @@ foreach(t ${py_tests})
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${py_env}" TIMEOUT 300)
 endforeach()
-# The README's PyTorch example with a tiny budget; skipped (77) where python3-torch is absent.
+# docs/python.md's PyTorch example with a tiny budget; skipped (77) where python3-torch is absent.
 add_test(NAME Python.train_torch_example
          COMMAND ${DRONERL_PYTHON} ${PROJECT_SOURCE_DIR}/python/examples/train_torch.py
                  --steps 6000 --envs 8 --config ${PROJECT_SOURCE_DIR}/configs/smoke.yaml --check)
