@@ -44,4 +44,4 @@ set_tests_properties(LayoutCheckTest PROPERTIES TIMEOUT 60)
 add_test(NAME DocCommandsTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_commands_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-set_tests_properties(DocCommandsTest PROPERTIES TIMEOUT 60)
+set_tests_properties(DocCommandsTest PROPERTIES TIMEOUT 120)

@@ -22,7 +22,7 @@ import json, sys
 commands = json.load(sys.stdin)["commands"]
 assert "train" in commands[""]["subcommands"] and commands["train"]["options"]["--config"]
 assert "bench chaos" in commands and commands["bench env"]["options"]["--json"] is False
-' || { echo "FAIL: dronerl'"'"'s table lacks train --config, bench chaos or bench env --json"; exit 1; }
+' || { echo "FAIL: the table of dronerl lacks train --config, bench chaos or bench env --json"; exit 1; }
 if "$bin/dronerl" --help | grep -q print-cli-table; then
   echo "FAIL: --print-cli-table shows in --help (it belongs to the hidden group)"
   exit 1
@@ -30,6 +30,16 @@ fi
 
 "${check[@]}" || { echo "FAIL: README.md or docs/ show a command the programs do not have"; exit 1; }
 echo "ok: every command of README.md and docs/ fits"
+
+# The planted pages are checked against the same tables, printed once: a bin folder whose
+# programs print the saved table keeps each run from starting the three real programs again.
+mkdir -p "$scratch/bin"
+for program in dronerl dronerl-learner dronerl-worker; do
+  "$bin/$program" --print-cli-table >"$scratch/bin/$program.json"
+  printf '#!/bin/sh\ncat "%s"\n' "$scratch/bin/$program.json" >"$scratch/bin/$program"
+  chmod +x "$scratch/bin/$program"
+done
+check=(python3 "$src/tests/docs/check_doc_commands.py" "$src" "$scratch/bin")
 
 # plant NAME MARKDOWN EXPECTED: the check must fail on a page holding MARKDOWN and name
 # EXPECTED (file:line and the offending word).
