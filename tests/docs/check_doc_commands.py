@@ -11,7 +11,8 @@ fenced code blocks (untagged or sh/bash/shell/console) and from inline `code` th
 program name, then walked like CLI11 parses them: a word that names a subcommand descends into it,
 a flag must be one of the current command's options, a value follows an option that takes one.
 Also checked: every `bash deploy/X.sh` and `configs/X.yaml` the docs name exists, and every
-relative link [text](path#anchor) leads to a file (and a heading of it) that exists.
+relative link [text](path#anchor) leads to a file (and a heading of it) that exists, and (with
+no FILE given) that README.md links every page of docs/.
 
 Notation the docs use and this reads: `\\` line continuations; `[--opt V]`, `(a | b)`, `...` for
 optional, alternative and repeated parts; `--agent policy|astar` (alternatives of a value) and
@@ -252,6 +253,13 @@ def main(argv):
                 check_command(words, tables, f"{shown}:{number}", problems)
                 first = next((w for w in words if not ENV_PREFIX.match(w)), "")
                 commands += program_of(first) is not None
+    if not argv[3:]:
+        # The README is the way in: every page of docs/ is linked from it.
+        readme = open(os.path.join(root, "README.md"), encoding="utf-8").read()
+        for page in files:
+            relative = os.path.relpath(page, root)
+            if relative.startswith("docs" + os.sep) and f"]({relative}" not in readme:
+                problems.append(f"README.md: no link to {relative}")
     for problem in problems:
         print(problem)
     print(f"check_doc_commands: {commands} commands in {len(files)} files, "

@@ -3,7 +3,8 @@
 # (tests/docs/check_doc_commands.py), and the check fails, naming file, line and word, on a
 # page with one planted fault at a time: a misspelt flag, a misspelt subcommand, a flag of
 # another subcommand, a misspelt worker or learner flag, a stray word, a script and a config
-# that do not exist, a link to no file and a link to no heading.
+# that do not exist, a link to no file, a link to no heading, a docs/ page the README does not
+# link.
 # Usage: check_doc_commands_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src=$(cd "${1:?usage: check_doc_commands_test.sh SOURCE_DIR BIN_DIR}" && pwd)
@@ -104,4 +105,13 @@ plant missing-config $'```sh\ndronerl train --serial --config configs/smok.yaml\
   'configs/smok.yaml does not exist'
 plant broken-link 'See [the task](docs/tsk.md).' 'the link docs/tsk.md leads to no file'
 plant broken-anchor "See [A*]($src/docs/task.md#a-star)." 'names no heading of'
+# A page of docs/ that the README does not link.
+mkdir -p "$scratch/tree"
+cp -r "$src/README.md" "$src/docs" "$src/configs" "$src/deploy" "$scratch/tree/"
+echo '# A new study' >"$scratch/tree/docs/results/unlinked-study.md"
+out=$(python3 "$src/tests/docs/check_doc_commands.py" "$scratch/tree" "$scratch/bin" 2>&1) &&
+  { echo "FAIL: a page the README does not link was not caught"; exit 1; }
+grep -qF 'README.md: no link to docs/results/unlinked-study.md' <<<"$out" ||
+  { echo "FAIL: the unlinked page is not named:"; echo "$out"; exit 1; }
+echo "ok: caught a docs/ page the README does not link"
 echo "ok: every planted fault is caught"
