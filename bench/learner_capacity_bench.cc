@@ -156,10 +156,11 @@ void Profile(const Config& config, const std::vector<wire::Envelope>& prepared, 
     wire::Envelope e = prepared[p % prepared.size()];
     messages.push_back(EncodeEnvelope(e));
   }
-  // As the learner holds them: each decoded rollout moved out of its envelope, then merged.
-  std::vector<wire::Rollout> batch(peers);
-  std::vector<const wire::Rollout*> parts;
-  for (const wire::Rollout& r : batch) parts.push_back(&r);
+  // As the learner holds them: each rollout as decoded (checked against the shape in the
+  // decode), then merged straight from the messages. One envelope per peer, decoded into
+  // afresh each iteration, as the learner's barrier holds one message per member.
+  std::vector<wire::Envelope> received(peers);
+  std::vector<const wire::Rollout*> parts(peers);
   Rollout merged;
   double decode = 0, merge = 0, update = 0, encode = 0;
   int iterations = 0;
@@ -167,10 +168,10 @@ void Profile(const Config& config, const std::vector<wire::Envelope>& prepared, 
   while (Since(start) < 2.0 || iterations < 3) {
     auto t = Clock::now();
     for (int p = 0; p < peers; ++p) {
-      wire::Envelope e;
-      if (!DecodeEnvelope(messages[p].data(), messages[p].size(), limits, rollout_shape, &e).ok())
-        throw std::runtime_error("prepared rollout failed its checks");
-      batch[p] = std::move(*e.mutable_rollout());
+      const Status decoded = DecodeEnvelope(messages[p].data(), messages[p].size(), limits,
+                                            rollout_shape, &received[p]);
+      if (!decoded.ok()) throw std::runtime_error("prepared rollout failed its checks");
+      parts[p] = &received[p].rollout();
     }
     decode += Since(t);
     t = Clock::now();
