@@ -37,7 +37,8 @@ if(DRONERL_PYTHON)
 endif()
 
 # The layout's dependency rule is checked, and the checker itself is tested on planted faults
-# (some 35 runs of the checker, a fraction of a second each on an idle machine).
+# (some 35 runs of the checker, a fraction of a second each on an idle machine, most of it
+# Python's start; a loaded shared machine can stretch that to minutes).
 add_test(NAME LayoutCheckTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(LayoutCheckTest PROPERTIES TIMEOUT 240)
+set_tests_properties(LayoutCheckTest PROPERTIES TIMEOUT 600)
