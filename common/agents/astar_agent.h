@@ -43,7 +43,7 @@ struct AStarRouteResult {
 };
 
 // One agent per thread; it reuses its map, planner and scan buffers across routes. A
-// RouteAgent, so FlyRoutes (common/route_eval.h) and `dronerl eval --agent astar` run it.
+// RouteAgent, so FlyRoutes (common/agents/route_eval.h) and `dronerl eval --agent astar` run it.
 class AStarAgent : public RouteAgent {
  public:
   // `world` fixes the grid's extent; the drone's limits come from its options.

@@ -18,7 +18,7 @@ struct RouteResult {
   double path_length_m = 0.0;
   int steps = 0;
   double episode_return = 0.0;
-  // SPL's reference: the known-map shortest path (common/known_town_grid.h); < 0 when unknown.
+  // SPL's reference: the known-map shortest path (common/agents/known_town_grid.h); < 0 when unknown.
   double reference_length_m = -1.0;
   // The A* agent's planner: searches (the first plan included), re-plans and search times.
   int plans = 0;

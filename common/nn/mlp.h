@@ -59,7 +59,7 @@ class Mlp {
                Cache* cache = nullptr) const;
 
   // Inference: y = f(x) row by row, each row's result independent of the others bit for bit
-  // (common/affine_rows.h). x [rows][in] with row stride ldx; y [rows][out] contiguous.
+  // (common/nn/affine_rows.h). x [rows][in] with row stride ldx; y [rows][out] contiguous.
   void InferRows(std::span<const float> params, const float* x, size_t ldx, int rows,
                  float* y) const;
 
