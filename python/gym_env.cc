@@ -32,22 +32,19 @@ ObservationBounds GymEnv::bounds() const {
   return b;
 }
 
-// splitmix64: every episode seed a fresh 64-bit draw of one stream.
+// Every episode seed a fresh 64-bit draw of one SplitMix64 stream.
 uint64_t GymEnv::NextEpisodeSeed() {
   if (!seeded_) {
     std::random_device entropy;
-    rng_state_ = (static_cast<uint64_t>(entropy()) << 32) ^ entropy();
+    episode_seeds_ = SplitMix64((static_cast<uint64_t>(entropy()) << 32) ^ entropy());
     seeded_ = true;
   }
-  uint64_t z = (rng_state_ += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return episode_seeds_.Next();
 }
 
 void GymEnv::Reset(std::optional<uint64_t> seed, const RouteChoice* route, std::span<float> obs) {
   if (seed) {
-    rng_state_ = *seed;
+    episode_seeds_ = SplitMix64(*seed);
     seeded_ = true;
   }
   if (route == nullptr) {

@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 
+#include "common/base/split_mix64.h"
 #include "common/config/config.h"
 #include "common/sim/drone_env.h"
 #include "common/sim/env.h"
@@ -58,7 +59,7 @@ class GymEnv {
   Config config_;
   std::unique_ptr<Env> env_;
   DroneEnv* drone_ = nullptr;  // env_ when it is the drone, else null
-  uint64_t rng_state_ = 0;
+  SplitMix64 episode_seeds_;
   bool seeded_ = false;
   bool running_ = false;
 };

@@ -5,16 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/base/split_mix64.h"
+
 namespace dronerl {
 namespace {
 
-// SplitMix64: spreads nearby episode seeds over the route set and the noise streams.
-uint64_t Mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+// SplitMix64's hash: spreads nearby episode seeds over the route set and the noise streams.
+uint64_t Mix(uint64_t x) { return SplitMix64::Hash(x); }
 
 // A range sensor's noise stream tag: its name's first 8 bytes packed big-endian (so "front" and
 // "bottom" keep the paper suite's streams), the next 8 mixed in.

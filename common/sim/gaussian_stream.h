@@ -6,13 +6,15 @@
 #include <cmath>
 #include <cstdint>
 
+#include "common/base/split_mix64.h"
+
 namespace dronerl {
 
 class GaussianStream {
  public:
   // Restarts the stream: the same seed gives the same sequence.
   void Seed(uint64_t seed) {
-    state_ = seed;
+    bits_ = SplitMix64(seed);
     has_spare_ = false;
   }
 
@@ -31,14 +33,11 @@ class GaussianStream {
 
  private:
   double NextUniform() {  // SplitMix64 -> (0, 1]
-    uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
+    const uint64_t z = bits_.Next();
     return (static_cast<double>(z >> 11) + 1.0) * 0x1.0p-53;
   }
 
-  uint64_t state_ = 0;
+  SplitMix64 bits_;
   double spare_ = 0;  // Box-Muller makes two normals per draw
   bool has_spare_ = false;
 };

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "common/base/split_mix64.h"
+
 namespace dronerl {
 
 TrainingTowns::TrainingTowns(const EnvOptions& options) : options_(options) {
@@ -16,11 +18,7 @@ TrainingTowns::TrainingTowns(const EnvOptions& options) : options_(options) {
 int TrainingTowns::IndexFor(uint64_t episode_seed) const {
   // SplitMix64's finaliser on a seed of its own stream: nearby episode seeds land on
   // unrelated towns, and the route drawn from the same seed stays independent of the town.
-  uint64_t x = episode_seed ^ 0x746f776e73ULL;  // "towns"
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  x ^= x >> 31;
+  const uint64_t x = SplitMix64::Hash(episode_seed ^ 0x746f776e73ULL);  // "towns"
   return static_cast<int>(x % worlds_.size());
 }
 
