@@ -1,11 +1,23 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
 # Idempotent: installs only what is missing. Run as root (or with sudo).
-#   deploy/install-deps.sh [--containers | --fuzz]
+#   deploy/install-deps.sh [--containers | --fuzz | --lint]
 # --containers adds what the container tests need (tests/cluster/containers_test.sh,
 # kube_play_test.sh): podman with runc, netavark, aardvark-dns (names on a podman network) and
-# iptables, and debootstrap for the base image (deploy/container-base.sh).
+# iptables, catatonit (the pause binary of `podman kube play`'s pod), and debootstrap for the
+# base image (deploy/container-base.sh).
 # --fuzz: only what deploy/fuzz.sh adds (Debian's clang 14 and its libFuzzer/sanitizer runtimes).
+# --lint adds clang-format and clang-tidy (deploy/format-and-lint.sh, run by .ci/run).
+# Packages are installed with --no-install-recommends, so a recommended package that a test
+# needs is named here itself: podman only recommends catatonit. The other recommends were read
+# with `apt-cache depends --recommends` and are not needed: podman's buildah, fuse-overlayfs,
+# slirp4netns, uidmap, dumb-init, dbus-user-session (the container tests run rootful podman on
+# kernel overlayfs), runc's criu, iptables' nftables (netavark uses iptables), debootstrap's
+# gnupg/debian-archive-keyring/arch-test (the keyring is part of every Debian install),
+# prometheus' node exporter, python3-matplotlib's python3-tk (tools/plots.py draws with Agg),
+# git's ca-certificates/less/patch/ssh-client, python3-pytest's pygments; cmake's gcc/make,
+# netavark's aardvark-dns, pybind11-dev's libeigen3-dev, libzmq3-dev's cppzmq-dev and
+# python3-pybind11's python3-numpy are in the lists anyway.
 # DRONERL_WITH_TORCH=1 also installs python3-torch (~570 MB with its dependencies) for the
 # README's PyTorch example; without it, that example's test skips.
 set -euo pipefail
@@ -17,13 +29,14 @@ packages=(
   python3 python3-matplotlib python3-zmq
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
-  libcpp-httplib-dev prometheus
+  libcpp-httplib-dev nlohmann-json3-dev prometheus
 )
 if [ "${1:-}" = "--containers" ]; then
-  packages+=(podman runc netavark aardvark-dns iptables debootstrap)
+  packages+=(podman runc netavark aardvark-dns iptables catatonit debootstrap)
 fi
 if [ "${1:-}" = "--fuzz" ]; then packages=(build-essential cmake pkg-config "${fuzz_packages[@]}"
   libprotobuf-dev protobuf-compiler libyaml-cpp-dev libzmq3-dev libspdlog-dev); fi
+if [ "${1:-}" = "--lint" ]; then packages+=(clang-format clang-tidy); fi
 if [ "${DRONERL_WITH_TORCH:-0}" = 1 ]; then packages+=(python3-torch); fi
 missing=()
 for p in "${packages[@]}"; do
