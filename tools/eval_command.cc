@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/agents/agent_factory.h"
 #include "common/agents/astar_agent.h"
 #include "common/agents/eval_report.h"
 #include "common/agents/known_town_grid.h"
@@ -33,7 +34,6 @@
 #include "tools/progress_line.h"
 #include "tools/route_traces.h"
 #include "tools/town_sweep.h"
-#include "worker/task_runner.h"
 
 namespace dronerl {
 
@@ -228,9 +228,9 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     } else if (f->traces > 0) {
       const std::filesystem::path traces = TracesPathFor(f->json.empty() ? "eval" : f->json);
       const std::span<const int> traced(ids.data(), std::min<size_t>(f->traces, ids.size()));
-      const auto flown =
-          WriteRouteTraces(traces, world, f->routes, traced,
-                           MakeAgentFactory(f->agent, *world, config, weights, sample));
+      const auto flown = WriteRouteTraces(
+          traces, world, f->routes, traced,
+          MakeAgentFactory(f->agent, *world, config.eval.astar, astar ? nullptr : policy, sample));
       for (size_t i = 0; i < flown.size(); ++i)
         if (flown[i].outcome != results[i].outcome || flown[i].steps != results[i].steps)
           spdlog::warn("trace of route {} differs from its evaluated flight", flown[i].route);

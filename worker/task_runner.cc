@@ -4,10 +4,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <stdexcept>
 #include <vector>
 
-#include "common/agents/astar_agent.h"
-#include "common/agents/policy_agent.h"
+#include "common/agents/agent_factory.h"
+#include "common/agents/route_eval.h"
 #include "common/base/idle_priority.h"
 #include "common/net/eval_wire.h"
 #include "common/rl/policy_weights.h"
@@ -15,25 +16,19 @@
 
 namespace dronerl {
 
-std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string& agent,
-                                                              const World& world,
-                                                              const Config& config,
-                                                              const wire::Weights& weights,
-                                                              bool sample_actions) {
-  if (agent == "astar") {
-    const World* w = &world;
-    const AStarOptions options = config.eval.astar;
-    return [w, options] { return std::make_unique<AStarAgent>(*w, options); };
-  }
-  if (agent != "policy")
-    throw std::invalid_argument("unknown agent '" + agent + "' (policy or astar)");
+namespace {
+
+// The task's weights for the policy agent; none for A*, which flies without.
+std::shared_ptr<const PolicySnapshot> TaskPolicy(const wire::Task& task) {
+  if (task.agent() != "policy") return nullptr;
   auto policy = std::make_shared<PolicySnapshot>();
-  if (const Status s = FromProto(weights.policy(), policy.get()); !s.ok())
+  if (const Status s = FromProto(task.weights().policy(), policy.get()); !s.ok())
     throw std::invalid_argument("the task's weights: " + s.message());
-  policy->version = weights.version();
-  PolicyAgent probe(policy);  // refuses a policy that does not fit the drone
-  return [policy, sample_actions] { return std::make_unique<PolicyAgent>(policy, sample_actions); };
+  policy->version = task.weights().version();
+  return policy;
 }
+
+}  // namespace
 
 wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> world,
                          const Config& config, int threads) {
@@ -41,8 +36,8 @@ wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> wo
   out.set_job_id(task.job_id());
   out.set_task_id(task.task_id());
   try {
-    const auto factory =
-        MakeAgentFactory(task.agent(), *world, config, task.weights(), task.sample_actions());
+    const AgentFactory factory = MakeAgentFactory(task.agent(), *world, config.eval.astar,
+                                                  TaskPolicy(task), task.sample_actions());
     const std::vector<int> ids(task.route_ids().begin(), task.route_ids().end());
     const std::string set = task.route_set().empty() ? "eval" : task.route_set();
     for (const RouteResult& r : FlyRoutes(world, set, ids, threads, factory))

@@ -6,32 +6,21 @@
 #pragma once
 
 #include <atomic>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 
-#include "common/agents/route_eval.h"
 #include "common/config/config.h"
 #include "common/sim/world.h"
 #include "wire.pb.h"
 
 namespace dronerl {
 
-// The agent factory FlyRoutes needs for `agent` ("policy": PolicyAgent over `weights`, greedy
-// or with `sample_actions` drawing its actions;
-// "astar": AStarAgent with config.eval.astar). Throws std::invalid_argument for an unknown
-// agent or weights that do not fit the drone.
-std::function<std::unique_ptr<RouteAgent>()> MakeAgentFactory(const std::string& agent,
-                                                              const World& world,
-                                                              const Config& config,
-                                                              const wire::Weights& weights,
-                                                              bool sample_actions = false);
-
-// Flies the task's routes on `threads` threads. Never throws: a task that cannot run comes
-// back with `error` set and no results.
+// Flies the task's routes on `threads` threads with the task's agent (MakeAgentFactory over
+// the task's weights, or A* with config.eval.astar). Never throws: a task that cannot run
+// comes back with `error` set and no results.
 wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> world,
                          const Config& config, int threads);
 

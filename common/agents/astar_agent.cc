@@ -253,12 +253,8 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
 
 RouteResult AStarAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
   const AStarRouteResult d = FlyDetailed(env, route, noise_seed);
-  RouteResult r;
-  r.outcome = d.outcome;
-  r.flight_time_s = d.flight_time_s;
-  r.path_length_m = d.path_length_m;
-  r.steps = d.steps;
-  r.episode_return = env.summary().episode_return;
+  RouteResult r = RouteResultFromEpisode(env.summary());
+  r.steps = d.steps;  // the velocity set-points A* sent
   r.plans = d.plans;
   r.replans = d.replans;
   r.plan_ms_total = d.plan_ms_total;

@@ -43,14 +43,7 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
         env.Step(sample_ ? SampleAction(logits, UniformUnit(actions)) : GreedyAction(logits), obs_);
     if (record_) trajectory_.push_back(env.position());
   } while (!step.done());
-  const EpisodeSummary s = env.summary();
-  RouteResult r;
-  r.outcome = s.outcome;
-  r.flight_time_s = s.sim_time_s;
-  r.path_length_m = s.path_length_m;
-  r.steps = s.steps;
-  r.episode_return = s.episode_return;
-  return r;
+  return RouteResultFromEpisode(env.summary());
 }
 
 }  // namespace dronerl

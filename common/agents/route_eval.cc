@@ -8,6 +8,16 @@
 
 namespace dronerl {
 
+RouteResult RouteResultFromEpisode(const EpisodeSummary& episode) {
+  RouteResult r;
+  r.outcome = episode.outcome;
+  r.flight_time_s = episode.sim_time_s;
+  r.path_length_m = episode.path_length_m;
+  r.steps = episode.steps;
+  r.episode_return = episode.episode_return;
+  return r;
+}
+
 uint64_t RouteNoiseSeed(const std::string& set, int index) {
   uint64_t h = 1469598103934665603ull;  // FNV-1a over the set name, then the index
   for (unsigned char c : set) h = (h ^ c) * 1099511628211ull;

@@ -23,6 +23,10 @@ class RouteAgent {
   virtual RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) = 0;
 };
 
+// A finished episode's summary as the route's result: outcome, flight time, path length, steps
+// and return (the planner's counts and the SPL reference are the caller's to fill in).
+RouteResult RouteResultFromEpisode(const EpisodeSummary& episode);
+
 // The sensor-noise seed of route `index` of `set`: fixed, so every agent and every run meets
 // the same noise on the same route.
 uint64_t RouteNoiseSeed(const std::string& set, int index);

@@ -11,7 +11,9 @@ namespace dronerl {
 namespace {
 
 // SplitMix64's hash: spreads nearby episode seeds over the route set and the noise streams.
-uint64_t Mix(uint64_t x) { return SplitMix64::Hash(x); }
+uint64_t Mix(uint64_t x) {
+  return SplitMix64::Hash(x);
+}
 
 // A range sensor's noise stream tag: its name's first 8 bytes packed big-endian (so "front" and
 // "bottom" keep the paper suite's streams), the next 8 mixed in.
