@@ -15,11 +15,11 @@
 #include <iostream>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/agents/agent_factory.h"
-#include "common/agents/astar_agent.h"
 #include "common/agents/eval_report.h"
 #include "common/agents/known_town_grid.h"
 #include "common/agents/policy_agent.h"
@@ -36,23 +36,222 @@
 #include "tools/town_sweep.h"
 
 namespace dronerl {
+namespace {
+
+struct EvalFlags {
+  std::string agent = "policy";
+  std::string checkpoint, config, routes = "eval", json, csv;
+  std::vector<std::string> sets;
+  int count = 0;
+  int threads = -1;
+  bool local = false;
+  std::string learner;
+  double timeout_s = 600;
+  int traces = 0;
+  std::string towns;
+  CurveClientOptions keys;
+};
+
+// What the flags ask for, checked and resolved once: the world's config, the policy, the
+// routes and how they are flown.
+struct EvalRequest {
+  bool astar = false;
+  bool sample = false;  // this command's, also for its pool jobs; A* has no actions to sample
+  proto::Checkpoint checkpoint;
+  Config config;
+  std::shared_ptr<PolicySnapshot> policy = std::make_shared<PolicySnapshot>();
+  wire::Weights weights;  // the checkpoint's, for the pool; empty without --checkpoint
+  std::vector<int> ids;   // the first --count routes of the set
+  int threads = 0;
+};
+
+// The checkpoint, the world's config (--config, else the checkpoint's, else the defaults)
+// and the route ids; throws CLI::ValidationError or std::runtime_error on a bad request.
+EvalRequest ParseEvalRequest(const EvalFlags& f) {
+  if (!f.local && f.learner.empty())
+    throw CLI::ValidationError("eval", "choose where to fly: --local or --learner ENDPOINT");
+  EvalRequest r;
+  r.astar = f.agent == "astar";
+  if (f.checkpoint.empty() && !r.astar && f.learner.empty())
+    throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
+  if (!f.checkpoint.empty()) {
+    if (const Status s = ReadCheckpointFile(f.checkpoint, &r.checkpoint); !s.ok())
+      throw std::runtime_error("checkpoint " + f.checkpoint + " refused: " + s.message());
+  }
+  if (!f.config.empty()) {
+    r.config = LoadConfig(f.config, f.sets);
+  } else if (!f.checkpoint.empty()) {
+    r.config = ParseConfig(r.checkpoint.config_yaml(), f.checkpoint, f.sets);
+  } else {
+    r.config = ParseConfig("", "defaults", f.sets);
+  }
+  if (r.config.env.kind != "drone")
+    throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
+                             r.config.env.kind);
+  r.sample = r.config.eval.sample_actions && !r.astar;
+  if (!r.astar && !f.checkpoint.empty() && !f.config.empty()) {
+    // The policy must read the observation this config's sensors give.
+    if (const Status s = CheckCheckpointObservation(r.checkpoint, r.config.env); !s.ok())
+      throw std::runtime_error("checkpoint " + f.checkpoint + " does not fit " + f.config + ": " +
+                               s.message());
+  }
+  if (!r.astar && !f.checkpoint.empty()) {
+    if (const Status s = FromProto(r.checkpoint.weights(), r.policy.get()); !s.ok())
+      throw std::runtime_error("checkpoint " + f.checkpoint + ": " + s.message());
+  }
+  const int available =
+      f.routes == "eval" ? r.config.env.routes.eval_routes : r.config.env.routes.train_routes;
+  const int count = f.count == 0 ? available : f.count;
+  if (count > available)
+    throw CLI::ValidationError("--count", std::to_string(count) + " routes asked, the " + f.routes +
+                                              " set has " + std::to_string(available));
+  r.ids.resize(count);
+  std::iota(r.ids.begin(), r.ids.end(), 0);
+  r.threads = f.threads >= 0 ? f.threads : r.config.eval.threads;
+  if (!r.astar && !f.checkpoint.empty()) {
+    r.weights.set_version(r.policy->version);
+    *r.weights.mutable_policy() = r.checkpoint.weights();
+  }
+  return r;
+}
+
+// The agents of this request on `world`: A*, or the policy (refused here, before any thread
+// flies, if it does not fit the drone).
+AgentFactory AgentsFor(const EvalFlags& f, const EvalRequest& r, const World& world) {
+  return MakeAgentFactory(f.agent, world, r.config.eval.astar, r.astar ? nullptr : r.policy,
+                          r.sample);
+}
+
+// The pool job of this request (town_seed, when given, picks the learner's world's town).
+wire::EvalJob PoolJob(const EvalFlags& f, const EvalRequest& r,
+                      std::optional<uint64_t> town_seed = std::nullopt) {
+  wire::EvalJob job;
+  job.set_agent(f.agent);
+  job.set_route_set(f.routes);
+  if (town_seed) job.set_town_seed(*town_seed);
+  job.set_sample_actions(r.sample);
+  for (int id : r.ids) job.add_route_ids(id);
+  if (!f.checkpoint.empty()) *job.mutable_weights() = r.weights;
+  return job;
+}
+
+// The report as JSON: into --json, else on stdout.
+void WriteJson(const EvalFlags& f, const std::string& json) {
+  if (!f.json.empty()) {
+    WriteFileAtomically(f.json, json);
+  } else {
+    std::cout << json;
+  }
+}
+
+// --towns: every town of the range flown with its own routes, here or one pool job per town;
+// prints the pooled table and writes per-town and pooled figures.
+void EvalTowns(const EvalFlags& f, const EvalRequest& r) {
+  const std::vector<uint64_t> seeds = ParseTownRange(f.towns);
+  if (!r.astar) PolicyAgent probe(r.policy);
+  if (!f.learner.empty()) UseClientKeys(f.keys);
+  TownSweep sweep = RunTownSweep(seeds, f.agent, f.routes, [&](uint64_t seed, Config* flown) {
+    if (!f.learner.empty()) {
+      PoolEvalAnswer answer =
+          RunPoolEvaluation(f.learner, PoolJob(f, r, seed), static_cast<int>(f.timeout_s * 1000));
+      *flown = ParseConfig(answer.config_yaml, "the learner's config");
+      flown->env.town.seed = seed;
+      return std::move(answer.results);
+    }
+    *flown = r.config;
+    flown->env.town.seed = seed;
+    const auto world = SharedWorld(flown->env);
+    return FlyRoutes(world, f.routes, r.ids, r.threads, AgentsFor(f, r, *world));
+  });
+  sweep.pooled.sample_actions = r.sample;
+  for (EvalReport& town : sweep.towns) town.sample_actions = r.sample;
+  std::cout << MarkdownTable({&sweep.pooled, 1});
+  spdlog::info("{} towns: pooled reached {:.1f}%, worst town {:.1f}%", seeds.size(),
+               sweep.pooled.reached_pct, sweep.worst_town_reached_pct);
+  WriteJson(f, TownSweepToJson(sweep));
+}
+
+// The routes flown on the learner's pool; r.config becomes the learner's (the world flown).
+std::vector<RouteResult> EvalOnPool(const EvalFlags& f, EvalRequest& r) {
+  UseClientKeys(f.keys);
+  const int count = static_cast<int>(r.ids.size());
+  ProgressLine progress("eval " + f.agent + " (pool)", "routes", count);
+  PoolEvalAnswer answer =
+      RunPoolEvaluation(f.learner, PoolJob(f, r), static_cast<int>(f.timeout_s * 1000),
+                        [&](uint32_t done, uint32_t) { progress.Update(done); });
+  progress.Update(count);
+  progress.Finish();
+  r.config = ParseConfig(answer.config_yaml, "the learner's config");
+  spdlog::info("pool: {} workers, {} tasks reassigned, {} duplicate results ignored",
+               answer.workers_used, answer.tasks_reassigned, answer.duplicates_ignored);
+  return std::move(answer.results);
+}
+
+// The routes flown in this process, on r.threads threads.
+std::vector<RouteResult> EvalLocally(const EvalFlags& f, const EvalRequest& r,
+                                     const std::shared_ptr<const World>& world) {
+  const AgentFactory agents = AgentsFor(f, r, *world);
+  ProgressLine progress("eval " + f.agent, "routes", static_cast<long long>(r.ids.size()));
+  std::vector<RouteResult> results =
+      FlyRoutes(world, f.routes, r.ids, r.threads, agents,
+                [&](size_t done) { progress.Update(static_cast<long long>(done)); });
+  progress.Finish();
+  return results;
+}
+
+// --traces K: the first K routes re-flown here with their paths, checked against `results`.
+void WriteTraces(const EvalFlags& f, const EvalRequest& r,
+                 const std::shared_ptr<const World>& world,
+                 const std::vector<RouteResult>& results) {
+  if (f.traces <= 0) return;
+  if (!r.astar && f.checkpoint.empty()) {
+    spdlog::warn("--traces needs --checkpoint for the policy agent: no traces written");
+    return;
+  }
+  const std::filesystem::path traces = TracesPathFor(f.json.empty() ? "eval" : f.json);
+  const std::span<const int> traced(r.ids.data(), std::min<size_t>(f.traces, r.ids.size()));
+  const auto flown = WriteRouteTraces(traces, world, f.routes, traced, AgentsFor(f, r, *world));
+  for (size_t i = 0; i < flown.size(); ++i)
+    if (flown[i].outcome != results[i].outcome || flown[i].steps != results[i].steps)
+      spdlog::warn("trace of route {} differs from its evaluated flight", flown[i].route);
+  spdlog::info("traces of {} routes in {}", flown.size(), traces.string());
+}
+
+// The whole command: one town here or on the pool (Table 1, JSON, CSV, traces), or --towns.
+void RunEval(const EvalFlags& f) {
+  EvalRequest r = ParseEvalRequest(f);
+  if (!f.towns.empty()) {
+    EvalTowns(f, r);
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (f.keys.enabled() && f.learner.empty())
+    throw CLI::ValidationError("eval", "--server-public-key/--secret-key go with --learner");
+  std::vector<RouteResult> results;
+  if (!f.learner.empty()) results = EvalOnPool(f, r);
+  const auto world = SharedWorld(r.config.env);
+  if (f.learner.empty()) results = EvalLocally(f, r, world);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  AddReferenceLengths(world, r.config.eval.astar, f.routes, results);
+  EvalReport report = Aggregate(f.agent, f.routes, results, wall);
+  report.sample_actions = r.sample;
+  std::cout << MarkdownTable({&report, 1});
+  WriteJson(f, ReportToJson(report));
+  if (!f.csv.empty()) WriteRouteCsv(f.csv, results);
+  WriteTraces(f, r, world, results);
+  if (r.astar) {
+    spdlog::info("{} routes in {:.1f} s, A* agent", r.ids.size(), wall);
+  } else {
+    spdlog::info("{} routes in {:.1f} s, policy version {}", r.ids.size(), wall, r.policy->version);
+  }
+}
+
+}  // namespace
 
 void AddEvalCommand(CLI::App& app, int* exit_code) {
   auto* cmd = app.add_subcommand("eval", "fly an agent on evaluation routes (Table 1)");
-  struct Flags {
-    std::string agent = "policy";
-    std::string checkpoint, config, routes = "eval", json, csv;
-    std::vector<std::string> sets;
-    int count = 0;
-    int threads = -1;
-    bool local = false;
-    std::string learner;
-    double timeout_s = 600;
-    int traces = 0;
-    std::string towns;
-    CurveClientOptions keys;
-  };
-  auto f = std::make_shared<Flags>();
+  auto f = std::make_shared<EvalFlags>();
   cmd->add_option("--agent", f->agent, "agent to fly: policy or astar")
       ->check(CLI::IsMember({"policy", "astar"}));
   cmd->add_option("--checkpoint", f->checkpoint, "checkpoint file of a training run");
@@ -83,164 +282,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
       "--secret-key", f->keys.secret_key_file,
       "--learner: your CURVE secret key file; its public key must be on the allow-list");
   cmd->callback([=] {
-    if (!f->local && f->learner.empty())
-      throw CLI::ValidationError("eval", "choose where to fly: --local or --learner ENDPOINT");
-    const bool astar = f->agent == "astar";
-    if (f->checkpoint.empty() && !astar && f->learner.empty())
-      throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
-    proto::Checkpoint checkpoint;
-    if (!f->checkpoint.empty()) {
-      if (const Status s = ReadCheckpointFile(f->checkpoint, &checkpoint); !s.ok())
-        throw std::runtime_error("checkpoint " + f->checkpoint + " refused: " + s.message());
-    }
-    Config config;
-    if (!f->config.empty()) {
-      config = LoadConfig(f->config, f->sets);
-    } else if (!f->checkpoint.empty()) {
-      config = ParseConfig(checkpoint.config_yaml(), f->checkpoint, f->sets);
-    } else {
-      config = ParseConfig("", "defaults", f->sets);
-    }
-    if (config.env.kind != "drone")
-      throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
-                               config.env.kind);
-    // This command's, also for its pool jobs; A* has no actions to sample.
-    const bool sample = config.eval.sample_actions && !astar;
-    if (!astar && !f->checkpoint.empty() && !f->config.empty()) {
-      // The policy must read the observation this config's sensors give.
-      if (const Status s = CheckCheckpointObservation(checkpoint, config.env); !s.ok())
-        throw std::runtime_error("checkpoint " + f->checkpoint + " does not fit " + f->config +
-                                 ": " + s.message());
-    }
-    auto policy = std::make_shared<PolicySnapshot>();
-    if (!astar && !f->checkpoint.empty()) {
-      if (const Status s = FromProto(checkpoint.weights(), policy.get()); !s.ok())
-        throw std::runtime_error("checkpoint " + f->checkpoint + ": " + s.message());
-    }
-    const int available =
-        f->routes == "eval" ? config.env.routes.eval_routes : config.env.routes.train_routes;
-    const int count = f->count == 0 ? available : f->count;
-    if (count > available)
-      throw CLI::ValidationError("--count", std::to_string(count) + " routes asked, the " +
-                                                f->routes + " set has " +
-                                                std::to_string(available));
-    std::vector<int> ids(count);
-    std::iota(ids.begin(), ids.end(), 0);
-    const int threads = f->threads >= 0 ? f->threads : config.eval.threads;
-    wire::Weights weights;
-    if (!astar && !f->checkpoint.empty()) {
-      weights.set_version(policy->version);
-      *weights.mutable_policy() = checkpoint.weights();
-    }
-    if (!f->towns.empty()) {
-      const std::vector<uint64_t> seeds = ParseTownRange(f->towns);
-      if (!astar) PolicyAgent probe(policy);
-      if (!f->learner.empty()) UseClientKeys(f->keys);
-      TownSweep sweep = RunTownSweep(seeds, f->agent, f->routes, [&](uint64_t seed, Config* flown) {
-        if (!f->learner.empty()) {  // one job per town on the learner's pool
-          wire::EvalJob job;
-          job.set_agent(f->agent);
-          job.set_route_set(f->routes);
-          job.set_town_seed(seed);
-          job.set_sample_actions(sample);
-          for (int id : ids) job.add_route_ids(id);
-          if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
-          PoolEvalAnswer answer =
-              RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000));
-          *flown = ParseConfig(answer.config_yaml, "the learner's config");
-          flown->env.town.seed = seed;
-          return std::move(answer.results);
-        }
-        *flown = config;
-        flown->env.town.seed = seed;
-        const auto world = SharedWorld(flown->env);
-        return FlyRoutes(world, f->routes, ids, threads, [&]() -> std::unique_ptr<RouteAgent> {
-          if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-          return std::make_unique<PolicyAgent>(policy, sample);
-        });
-      });
-      sweep.pooled.sample_actions = sample;
-      for (EvalReport& town : sweep.towns) town.sample_actions = sample;
-      std::cout << MarkdownTable({&sweep.pooled, 1});
-      spdlog::info("{} towns: pooled reached {:.1f}%, worst town {:.1f}%", seeds.size(),
-                   sweep.pooled.reached_pct, sweep.worst_town_reached_pct);
-      const std::string json = TownSweepToJson(sweep);
-      if (!f->json.empty()) {
-        WriteFileAtomically(f->json, json);
-      } else {
-        std::cout << json;
-      }
-      *exit_code = 0;
-      return;
-    }
-    const auto start = std::chrono::steady_clock::now();
-    std::vector<RouteResult> results;
-    if (f->keys.enabled() && f->learner.empty())
-      throw CLI::ValidationError("eval", "--server-public-key/--secret-key go with --learner");
-    if (!f->learner.empty()) {
-      UseClientKeys(f->keys);
-      wire::EvalJob job;
-      job.set_agent(f->agent);
-      job.set_route_set(f->routes);
-      job.set_sample_actions(sample);
-      for (int id : ids) job.add_route_ids(id);
-      if (!f->checkpoint.empty()) *job.mutable_weights() = weights;
-      ProgressLine progress("eval " + f->agent + " (pool)", "routes", count);
-      PoolEvalAnswer answer =
-          RunPoolEvaluation(f->learner, job, static_cast<int>(f->timeout_s * 1000),
-                            [&](uint32_t done, uint32_t) { progress.Update(done); });
-      progress.Update(count);
-      progress.Finish();
-      results = std::move(answer.results);
-      config = ParseConfig(answer.config_yaml, "the learner's config");  // the world flown
-      spdlog::info("pool: {} workers, {} tasks reassigned, {} duplicate results ignored",
-                   answer.workers_used, answer.tasks_reassigned, answer.duplicates_ignored);
-    }
-    const auto world = SharedWorld(config.env);
-    if (f->learner.empty()) {
-      // Refuses a policy that does not fit the drone, before threads.
-      if (!astar) PolicyAgent probe(policy);
-      ProgressLine progress("eval " + f->agent, "routes", count);
-      results = FlyRoutes(
-          world, f->routes, ids, threads,
-          [&]() -> std::unique_ptr<RouteAgent> {
-            if (astar) return std::make_unique<AStarAgent>(*world, config.eval.astar);
-            return std::make_unique<PolicyAgent>(policy, sample);
-          },
-          [&](size_t done) { progress.Update(static_cast<long long>(done)); });
-      progress.Finish();
-    }
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    AddReferenceLengths(world, config.eval.astar, f->routes, results);
-    EvalReport report = Aggregate(f->agent, f->routes, results, wall);
-    report.sample_actions = sample;
-    std::cout << MarkdownTable({&report, 1});
-    const std::string json = ReportToJson(report);
-    if (!f->json.empty()) {
-      WriteFileAtomically(f->json, json);
-    } else {
-      std::cout << json;
-    }
-    if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
-    if (f->traces > 0 && !astar && f->checkpoint.empty()) {
-      spdlog::warn("--traces needs --checkpoint for the policy agent: no traces written");
-    } else if (f->traces > 0) {
-      const std::filesystem::path traces = TracesPathFor(f->json.empty() ? "eval" : f->json);
-      const std::span<const int> traced(ids.data(), std::min<size_t>(f->traces, ids.size()));
-      const auto flown = WriteRouteTraces(
-          traces, world, f->routes, traced,
-          MakeAgentFactory(f->agent, *world, config.eval.astar, astar ? nullptr : policy, sample));
-      for (size_t i = 0; i < flown.size(); ++i)
-        if (flown[i].outcome != results[i].outcome || flown[i].steps != results[i].steps)
-          spdlog::warn("trace of route {} differs from its evaluated flight", flown[i].route);
-      spdlog::info("traces of {} routes in {}", flown.size(), traces.string());
-    }
-    if (astar) {
-      spdlog::info("{} routes in {:.1f} s, A* agent", count, wall);
-    } else {
-      spdlog::info("{} routes in {:.1f} s, policy version {}", count, wall, policy->version);
-    }
+    RunEval(*f);
     *exit_code = 0;
   });
 }
