@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The README's main job, on a fresh Debian 12 machine, within 20 minutes on 2 cores:
-#   1. installs what is missing (deploy/install-deps.sh) and builds (deploy/build.sh);
+#   1. installs what is missing (deploy/install-deps.sh) and builds the three programs it runs
+#      (deploy/build.sh dronerl dronerl-learner dronerl-worker: no tests, no Python module;
+#      tools/plots.py needs only matplotlib);
 #   2. trains A2C with a learner and two workers on configs/default.yaml (dronerl train
 #      --workers 2) for the wall time left after the build minus what the evaluations need,
 #      with the config's periodic greedy evaluation (eval.every_iters on
@@ -35,7 +37,7 @@ PY=${PYTHON:-python3}
 [ -n "${PYTHON:-}" ] || [ ! -x /usr/bin/python3 ] || PY=/usr/bin/python3
 
 bash deploy/install-deps.sh
-if [ -z "${MAIN_JOB_SKIP_BUILD:-}" ]; then bash deploy/build.sh; fi
+if [ -z "${MAIN_JOB_SKIP_BUILD:-}" ]; then bash deploy/build.sh dronerl dronerl-learner dronerl-worker; fi
 built=$(( $(date +%s) - t0 ))
 train_s=$(( BUDGET_S - built - RESERVE_S ))
 [ "$train_s" -ge 60 ] || train_s=60
