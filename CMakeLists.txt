@@ -31,6 +31,34 @@ if(DRONERL_MARCH)
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
+# The build line: the commit (`git describe --always --dirty` when CMake configures; CMake
+# re-runs after each commit or checkout, since it depends on the git directory's HEAD log) and
+# the flags of this build tree. `dronerl --version` prints it; config.yaml, checkpoints, status
+# and every bench JSON record it (common/base/build_info.h). Without git (the image's build
+# context has no .git) the commit reads "unknown".
+set(DRONERL_COMMIT unknown)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_rc
+                  OUTPUT_VARIABLE git_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE git_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_rc EQUAL 0 AND git_describe)
+    set(DRONERL_COMMIT ${git_describe})
+  endif()
+  if(git_dir AND EXISTS ${git_dir}/logs/HEAD)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${git_dir}/logs/HEAD)
+  endif()
+endif()
+if(DRONERL_MARCH)
+  set(build_march "-march=${DRONERL_MARCH}")
+else()
+  set(build_march "portable")
+endif()
+set(DRONERL_BUILD_LINE "dronerl ${PROJECT_VERSION} commit ${DRONERL_COMMIT}, ${CMAKE_BUILD_TYPE}, ${build_march}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
 # Every dependency is a Debian 12 package (deploy/install-deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Bullet REQUIRED)

@@ -4,12 +4,15 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 
+#include "common/base/build_info.h"
 #include "common/base/stop_signal.h"
 #include "common/config/config.h"
 #include "learner/learner_server.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dronerl-learner: the synchronous A2C learner that workers connect to"};
+  app.set_version_flag("--version", std::string(dronerl::BuildLine()),
+                       "print the commit and build flags of this program, then exit");
   std::string config_path;
   std::vector<std::string> sets;
   std::string run_dir;  // empty: runs/<UTC timestamp>, as serial mode

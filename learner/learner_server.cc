@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/base/build_info.h"
 #include "common/base/resident_memory.h"
 #include "common/net/zmq_sockets.h"
 #include "common/rl/checkpoint.h"
@@ -495,6 +496,7 @@ std::string LearnerServer::StatusJson() const {
 wire::StatusReport LearnerServer::StatusMessage() const {
   wire::StatusReport report;
   report.set_state(LearnerStateName(state_));
+  report.set_build(std::string(BuildLine()));
   report.set_iteration(static_cast<uint32_t>(session_.iterations()));
   report.set_policy_version(static_cast<uint32_t>(session_.version()));
   report.set_env_steps(static_cast<double>(session_.env_steps()));

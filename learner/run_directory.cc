@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "common/base/build_info.h"
 #include "common/rl/checkpoint.h"
 
 namespace dronerl {
@@ -44,7 +45,8 @@ RunDirectory::RunDirectory(std::string path, const Config& config, bool resume)
                                "--run-dir");
   }
   const fs::path config_file = path_ / (resume ? "config.resume.yaml" : "config.yaml");
-  WriteFileAtomically(config_file, ConfigToYaml(config));
+  // The first line names the build that ran (a YAML comment: the file parses as before).
+  WriteFileAtomically(config_file, "# " + std::string(BuildLine()) + "\n" + ConfigToYaml(config));
 
   previous_logger_ = spdlog::default_logger();
   auto file_sink =

@@ -3,11 +3,14 @@
 
 #include <exception>
 
+#include "common/base/build_info.h"
 #include "common/config/config_fields.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dronerl: train and compare drone navigation agents"};
+  app.set_version_flag("--version", std::string(dronerl::BuildLine()),
+                       "print the commit and build flags of this program, then exit");
   app.require_subcommand(1);
   int exit_code = 0;
   dronerl::AddTrainCommand(app, &exit_code);

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 
+#include "common/base/build_info.h"
 #include "common/base/stop_signal.h"
 #include "common/net/socket_security.h"
 #include "common/net/zmq_sockets.h"
@@ -11,6 +12,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"dronerl-worker: steps environments for a dronerl learner"};
+  app.set_version_flag("--version", std::string(dronerl::BuildLine()),
+                       "print the commit and build flags of this program, then exit");
   dronerl::WorkerOptions options;
   std::string role = "any";
   app.add_option("--learner", options.learner, "the learner's control endpoint tcp://HOST:PORT")

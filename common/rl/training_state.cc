@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "common/base/build_info.h"
 #include "common/config/config.h"
 #include "common/rl/policy_weights.h"
 #include "common/sim/observation_layout.h"
@@ -30,6 +31,7 @@ proto::Checkpoint MakeCheckpoint(const A2CLearner& learner, const TrainingCounte
   k->set_best_eval_rate(counters.best_eval_rate);
   c.set_config_yaml(config_yaml);
   c.set_collector_rng(collector_rng);
+  c.set_build(std::string(BuildLine()));
   for (double r : window.returns()) c.mutable_recent()->add_returns(r);
   for (Outcome o : window.outcomes()) c.mutable_recent()->add_outcomes(static_cast<int>(o));
   return c;

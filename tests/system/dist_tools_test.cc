@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/base/build_info.h"
+#include "common/config/config.h"
+#include "common/rl/checkpoint.h"
 #include "tests/system/dist_harness.h"
 
 namespace dronerl {
@@ -79,8 +82,23 @@ TEST(DistStatus, ShowsTheWorkersTableAndTheRawJson) {
   for (const char* key :
        {"\"state\"", "\"iteration\"", "\"policy_version\"", "\"env_steps\"", "\"steps_per_sec\"",
         "\"episodes\"", "\"success_rate\"", "\"mean_return\"", "\"workers_alive\"",
-        "\"last_heartbeat_ms\"", "\"rollouts_dropped\"", "\"last_checkpoint\"", "\"bad_messages\""})
+        "\"last_heartbeat_ms\"", "\"rollouts_dropped\"", "\"last_checkpoint\"", "\"bad_messages\"",
+        "\"build\""})
     EXPECT_NE(out.find(key), std::string::npos) << key;
+  EXPECT_EQ(report.build(), BuildLine());
+}
+
+// Each program's --version prints the build line (commit, build type, CPU target, compiler)
+// and exits 0, before any required flag is asked for.
+TEST(DistLaunch, EveryProgramPrintsTheBuildLine) {
+  TempDir dir;
+  for (const char* program : {"dronerl", "dronerl-learner", "dronerl-worker"}) {
+    const std::string log = dir / (std::string(program) + ".out");
+    ChildProcess process({BinPath(program), "--version"}, log);
+    EXPECT_EQ(process.Wait(10000).value_or(-1), 0) << program;
+    EXPECT_EQ(ReadFile(log), std::string(BuildLine()) + "\n") << program;
+  }
+  EXPECT_NE(BuildLine().find(" commit "), std::string_view::npos) << BuildLine();
 }
 
 TEST(DistLaunch, TrainWithWorkersFinishesAndWritesTheRun) {
@@ -96,6 +114,17 @@ TEST(DistLaunch, TrainWithWorkersFinishesAndWritesTheRun) {
   EXPECT_TRUE(std::filesystem::exists(dir / "run/metrics.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "run/worker-2.log"));
   EXPECT_FALSE(std::filesystem::is_empty(dir / "run/checkpoints"));
+  // The run records the build that ran it: config.yaml's first line (a YAML comment) and
+  // every checkpoint.
+  const std::string config = ReadFile(dir / "run/config.yaml");
+  EXPECT_EQ(config.substr(0, config.find('\n')), "# " + std::string(BuildLine()));
+  EXPECT_NO_THROW(ParseConfig(config, "config.yaml"));
+  for (const auto& file : std::filesystem::directory_iterator(dir / "run/checkpoints")) {
+    if (file.path().extension() != ".pb") continue;
+    proto::Checkpoint checkpoint;
+    ASSERT_TRUE(ReadCheckpointFile(file.path(), &checkpoint).ok()) << file.path();
+    EXPECT_EQ(checkpoint.build(), BuildLine()) << file.path();
+  }
 }
 
 TEST(DistLaunch, AFailingLearnerMakesTheLaunchFail) {
