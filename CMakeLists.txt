@@ -69,6 +69,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 # Bullet's CMake config gives bare names and relative include dirs.
 add_library(dronerl_bullet INTERFACE)

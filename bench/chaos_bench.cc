@@ -22,6 +22,8 @@
 #include "bench/learner_process.h"
 #include "bench/netns_link.h"
 #include "bench/wire_peers.h"
+#include "common/base/build_info.h"
+#include "common/base/json.h"
 #include "common/base/resident_memory.h"
 #include "common/config/config.h"
 #include "common/rl/checkpoint.h"
@@ -321,29 +323,34 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
 }
 
 std::string ToJson(const ChaosBenchResult& r) {
-  char buf[1536];
-  std::snprintf(
-      buf, sizeof buf,
-      "{\"bench\": \"chaos\", \"minutes\": %.2f, \"faults_injected\": %d, \"faults\": "
-      "{\"worker_kill9\": %d, \"worker_sigstop\": %d, \"garbage_peer\": %d, "
-      "\"oversized_peer\": %d, \"silent_peer\": %d, \"rejected_peer\": %d, "
-      "\"learner_kill9_resume\": %d, \"cut_link\": %d}, \"cut_link_unavailable\": \"%s\", "
-      "\"linked_worker_reconnects\": %d, "
-      "\"steps_per_sec_before\": %.0f, "
-      "\"steps_per_sec_recovered\": %.0f, \"recovery_window_s\": %.0f, "
-      "\"throughput_recovered_pct\": %.1f, \"rss_growth_mib\": %.2f, "
-      "\"rss_growth_worst\": \"%s\", \"checkpoints_checked\": %d, "
-      "\"checkpoints_loadable_pct\": %.1f, \"lost_iterations_max\": %ld, "
-      "\"checkpoint_every_iters\": %d, \"eval_jobs_completed\": %d, \"eval_jobs_failed\": %d, "
-      "\"eval_jobs_completed_pct\": %.1f}",
-      r.minutes, r.faults_injected, r.worker_kills, r.worker_stops, r.garbage_peers,
-      r.oversized_peers, r.silent_peers, r.rejected_peers, r.learner_kills, r.cut_links,
-      r.cut_links_unavailable.c_str(), r.linked_worker_reconnects, r.steps_per_sec_before,
-      r.steps_per_sec_recovered, r.recovery_s, r.throughput_recovered_pct, r.rss_growth_mib,
-      r.rss_growth_worst.c_str(), r.checkpoints_checked, r.checkpoints_loadable_pct,
-      r.lost_iterations_max, r.checkpoint_every_iters, r.eval_jobs_completed, r.eval_jobs_failed,
-      r.eval_jobs_completed_pct);
-  return buf;
+  return JsonLine(Json{{"bench", "chaos"},
+                       {"build", std::string(BuildLine())},
+                       {"minutes", Fixed(r.minutes, 2)},
+                       {"faults_injected", r.faults_injected},
+                       {"faults",
+                        {{"worker_kill9", r.worker_kills},
+                         {"worker_sigstop", r.worker_stops},
+                         {"garbage_peer", r.garbage_peers},
+                         {"oversized_peer", r.oversized_peers},
+                         {"silent_peer", r.silent_peers},
+                         {"rejected_peer", r.rejected_peers},
+                         {"learner_kill9_resume", r.learner_kills},
+                         {"cut_link", r.cut_links}}},
+                       {"cut_link_unavailable", r.cut_links_unavailable},
+                       {"linked_worker_reconnects", r.linked_worker_reconnects},
+                       {"steps_per_sec_before", Fixed(r.steps_per_sec_before, 0)},
+                       {"steps_per_sec_recovered", Fixed(r.steps_per_sec_recovered, 0)},
+                       {"recovery_window_s", Fixed(r.recovery_s, 0)},
+                       {"throughput_recovered_pct", Fixed(r.throughput_recovered_pct, 1)},
+                       {"rss_growth_mib", Fixed(r.rss_growth_mib, 2)},
+                       {"rss_growth_worst", r.rss_growth_worst},
+                       {"checkpoints_checked", r.checkpoints_checked},
+                       {"checkpoints_loadable_pct", Fixed(r.checkpoints_loadable_pct, 1)},
+                       {"lost_iterations_max", r.lost_iterations_max},
+                       {"checkpoint_every_iters", r.checkpoint_every_iters},
+                       {"eval_jobs_completed", r.eval_jobs_completed},
+                       {"eval_jobs_failed", r.eval_jobs_failed},
+                       {"eval_jobs_completed_pct", Fixed(r.eval_jobs_completed_pct, 1)}});
 }
 
 }  // namespace dronerl

@@ -11,6 +11,8 @@
 #include <optional>
 #include <vector>
 
+#include "common/base/build_info.h"
+#include "common/base/json.h"
 #include "common/sim/collision_world.h"
 #include "common/sim/drone_dynamics.h"
 #include "common/sim/drone_env.h"
@@ -269,28 +271,33 @@ EnvBenchResult RunEnvBench(const EnvOptions& options, double seconds) {
 }
 
 std::string ToJson(const EnvBenchResult& r) {
-  char buf[1536];
-  std::snprintf(buf, sizeof buf,
-                "{\"bench\": \"env\", \"steps_per_sec\": %.0f, \"raw_bullet_steps_per_sec\": %.0f, "
-                "\"env_cost_ratio\": %.4f, \"steps_per_sec_wall\": %.0f, "
-                "\"raw_steps_per_sec_wall\": %.0f, \"town_flight_steps_per_sec\": %.0f, "
-                "\"physics_steps_per_control_step\": %d, "
-                "\"rays_per_step\": %d, \"lidar_scan_us\": %.2f, \"lidar_rays\": %d, "
-                "\"collision_world_build_us\": %.1f, \"bullet_ray_ns\": %.1f, "
-                "\"exact_ray_ns\": %.1f, \"exact_ray_speedup\": %.3f, \"moving_obstacles\": %d, "
-                "\"static_town_steps_per_sec\": %.0f, \"moving_cost_ratio\": %.4f, "
-                "\"moving_updates_per_step\": %.3f, "
-                "\"static_town_flight_steps_per_sec\": %.0f, \"moving_flight_cost_ratio\": %.4f, "
-                "\"env_steps\": %lld, \"raw_steps\": %lld, \"episodes\": %lld, "
-                "\"seconds\": %.3f}",
-                r.steps_per_sec, r.raw_bullet_steps_per_sec, r.env_cost_ratio, r.steps_per_sec_wall,
-                r.raw_steps_per_sec_wall, r.town_flight_steps_per_sec,
-                r.physics_steps_per_control_step, r.rays_per_step, r.lidar_scan_us, r.lidar_rays,
-                r.collision_world_build_us, r.bullet_ray_ns, r.exact_ray_ns, r.exact_ray_speedup,
-                r.moving_obstacles, r.static_town_steps_per_sec, r.moving_cost_ratio,
-                r.moving_updates_per_step, r.static_town_flight_steps_per_sec,
-                r.moving_flight_cost_ratio, r.env_steps, r.raw_steps, r.episodes, r.seconds);
-  return buf;
+  return JsonLine(
+      Json{{"bench", "env"},
+           {"build", std::string(BuildLine())},
+           {"steps_per_sec", Fixed(r.steps_per_sec, 0)},
+           {"raw_bullet_steps_per_sec", Fixed(r.raw_bullet_steps_per_sec, 0)},
+           {"env_cost_ratio", Fixed(r.env_cost_ratio, 4)},
+           {"steps_per_sec_wall", Fixed(r.steps_per_sec_wall, 0)},
+           {"raw_steps_per_sec_wall", Fixed(r.raw_steps_per_sec_wall, 0)},
+           {"town_flight_steps_per_sec", Fixed(r.town_flight_steps_per_sec, 0)},
+           {"physics_steps_per_control_step", r.physics_steps_per_control_step},
+           {"rays_per_step", r.rays_per_step},
+           {"lidar_scan_us", Fixed(r.lidar_scan_us, 2)},
+           {"lidar_rays", r.lidar_rays},
+           {"collision_world_build_us", Fixed(r.collision_world_build_us, 1)},
+           {"bullet_ray_ns", Fixed(r.bullet_ray_ns, 1)},
+           {"exact_ray_ns", Fixed(r.exact_ray_ns, 1)},
+           {"exact_ray_speedup", Fixed(r.exact_ray_speedup, 3)},
+           {"moving_obstacles", r.moving_obstacles},
+           {"static_town_steps_per_sec", Fixed(r.static_town_steps_per_sec, 0)},
+           {"moving_cost_ratio", Fixed(r.moving_cost_ratio, 4)},
+           {"moving_updates_per_step", Fixed(r.moving_updates_per_step, 3)},
+           {"static_town_flight_steps_per_sec", Fixed(r.static_town_flight_steps_per_sec, 0)},
+           {"moving_flight_cost_ratio", Fixed(r.moving_flight_cost_ratio, 4)},
+           {"env_steps", r.env_steps},
+           {"raw_steps", r.raw_steps},
+           {"episodes", r.episodes},
+           {"seconds", Fixed(r.seconds, 3)}});
 }
 
 }  // namespace dronerl

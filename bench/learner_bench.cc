@@ -6,6 +6,8 @@
 #include <random>
 #include <sstream>
 
+#include "common/base/build_info.h"
+#include "common/base/json.h"
 #include "common/base/uniform_unit.h"
 #include "common/nn/actor_critic.h"
 #include "common/rl/a2c_learner.h"
@@ -78,20 +80,19 @@ std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double second
 }
 
 std::string LearnerBenchJson(const Config& config, const std::vector<LearnerBenchRow>& rows) {
-  std::ostringstream out;
-  out << "{\"bench\": \"learner\", \"hidden\": [";
-  for (size_t i = 0; i < config.network.hidden.size(); ++i)
-    out << (i ? ", " : "") << config.network.hidden[i];
-  out << "], \"activation\": \"" << config.network.activation << "\", \"shapes\": [";
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const auto& r = rows[i];
-    out << (i ? ", " : "") << "{\"num_envs\": " << r.num_envs << ", \"n_steps\": " << r.n_steps
-        << ", \"threads\": " << r.threads << ", \"update_us\": " << r.update_us
-        << ", \"update_env_steps_per_s\": " << static_cast<long>(r.update_env_steps_per_s)
-        << ", \"inference_us_per_env_step\": " << r.inference_us_per_env_step << "}";
-  }
-  out << "]}";
-  return out.str();
+  Json shapes = Json::array();
+  for (const LearnerBenchRow& r : rows)
+    shapes.push_back(Json{{"num_envs", r.num_envs},
+                          {"n_steps", r.n_steps},
+                          {"threads", r.threads},
+                          {"update_us", Significant(r.update_us)},
+                          {"update_env_steps_per_s", static_cast<long>(r.update_env_steps_per_s)},
+                          {"inference_us_per_env_step", Significant(r.inference_us_per_env_step)}});
+  return JsonLine(Json{{"bench", "learner"},
+                       {"build", std::string(BuildLine())},
+                       {"hidden", config.network.hidden},
+                       {"activation", config.network.activation},
+                       {"shapes", std::move(shapes)}});
 }
 
 }  // namespace dronerl

@@ -14,7 +14,9 @@
 #include <zmq.hpp>
 
 #include "bench/bench_scratch.h"
+#include "common/base/build_info.h"
 #include "common/base/child_process.h"
+#include "common/base/json.h"
 #include "common/base/thread_team.h"
 #include "common/config/config.h"
 #include "common/net/status_client.h"
@@ -324,42 +326,43 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
 
 std::string ToJson(const CapacityBenchResult& r) {
   // {"1": x, "2": y}: one member per thread count, in the order asked.
-  auto by_threads = [&](double CapacityByThreads::*field, const char* format) {
-    std::string out = "{";
-    for (size_t i = 0; i < r.by_threads.size(); ++i) {
-      char item[64];
-      std::snprintf(item, sizeof item, format, r.by_threads[i].threads, r.by_threads[i].*field);
-      out += (i ? ", " : "") + std::string(item);
-    }
-    return out + "}";
+  auto by_threads = [&](double CapacityByThreads::*field, int decimals) {
+    Json out = Json::object();
+    for (const CapacityByThreads& t : r.by_threads)
+      out[std::to_string(t.threads)] = Fixed(t.*field, decimals);
+    return out;
   };
-  char buf[1536];
-  std::snprintf(
-      buf, sizeof buf,
-      "{\"bench\": \"learner-capacity\", \"learner_steps_per_sec\": %.0f, "
-      "\"worker_core_steps_per_sec\": %.0f, \"ratio\": %.2f, \"peers\": %d, "
-      "\"envs_per_peer\": %d, \"n_steps\": %d, \"profile_us_per_iteration\": {\"decode_check\": "
-      "%.1f, \"merge\": %.1f, \"a2c_update\": %.1f, \"weights_encode\": %.1f}, "
-      "\"profile_steps_per_sec\": %.0f, \"rollout_message_bytes\": %.0f, "
-      "\"rollout_bytes_per_env_step\": %.1f, \"weights_broadcast_bytes\": %.0f, "
-      "\"weights_bytes_per_env_step\": %.2f, \"update_threads\": %d, "
-      "\"update_flops_per_env_step\": %.0f, \"update_gflop_per_sec\": %.1f, "
-      "\"gflop_per_sec_for_8x\": %.1f, ",
-      r.learner_steps_per_sec, r.worker_core_steps_per_sec, r.ratio, r.peers, r.envs_per_peer,
-      r.n_steps, r.decode_us, r.merge_us, r.update_us, r.weights_encode_us, r.profile_steps_per_sec,
-      r.rollout_message_bytes, r.rollout_bytes_per_env_step, r.weights_broadcast_bytes,
-      r.weights_bytes_per_env_step, r.update_threads, r.update_flops_per_env_step,
-      r.update_gflop_per_sec,
-      8.0 * r.worker_core_steps_per_sec * r.update_flops_per_env_step * 1e-9);
-  char tail[256];
-  std::snprintf(tail, sizeof tail, "\"thread_scaling\": %.3f, \"update_thread_scaling\": %.3f}",
-                r.thread_scaling, r.update_thread_scaling);
-  return buf + std::string("\"learner_steps_per_sec_by_threads\": ") +
-         by_threads(&CapacityByThreads::learner_steps_per_sec, "\"%d\": %.0f") +
-         ", \"update_us_by_threads\": " +
-         by_threads(&CapacityByThreads::update_us, "\"%d\": %.1f") +
-         ", \"profile_steps_per_sec_by_threads\": " +
-         by_threads(&CapacityByThreads::profile_steps_per_sec, "\"%d\": %.0f") + ", " + tail;
+  return JsonLine(
+      Json{{"bench", "learner-capacity"},
+           {"build", std::string(BuildLine())},
+           {"learner_steps_per_sec", Fixed(r.learner_steps_per_sec, 0)},
+           {"worker_core_steps_per_sec", Fixed(r.worker_core_steps_per_sec, 0)},
+           {"ratio", Fixed(r.ratio, 2)},
+           {"peers", r.peers},
+           {"envs_per_peer", r.envs_per_peer},
+           {"n_steps", r.n_steps},
+           {"profile_us_per_iteration",
+            {{"decode_check", Fixed(r.decode_us, 1)},
+             {"merge", Fixed(r.merge_us, 1)},
+             {"a2c_update", Fixed(r.update_us, 1)},
+             {"weights_encode", Fixed(r.weights_encode_us, 1)}}},
+           {"profile_steps_per_sec", Fixed(r.profile_steps_per_sec, 0)},
+           {"rollout_message_bytes", Fixed(r.rollout_message_bytes, 0)},
+           {"rollout_bytes_per_env_step", Fixed(r.rollout_bytes_per_env_step, 1)},
+           {"weights_broadcast_bytes", Fixed(r.weights_broadcast_bytes, 0)},
+           {"weights_bytes_per_env_step", Fixed(r.weights_bytes_per_env_step, 2)},
+           {"update_threads", r.update_threads},
+           {"update_flops_per_env_step", Fixed(r.update_flops_per_env_step, 0)},
+           {"update_gflop_per_sec", Fixed(r.update_gflop_per_sec, 1)},
+           {"gflop_per_sec_for_8x",
+            Fixed(8.0 * r.worker_core_steps_per_sec * r.update_flops_per_env_step * 1e-9, 1)},
+           {"learner_steps_per_sec_by_threads",
+            by_threads(&CapacityByThreads::learner_steps_per_sec, 0)},
+           {"update_us_by_threads", by_threads(&CapacityByThreads::update_us, 1)},
+           {"profile_steps_per_sec_by_threads",
+            by_threads(&CapacityByThreads::profile_steps_per_sec, 0)},
+           {"thread_scaling", Fixed(r.thread_scaling, 3)},
+           {"update_thread_scaling", Fixed(r.update_thread_scaling, 3)}});
 }
 
 }  // namespace dronerl

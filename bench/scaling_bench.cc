@@ -12,7 +12,9 @@
 #include <thread>
 
 #include "bench/bench_scratch.h"
+#include "common/base/build_info.h"
 #include "common/base/child_process.h"
+#include "common/base/json.h"
 #include "common/config/config.h"
 #include "common/net/status_client.h"
 #include "learner/serial_trainer.h"
@@ -112,15 +114,17 @@ ScalingBenchResult RunScalingBench(const ScalingBenchOptions& o) {
 }
 
 std::string ToJson(const ScalingBenchResult& r) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "{\"bench\": \"scaling\", \"serial_steps_per_sec\": %.0f, "
-                "\"distributed_steps_per_sec\": %.0f, \"ratio\": %.3f, \"workers\": %d, "
-                "\"total_envs\": %d, \"n_steps\": %d, \"rounds\": %d, \"seconds_each\": %.1f, "
-                "\"transport\": \"tcp loopback\"}",
-                r.serial_steps_per_sec, r.distributed_steps_per_sec, r.ratio, r.workers,
-                r.total_envs, r.n_steps, r.rounds, r.seconds);
-  return buf;
+  return JsonLine(Json{{"bench", "scaling"},
+                       {"build", std::string(BuildLine())},
+                       {"serial_steps_per_sec", Fixed(r.serial_steps_per_sec, 0)},
+                       {"distributed_steps_per_sec", Fixed(r.distributed_steps_per_sec, 0)},
+                       {"ratio", Fixed(r.ratio, 3)},
+                       {"workers", r.workers},
+                       {"total_envs", r.total_envs},
+                       {"n_steps", r.n_steps},
+                       {"rounds", r.rounds},
+                       {"seconds_each", Fixed(r.seconds, 1)},
+                       {"transport", "tcp loopback"}});
 }
 
 }  // namespace dronerl

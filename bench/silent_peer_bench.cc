@@ -10,6 +10,8 @@
 #include "bench/bench_scratch.h"
 #include "bench/learner_process.h"
 #include "bench/wire_peers.h"
+#include "common/base/build_info.h"
+#include "common/base/json.h"
 #include "common/config/config.h"
 
 namespace dronerl {
@@ -91,17 +93,18 @@ SilentPeerBenchResult RunSilentPeerBench(const SilentPeerBenchOptions& o) {
 }
 
 std::string ToJson(const SilentPeerBenchResult& r) {
-  char buf[640];
-  std::snprintf(buf, sizeof buf,
-                "{\"bench\": \"silent-peer\", \"steps_per_sec_without\": %.0f, "
-                "\"steps_per_sec_with\": %.0f, \"ratio\": %.3f, \"seconds_to_lag\": %.2f, "
-                "\"peer_lagging\": %s, \"peer_missed_barriers\": %u, "
-                "\"barrier_timeout_ms\": %d, \"max_missed_barriers\": %d, \"envs\": %d, "
-                "\"seconds_each\": %.1f}",
-                r.steps_per_sec_without, r.steps_per_sec_with, r.ratio, r.seconds_to_lag,
-                r.peer_lagging ? "true" : "false", r.peer_missed_barriers, r.barrier_timeout_ms,
-                r.max_missed_barriers, r.envs, r.seconds);
-  return buf;
+  return JsonLine(Json{{"bench", "silent-peer"},
+                       {"build", std::string(BuildLine())},
+                       {"steps_per_sec_without", Fixed(r.steps_per_sec_without, 0)},
+                       {"steps_per_sec_with", Fixed(r.steps_per_sec_with, 0)},
+                       {"ratio", Fixed(r.ratio, 3)},
+                       {"seconds_to_lag", Fixed(r.seconds_to_lag, 2)},
+                       {"peer_lagging", r.peer_lagging},
+                       {"peer_missed_barriers", r.peer_missed_barriers},
+                       {"barrier_timeout_ms", r.barrier_timeout_ms},
+                       {"max_missed_barriers", r.max_missed_barriers},
+                       {"envs", r.envs},
+                       {"seconds_each", Fixed(r.seconds, 1)}});
 }
 
 }  // namespace dronerl

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "common/base/build_info.h"
+#include "common/base/json.h"
 #include "common/base/resident_memory.h"
 #include "common/net/zmq_sockets.h"
 #include "common/rl/checkpoint.h"
@@ -113,9 +114,11 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   }
 
   WriteFileAtomically(session_.run_dir() / "endpoints.json",
-                      "{\"control\": \"" + endpoints_.control + "\", \"weights\": \"" +
-                          endpoints_.weights + "\", \"status\": \"" + endpoints_.status +
-                          "\", \"metrics\": \"" + endpoints_.metrics + "\"}\n");
+                      JsonLine(Json{{"control", endpoints_.control},
+                                    {"weights", endpoints_.weights},
+                                    {"status", endpoints_.status},
+                                    {"metrics", endpoints_.metrics}}) +
+                          "\n");
   std::cout << "learner control " << endpoints_.control << " weights " << endpoints_.weights
             << " status " << endpoints_.status << " metrics " << endpoints_.metrics << std::endl;
 

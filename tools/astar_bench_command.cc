@@ -17,6 +17,8 @@
 #include "common/agents/eval_report.h"
 #include "common/agents/known_town_grid.h"
 #include "common/agents/route_eval.h"
+#include "common/base/build_info.h"
+#include "common/base/json.h"
 #include "common/config/config.h"
 #include "common/sim/env_factory.h"
 #include "tools/commands.h"
@@ -76,20 +78,27 @@ void AddAStarBench(CLI::App& bench, int* exit_code) {
     const PlannerStats known = AddReferenceLengths(world, config.eval.astar, "eval", results);
     const EvalReport r = Aggregate("astar", "eval", results, wall);
     if (!f->csv.empty()) WriteRouteCsv(f->csv, results);
-    char buf[1024];
-    std::snprintf(buf, sizeof buf,
-                  "{\"bench\": \"astar\", \"routes\": %d, \"threads\": %d, \"wall_s\": %.3f, "
-                  "\"cpu_s\": %.3f, \"reached_pct\": %.2f, \"crash_obstacle_pct\": %.2f, "
-                  "\"crash_floor_pct\": %.2f, \"failed_pct\": %.2f, \"flight_time_mean_s\": %.3f, "
-                  "\"flight_time_std_s\": %.3f, \"path_length_mean_m\": %.3f, \"spl\": %.4f, "
-                  "\"replans_mean\": %.3f, \"plan_ms_mean\": %.4f, \"plan_ms_max\": %.4f, "
-                  "\"known_map_plan_ms_mean\": %.4f, \"known_map_plan_ms_max\": %.4f, "
-                  "\"known_map_expansions_mean\": %.1f}",
-                  r.routes, threads, wall, cpu, r.reached_pct, r.crash_obstacle_pct,
-                  r.crash_floor_pct, r.failed_pct, r.flight_time_mean_s, r.flight_time_std_s,
-                  r.path_length_mean_m, r.spl, r.replans_mean, r.plan_ms_mean, r.plan_ms_max,
-                  known.mean_ms(), known.max_ms, known.expansions_mean());
-    std::cout << buf << "\n";
+    const Json json{{"bench", "astar"},
+                    {"build", std::string(BuildLine())},
+                    {"routes", r.routes},
+                    {"threads", threads},
+                    {"wall_s", Fixed(wall, 3)},
+                    {"cpu_s", Fixed(cpu, 3)},
+                    {"reached_pct", Fixed(r.reached_pct, 2)},
+                    {"crash_obstacle_pct", Fixed(r.crash_obstacle_pct, 2)},
+                    {"crash_floor_pct", Fixed(r.crash_floor_pct, 2)},
+                    {"failed_pct", Fixed(r.failed_pct, 2)},
+                    {"flight_time_mean_s", Fixed(r.flight_time_mean_s, 3)},
+                    {"flight_time_std_s", Fixed(r.flight_time_std_s, 3)},
+                    {"path_length_mean_m", Fixed(r.path_length_mean_m, 3)},
+                    {"spl", Fixed(r.spl, 4)},
+                    {"replans_mean", Fixed(r.replans_mean, 3)},
+                    {"plan_ms_mean", Fixed(r.plan_ms_mean, 4)},
+                    {"plan_ms_max", Fixed(r.plan_ms_max, 4)},
+                    {"known_map_plan_ms_mean", Fixed(known.mean_ms(), 4)},
+                    {"known_map_plan_ms_max", Fixed(known.max_ms, 4)},
+                    {"known_map_expansions_mean", Fixed(known.expansions_mean(), 1)}};
+    std::cout << JsonLine(json) << "\n";
     *exit_code = 0;
   });
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "common/base/json.h"
 #include "common/plan/grid_planner.h"
 #include "common/plan/movingai.h"
 #include "tools/commands.h"
@@ -20,16 +21,6 @@ struct PlanFlags {
   int repeats = 1;
 };
 
-std::string JsonEscaped(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out;
-}
-
 int RunPlan(const PlanFlags& flags) {
   const OccupancyGrid map = LoadMovingAiMap(flags.map);
   const std::vector<MovingAiScenario> scenarios = LoadMovingAiScenarios(flags.scen);
@@ -39,21 +30,20 @@ int RunPlan(const PlanFlags& flags) {
   MovingAiCheck check;
   for (int i = 0; i < flags.repeats; ++i) check = CheckMovingAiScenarios(map, scenarios, planner);
 
-  char buf[512];
   if (flags.json) {
-    std::snprintf(buf, sizeof buf,
-                  "{\"map\": \"%s\", \"width\": %d, \"height\": %d, \"scenarios\": %d, "
-                  "\"solved\": %d, \"mismatches\": %d, \"mean_ms\": %.4f, \"max_ms\": %.4f, "
-                  "\"expansions_mean\": %.1f",
-                  JsonEscaped(flags.map).c_str(), map.width(), map.height(), check.scenarios,
-                  check.solved, check.mismatches, check.mean_ms, check.max_ms,
-                  check.expansions_mean);
-    std::cout << buf;
-    if (!check.first_mismatch.empty()) {
-      std::cout << ", \"first_mismatch\": \"" << JsonEscaped(check.first_mismatch) << "\"";
-    }
-    std::cout << "}\n";
+    Json json{{"map", flags.map},
+              {"width", map.width()},
+              {"height", map.height()},
+              {"scenarios", check.scenarios},
+              {"solved", check.solved},
+              {"mismatches", check.mismatches},
+              {"mean_ms", Fixed(check.mean_ms, 4)},
+              {"max_ms", Fixed(check.max_ms, 4)},
+              {"expansions_mean", Fixed(check.expansions_mean, 1)}};
+    if (!check.first_mismatch.empty()) json["first_mismatch"] = check.first_mismatch;
+    std::cout << JsonLine(json) << "\n";
   } else {
+    char buf[512];
     std::snprintf(buf, sizeof buf,
                   "%s (%dx%d): %d scenarios, %d solved, %d mismatches; %.4f ms mean, %.4f ms "
                   "max, %.1f expansions mean\n",

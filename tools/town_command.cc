@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base/json.h"
 #include "common/config/config.h"
 #include "common/sim/world.h"
 #include "tools/commands.h"
@@ -13,14 +14,12 @@
 namespace dronerl {
 namespace {
 
-std::string Vec(const Eigen::Vector3d& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "[%.3f, %.3f, %.3f]", v.x(), v.y(), v.z());
-  return buf;
+Json Vec(const Eigen::Vector3d& v) {
+  return Json::array({Fixed(v.x(), 3), Fixed(v.y(), 3), Fixed(v.z(), 3)});
 }
 
-std::string Box(const AxisBox& b) {
-  return "{\"min\": " + Vec(b.min) + ", \"max\": " + Vec(b.max) + "}";
+Json Box(const AxisBox& b) {
+  return Json{{"min", Vec(b.min)}, {"max", Vec(b.max)}};
 }
 
 void PrintTownJson(const World& world) {
@@ -47,44 +46,44 @@ void PrintTownJson(const World& world) {
   }
   const double n = eval.empty() ? 1.0 : static_cast<double>(eval.size());
   const double n_obstacles = town.obstacles.empty() ? 1.0 : town.obstacles.size();
-  std::printf("{\"obstacles\": %zu, \"boxes\": %d, \"spheres\": %d, \"cylinders\": %d,\n",
-              town.obstacles.size(), counts[0], counts[1], counts[2]);
-  std::printf(" \"eval_routes\": %zu, \"train_routes\": %zu,\n", eval.size(),
-              world.train_routes().size());
-  std::printf(" \"straight_line_blocked_fraction\": %.4f,\n", blocked / n);
-  std::printf(" \"blocked_under_ceiling_fraction\": %.4f,\n", blocked_at_ceiling / n);
-  std::printf(" \"taller_than_ceiling_fraction\": %.4f,\n", above_ceiling / n_obstacles);
-  std::printf(" \"mean_route_length_m\": %.3f,\n", length_sum / n);
-  std::printf(" \"limits\": %s,\n \"start_zone\": %s,\n \"finish_zone\": %s,\n",
-              Box(town.limits).c_str(), Box(town.start_zone).c_str(),
-              Box(town.finish_zone).c_str());
-  std::printf(" \"obstacle_list\": [\n");
-  for (size_t i = 0; i < town.obstacles.size(); ++i) {
-    const Obstacle& o = town.obstacles[i];
-    std::printf("  {\"kind\": \"%s\", \"centre\": %s, \"half_extents\": %s}%s\n",
-                ObstacleKindName(o.kind), Vec(o.centre).c_str(), Vec(o.half_extents).c_str(),
-                i + 1 < town.obstacles.size() ? "," : "");
-  }
+  Json json;
+  json["obstacles"] = town.obstacles.size();
+  json["boxes"] = counts[0];
+  json["spheres"] = counts[1];
+  json["cylinders"] = counts[2];
+  json["eval_routes"] = eval.size();
+  json["train_routes"] = world.train_routes().size();
+  json["straight_line_blocked_fraction"] = Fixed(blocked / n, 4);
+  json["blocked_under_ceiling_fraction"] = Fixed(blocked_at_ceiling / n, 4);
+  json["taller_than_ceiling_fraction"] = Fixed(above_ceiling / n_obstacles, 4);
+  json["mean_route_length_m"] = Fixed(length_sum / n, 3);
+  json["limits"] = Box(town.limits);
+  json["start_zone"] = Box(town.start_zone);
+  json["finish_zone"] = Box(town.finish_zone);
+  Json& obstacles = json["obstacle_list"] = Json::array();
+  for (const Obstacle& o : town.obstacles)
+    obstacles.push_back(Json{{"kind", ObstacleKindName(o.kind)},
+                             {"centre", Vec(o.centre)},
+                             {"half_extents", Vec(o.half_extents)}});
   // env.town.moving: where each stands at t = 0 and its path (common/sim/moving_obstacle.h).
-  std::printf(" ],\n \"moving_list\": [\n");
-  for (size_t j = 0; j < town.moving.size(); ++j) {
-    const MovingObstacle& m = town.moving[j];
+  Json& moving = json["moving_list"] = Json::array();
+  for (const MovingObstacle& m : town.moving) {
     const bool circle = m.path == MovingPathKind::kCircle;
-    std::printf(
-        "  {\"kind\": \"%s\", \"centre\": %s, \"half_extents\": %s, \"path\": \"%s\", "
-        "\"speed_mps\": %.6g, ",
-        ObstacleKindName(m.shape.kind), Vec(m.shape.centre).c_str(),
-        Vec(m.shape.half_extents).c_str(), circle ? "circle" : "segment", m.speed_mps);
+    Json one{{"kind", ObstacleKindName(m.shape.kind)},
+             {"centre", Vec(m.shape.centre)},
+             {"half_extents", Vec(m.shape.half_extents)},
+             {"path", circle ? "circle" : "segment"},
+             {"speed_mps", m.speed_mps}};
     if (circle) {
-      std::printf("\"circle_centre\": [%.6g, %.6g], \"radius_m\": %.6g}", m.centre.x(),
-                  m.centre.y(), m.radius_m);
+      one["circle_centre"] = Json::array({m.centre.x(), m.centre.y()});
+      one["radius_m"] = m.radius_m;
     } else {
-      std::printf("\"from\": [%.6g, %.6g], \"to\": [%.6g, %.6g]}", m.from.x(), m.from.y(), m.to.x(),
-                  m.to.y());
+      one["from"] = Json::array({m.from.x(), m.from.y()});
+      one["to"] = Json::array({m.to.x(), m.to.y()});
     }
-    std::printf("%s\n", j + 1 < town.moving.size() ? "," : "");
+    moving.push_back(std::move(one));
   }
-  std::printf(" ]}\n");
+  std::cout << JsonIndented(json);
 }
 
 }  // namespace

@@ -72,19 +72,16 @@ TownSweep RunTownSweep(std::span<const uint64_t> seeds, const std::string& agent
 }
 
 std::string TownSweepToJson(const TownSweep& sweep) {
-  std::string pooled = ReportToJson(sweep.pooled);
-  pooled.erase(pooled.find_last_of('}'));  // reopen the object
-  std::ostringstream out;
-  out << pooled << ",\n  \"worst_town_reached_pct\": " << sweep.worst_town_reached_pct
-      << ",\n  \"towns\": [";
+  Json json = ReportJson(sweep.pooled);
+  json["worst_town_reached_pct"] = sweep.worst_town_reached_pct;
+  Json& towns = json["towns"] = Json::array();
   for (size_t i = 0; i < sweep.towns.size(); ++i) {
-    std::string town = ReportToJson(sweep.towns[i]);
-    town.insert(town.find('{') + 1, "\"seed\": " + std::to_string(sweep.seeds[i]) + ", ");
-    while (!town.empty() && (town.back() == '\n' || town.back() == ' ')) town.pop_back();
-    out << (i ? ", " : "") << town;
+    Json town;
+    town["seed"] = sweep.seeds[i];
+    for (const auto& [key, value] : ReportJson(sweep.towns[i]).items()) town[key] = value;
+    towns.push_back(std::move(town));
   }
-  out << "]\n}\n";
-  return out.str();
+  return JsonIndented(json);
 }
 
 }  // namespace dronerl

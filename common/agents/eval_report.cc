@@ -77,33 +77,32 @@ EvalReport Aggregate(const std::string& agent, const std::string& route_set,
   return r;
 }
 
+Json ReportJson(const EvalReport& r) {
+  Json json;
+  json["agent"] = r.agent;
+  json["route_set"] = r.route_set;
+  json["routes"] = r.routes;
+  if (r.sample_actions) json["sample_actions"] = true;
+  json["reached_pct"] = Fixed(r.reached_pct, 4);
+  json["crash_obstacle_pct"] = Fixed(r.crash_obstacle_pct, 4);
+  json["crash_floor_pct"] = Fixed(r.crash_floor_pct, 4);
+  json["timeout_pct"] = Fixed(r.timeout_pct, 4);
+  json["out_of_bounds_pct"] = Fixed(r.out_of_bounds_pct, 4);
+  json["failed_pct"] = Fixed(r.failed_pct, 4);
+  json["flight_time_mean_s"] = Fixed(r.flight_time_mean_s, 4);
+  json["flight_time_std_s"] = Fixed(r.flight_time_std_s, 4);
+  json["path_length_mean_m"] = Fixed(r.path_length_mean_m, 4);
+  json["mean_return"] = Fixed(r.mean_return, 4);
+  json["spl"] = Fixed(r.spl, 4);
+  json["replans_mean"] = Fixed(r.replans_mean, 4);
+  json["plan_ms_mean"] = Fixed(r.plan_ms_mean, 4);
+  json["plan_ms_max"] = Fixed(r.plan_ms_max, 4);
+  json["wall_s"] = Fixed(r.wall_s, 4);
+  return json;
+}
+
 std::string ReportToJson(const EvalReport& r) {
-  std::ostringstream out;
-  char num[64];
-  auto field = [&](const char* name, double v, bool last = false) {
-    std::snprintf(num, sizeof num, "%.4f", v);
-    out << "  \"" << name << "\": " << num << (last ? "\n" : ",\n");
-  };
-  out << "{\n  \"agent\": \"" << r.agent << "\",\n  \"route_set\": \"" << r.route_set
-      << "\",\n  \"routes\": " << r.routes << ",\n";
-  if (r.sample_actions) out << "  \"sample_actions\": true,\n";
-  field("reached_pct", r.reached_pct);
-  field("crash_obstacle_pct", r.crash_obstacle_pct);
-  field("crash_floor_pct", r.crash_floor_pct);
-  field("timeout_pct", r.timeout_pct);
-  field("out_of_bounds_pct", r.out_of_bounds_pct);
-  field("failed_pct", r.failed_pct);
-  field("flight_time_mean_s", r.flight_time_mean_s);
-  field("flight_time_std_s", r.flight_time_std_s);
-  field("path_length_mean_m", r.path_length_mean_m);
-  field("mean_return", r.mean_return);
-  field("spl", r.spl);
-  field("replans_mean", r.replans_mean);
-  field("plan_ms_mean", r.plan_ms_mean);
-  field("plan_ms_max", r.plan_ms_max);
-  field("wall_s", r.wall_s, true);
-  out << "}\n";
-  return out.str();
+  return JsonIndented(ReportJson(r));
 }
 
 void WriteRouteCsv(const std::filesystem::path& path, std::span<const RouteResult> results) {

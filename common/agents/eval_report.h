@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "common/base/json.h"
 #include "common/sim/env.h"
 
 namespace dronerl {
@@ -18,7 +19,8 @@ struct RouteResult {
   double path_length_m = 0.0;
   int steps = 0;
   double episode_return = 0.0;
-  // SPL's reference: the known-map shortest path (common/agents/known_town_grid.h); < 0 when unknown.
+  // SPL's reference: the known-map shortest path (common/agents/known_town_grid.h); < 0 when
+  // unknown.
   double reference_length_m = -1.0;
   // The A* agent's planner: searches (the first plan included), re-plans and search times.
   int plans = 0;
@@ -55,7 +57,9 @@ const char* ReportOutcomeName(Outcome outcome);
 EvalReport Aggregate(const std::string& agent, const std::string& route_set,
                      std::span<const RouteResult> results, double wall_s);
 
-// One JSON object with every EvalReport field (numbers with 4 decimals).
+// Every EvalReport field as one JSON object (figures rounded to 4 decimals).
+Json ReportJson(const EvalReport& report);
+// ReportJson as indented text.
 std::string ReportToJson(const EvalReport& report);
 
 // route,outcome,flight_time_s,path_length_m,steps,episode_return,reference_length_m,replans.

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 
+#include "common/base/json.h"
 #include "common/net/zmq_sockets.h"
 
 namespace dronerl {
@@ -123,15 +124,15 @@ const char* LearnerSecurity::status_access() const {
 
 std::string LearnerSecurity::StatusJson() const {
   const auto c = counts();
-  const char* access = status_access();
-  return std::string("{\"enabled\":") + (options_.enabled ? "true" : "false") +
-         ",\"allowed_keys\":" + std::to_string(allowed_key_count_) +
-         ",\"client_keys\":" + std::to_string(client_key_count_) +
-         ",\"admitted\":" + std::to_string(c.admitted) +
-         ",\"refused\":" + std::to_string(c.refused()) +
-         ",\"refused_key\":" + std::to_string(c.refused_key) +
-         ",\"refused_handshake\":" + std::to_string(c.refused_handshake) + ",\"status_access\":\"" +
-         access + "\"}";
+  return Json{{"enabled", options_.enabled},
+              {"allowed_keys", allowed_key_count_},
+              {"client_keys", client_key_count_},
+              {"admitted", c.admitted},
+              {"refused", c.refused()},
+              {"refused_key", c.refused_key},
+              {"refused_handshake", c.refused_handshake},
+              {"status_access", status_access()}}
+      .dump();
 }
 
 void SecureClientSocket(zmq::socket_t& socket, const CurveClientOptions& options) {

@@ -260,9 +260,10 @@ TEST(AStarAgentTest, SplByHand) {
   EXPECT_DOUBLE_EQ(r.replans_mean, 1.0);
   EXPECT_DOUBLE_EQ(r.plan_ms_mean, 0.5);
   EXPECT_DOUBLE_EQ(r.plan_ms_max, 1.5);
-  const std::string json = ReportToJson(r);
-  for (const char* key : {"\"spl\": 0.6111", "\"replans_mean\": 1.0000", "\"plan_ms_max\""})
-    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  const Json json = Json::parse(ReportToJson(r));
+  EXPECT_EQ(json["spl"], 0.6111);
+  EXPECT_EQ(json["replans_mean"], 1.0);
+  EXPECT_EQ(json["plan_ms_max"], 1.5);
 }
 
 }  // namespace

@@ -26,16 +26,34 @@ TEST(EvalReportTest, AggregatesOutcomesAndReachedFlightsByHand) {
   EXPECT_NEAR(r.flight_time_std_s, std::sqrt(50.0), 1e-9);  // sample stdev of 10, 20
   EXPECT_DOUBLE_EQ(r.path_length_mean_m, 110.0);
   EXPECT_DOUBLE_EQ(r.mean_return, 10.0);
-  const std::string json = ReportToJson(r);
-  for (const char* key :
-       {"\"agent\": \"policy\"", "\"routes\": 5", "\"reached_pct\": 40.0000",
-        "\"crash_obstacle_pct\"", "\"crash_floor_pct\"", "\"timeout_pct\": 20.0000",
-        "\"out_of_bounds_pct\": 20.0000", "\"failed_pct\": 40.0000", "\"flight_time_mean_s\"",
-        "\"flight_time_std_s\"", "\"path_length_mean_m\"", "\"wall_s\": 1.2500"})
-    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  const std::string text = ReportToJson(r);
+  const Json json = Json::parse(text);
+  EXPECT_EQ(json["agent"], "policy") << text;
+  EXPECT_EQ(json["routes"], 5);
+  EXPECT_EQ(json["reached_pct"], 40.0);
+  EXPECT_EQ(json["timeout_pct"], 20.0);
+  EXPECT_EQ(json["out_of_bounds_pct"], 20.0);
+  EXPECT_EQ(json["failed_pct"], 40.0);
+  EXPECT_EQ(json["wall_s"], 1.25);
+  EXPECT_EQ(json["flight_time_std_s"], 7.0711);  // sqrt(50) to 4 decimals, as before
+  for (const char* key : {"crash_obstacle_pct", "crash_floor_pct", "flight_time_mean_s",
+                          "path_length_mean_m", "mean_return", "spl"})
+    EXPECT_TRUE(json.contains(key)) << key << " in " << text;
+  EXPECT_FALSE(json.contains("sample_actions"));
   const std::string table = MarkdownTable({&r, 1});
   EXPECT_NE(table.find("| reached target | 40.0 % |"), std::string::npos) << table;
   EXPECT_NE(table.find("| flight time, mean of completed | 15.00 s |"), std::string::npos);
+}
+
+// Strings are escaped: an agent name with a quote and a backslash still gives valid JSON.
+TEST(EvalReportTest, JsonEscapesItsStrings) {
+  const std::vector<RouteResult> results = {{0, Outcome::kSuccess, 10.0, 100.0, 100, 10.0}};
+  const EvalReport r = Aggregate("say \"hi\" \\ there", "eval", results, 0.5);
+  const Json json = Json::parse(ReportToJson(r));
+  EXPECT_EQ(json["agent"], "say \"hi\" \\ there");
+  EXPECT_EQ(JsonLine(Json{{"a", 1}, {"b", "x"}}), "{\"a\": 1, \"b\": \"x\"}");
+  EXPECT_EQ(JsonLine(Fixed(12345.6, 0)), "12346");
+  EXPECT_EQ(JsonLine(Fixed(0.123456, 3)), "0.123");
 }
 
 TEST(EvalReportTest, NoRoutesReachedGivesZeroFlightFigures) {
