@@ -1,15 +1,82 @@
 #!/usr/bin/env bash
 # Formats the tree with clang-format and lints it with clang-tidy (.clang-tidy's check list).
-#   deploy/format-and-lint.sh          format in place, then lint
-#   deploy/format-and-lint.sh --check  fail if anything is unformatted (no changes), then lint
+#   deploy/format-and-lint.sh                  format every file in place, then lint
+#   deploy/format-and-lint.sh --check          CI (.ci/run): fail if any file is unformatted or
+#                                              clang-tidy warns; changes nothing
+#   deploy/format-and-lint.sh --check FILE...  the same on these files only
+# Exits 1 naming each unformatted file and printing each warning; 0 when all is clean.
+# clang-format covers every tracked C++ file (seconds). clang-tidy on the whole tree takes
+# about 25 minutes on 2 cores (155 files at 7-15 CPU seconds each, measured 2026-12-18), too
+# long for every CI run, so it covers the .cc files changed since LINT_BASE (a commit that
+# every clone has, since a fresh clone has no other branch to compare with), those that
+# include a changed header, and any new untracked ones. Move LINT_BASE forward once the tree
+# up to a commit is clean; LINT_BASE=all lints everything. clang-tidy reads the compile
+# commands of build/ (deploy/build.sh writes them; generated headers such as wire.pb.h must
+# exist), and a file outside them (a planted test file) is read as C++20 from the root. The
+# root's .clang-format and .clang-tidy apply to every file named, wherever it lies.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t files < <(git ls-files '*.cc' '*.h')
+LINT_BASE=${LINT_BASE:-ada9dba6a88464ef691bfa657ebce840c147e9a1}
+check=0
 if [ "${1:-}" = "--check" ]; then
-  clang-format --dry-run -Werror "${files[@]}"
-else
-  clang-format -i "${files[@]}"
+  check=1
+  shift
 fi
+if [ $# -gt 0 ]; then
+  format_files=("$@")
+  lint_files=()
+  for f in "$@"; do case "$f" in *.cc) lint_files+=("$f") ;; esac; done
+else
+  mapfile -t format_files < <(git ls-files '*.cc' '*.h'; git ls-files -o --exclude-standard '*.cc' '*.h')
+  if [ "$LINT_BASE" = all ]; then
+    mapfile -t lint_files < <(git ls-files '*.cc')
+  else
+    mapfile -t changed < <(git diff --name-only --diff-filter=d "$LINT_BASE" -- '*.cc' '*.h'
+      git ls-files -o --exclude-standard '*.cc' '*.h')
+    lint_files=()
+    for f in "${changed[@]}"; do
+      case "$f" in
+        *.cc) lint_files+=("$f") ;;
+        *.h) mapfile -t -O "${#lint_files[@]}" lint_files < <(git grep -l -F "#include \"$f\"" -- '*.cc' || true) ;;
+      esac
+    done
+    mapfile -t lint_files < <(printf '%s\n' "${lint_files[@]}" | sort -u | grep -v '^$' || true)
+  fi
+fi
+
+failed=0
+if [ "$check" = 1 ]; then
+  if ! clang-format --style="file:$PWD/.clang-format" --dry-run -Werror "${format_files[@]}"; then
+    echo "format-and-lint: unformatted files (run deploy/format-and-lint.sh to format them)" >&2
+    failed=1
+  fi
+else
+  clang-format --style="file:$PWD/.clang-format" -i "${format_files[@]}"
+fi
+
 [ -f build/compile_commands.json ] || cmake -S . -B build >/dev/null
-mapfile -t sources < <(git ls-files '*.cc')
-clang-tidy -p build --quiet "${sources[@]}" 2>/dev/null | grep -E "warning:|error:" || true
+in_db=()
+outside_db=()
+for f in "${lint_files[@]}"; do
+  [ -f "$f" ] || continue
+  if grep -qF "\"file\": \"$(realpath "$f")\"" build/compile_commands.json; then
+    in_db+=("$f")
+  else
+    outside_db+=("$f")
+  fi
+done
+echo "format-and-lint: ${#format_files[@]} files format-checked; clang-tidy on ${#in_db[@]} + ${#outside_db[@]} files (base ${LINT_BASE:0:12})" >&2
+report=$(mktemp)
+trap 'rm -f "$report"' EXIT
+if [ ${#in_db[@]} -gt 0 ]; then
+  clang-tidy --config-file=.clang-tidy -p build --quiet "${in_db[@]}" >"$report" 2>/dev/null || true
+fi
+if [ ${#outside_db[@]} -gt 0 ]; then
+  clang-tidy --config-file=.clang-tidy --quiet "${outside_db[@]}" -- -std=c++20 -I. -Ibuild/proto >>"$report" 2>/dev/null || true
+fi
+if grep -qE "(warning|error):" "$report"; then
+  grep -E -A3 "(warning|error):" "$report" >&2
+  echo "format-and-lint: clang-tidy found $(grep -cE "(warning|error):" "$report") problem(s)" >&2
+  failed=1
+fi
+exit "$failed"

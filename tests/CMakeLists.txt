@@ -38,3 +38,7 @@ endif()
 add_test(NAME LayoutCheckTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(LayoutCheckTest PROPERTIES TIMEOUT 60)
+
+# The lint (clang-format, clang-tidy) fails on planted faults and passes a clean file.
+add_test(NAME LintTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/lint_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(LintTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
