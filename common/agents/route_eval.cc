@@ -9,13 +9,11 @@
 namespace dronerl {
 
 RouteResult RouteResultFromEpisode(const EpisodeSummary& episode) {
-  RouteResult r;
-  r.outcome = episode.outcome;
-  r.flight_time_s = episode.sim_time_s;
-  r.path_length_m = episode.path_length_m;
-  r.steps = episode.steps;
-  r.episode_return = episode.episode_return;
-  return r;
+  return {.outcome = episode.outcome,
+          .flight_time_s = episode.sim_time_s,
+          .path_length_m = episode.path_length_m,
+          .steps = episode.steps,
+          .episode_return = episode.episode_return};
 }
 
 uint64_t RouteNoiseSeed(const std::string& set, int index) {
