@@ -78,7 +78,8 @@ std::string TownSweepToJson(const TownSweep& sweep) {
   for (size_t i = 0; i < sweep.towns.size(); ++i) {
     Json town;
     town["seed"] = sweep.seeds[i];
-    for (const auto& [key, value] : ReportJson(sweep.towns[i]).items()) town[key] = value;
+    const Json report = ReportJson(sweep.towns[i]);  // outlives the loop over its items
+    for (const auto& [key, value] : report.items()) town[key] = value;
     towns.push_back(std::move(town));
   }
   return JsonIndented(json);
