@@ -5,10 +5,11 @@
 #                                              clang-tidy warns; changes nothing
 #   deploy/format-and-lint.sh --check FILE...  the same on these files only
 # Exits 1 naming each unformatted file and printing each warning; 0 when all is clean.
-# clang-format covers every tracked and new C++ file (3 s). clang-tidy costs 1-8 CPU seconds a
-# file (sampled 2026-12-18: common/base/status.cc 0.9 s, common/agents/eval_report.cc 7.2 s),
-# 10-20 CPU minutes for the tree's 155 .cc files: 5-10 minutes on 2 idle cores and far more on
-# a busy machine, too long for every CI run. So it covers the .cc files changed since
+# clang-format covers every tracked and new C++ file (3 s). clang-tidy costs 1-20 CPU seconds
+# a file (2026-12-18: common/base/status.cc 0.9 s, common/agents/eval_report.cc 7.2 s; 41
+# files of the tree took over 11 CPU minutes), so the tree's 155 .cc files would take 40 CPU
+# minutes or more, 20 minutes on 2 idle cores: too long for every CI run. So it covers the
+# .cc files changed since
 # LINT_BASE (a commit that every clone has, since a fresh clone has no other branch to compare
 # with), those that include a changed header, and any new untracked ones. Move LINT_BASE forward once the tree
 # up to a commit is clean; LINT_BASE=all lints everything. clang-tidy reads the compile
