@@ -9,10 +9,10 @@
 # a file (2026-12-18: common/base/status.cc 0.9 s, common/agents/eval_report.cc 7.2 s; 41
 # files of the tree took over 11 CPU minutes), so the tree's 155 .cc files would take 40 CPU
 # minutes or more, 20 minutes on 2 idle cores: too long for every CI run. So it covers the
-# .cc files changed since
-# LINT_BASE (a commit that every clone has, since a fresh clone has no other branch to compare
-# with), those that include a changed header, and any new untracked ones. Move LINT_BASE forward once the tree
-# up to a commit is clean; LINT_BASE=all lints everything. clang-tidy reads the compile
+# .cc files changed since LINT_BASE (a commit that every clone has, since a fresh clone has no
+# other branch to compare with), those that include a changed header, and any new untracked
+# ones. Move LINT_BASE forward once the tree up to a commit is clean; LINT_BASE=all lints
+# everything. clang-tidy reads the compile
 # commands of build/ (deploy/build.sh writes them; generated headers such as wire.pb.h must
 # exist), and a file outside them (a planted test file) is read as C++20 from the root. The
 # root's .clang-format and .clang-tidy apply to every file named, wherever it lies.
