@@ -30,7 +30,7 @@ std::shared_ptr<const PolicySnapshot> TaskPolicy(const wire::Task& task) {
 
 }  // namespace
 
-wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> world,
+wire::TaskResult RunTask(const wire::Task& task, const std::shared_ptr<const World>& world,
                          const Config& config, int threads) {
   wire::TaskResult out;
   out.set_job_id(task.job_id());

@@ -21,7 +21,7 @@ namespace dronerl {
 // Flies the task's routes on `threads` threads with the task's agent (MakeAgentFactory over
 // the task's weights, or A* with config.eval.astar). Never throws: a task that cannot run
 // comes back with `error` set and no results.
-wire::TaskResult RunTask(const wire::Task& task, std::shared_ptr<const World> world,
+wire::TaskResult RunTask(const wire::Task& task, const std::shared_ptr<const World>& world,
                          const Config& config, int threads);
 
 class TaskRunner {

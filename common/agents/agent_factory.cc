@@ -11,7 +11,8 @@ namespace dronerl {
 
 AgentFactory MakeAgentFactory(const std::string& agent, const World& world,
                               const AStarOptions& astar,
-                              std::shared_ptr<const PolicySnapshot> policy, bool sample_actions) {
+                              const std::shared_ptr<const PolicySnapshot>& policy,
+                              bool sample_actions) {
   if (agent == "astar") {
     const World* w = &world;
     return [w, astar] { return std::make_unique<AStarAgent>(*w, astar); };

@@ -23,7 +23,7 @@ using AgentFactory = std::function<std::unique_ptr<RouteAgent>()>;
 // policy that does not fit the drone: checked here, before any thread flies.
 AgentFactory MakeAgentFactory(const std::string& agent, const World& world,
                               const AStarOptions& astar,
-                              std::shared_ptr<const PolicySnapshot> policy,
+                              const std::shared_ptr<const PolicySnapshot>& policy,
                               bool sample_actions = false);
 
 }  // namespace dronerl
