@@ -4,6 +4,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "common/base/build_info.h"
 #include "common/base/resident_memory.h"
 
 namespace dronerl {
@@ -37,6 +38,7 @@ wire::StatusReport BuildStatusReport(const LearnerStatusInputs& in) {
   const TrainingSession& session = *in.session;
   wire::StatusReport report;
   report.set_state(LearnerStateName(in.state));
+  report.set_build(std::string(BuildLine()));
   report.set_iteration(static_cast<uint32_t>(session.iterations()));
   report.set_policy_version(static_cast<uint32_t>(session.version()));
   report.set_env_steps(static_cast<double>(session.env_steps()));

@@ -49,3 +49,7 @@ add_test(NAME DocCommandsTest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_commands_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(DocCommandsTest PROPERTIES TIMEOUT 120)
+
+# The lint (clang-format, clang-tidy) fails on planted faults and passes a clean file.
+add_test(NAME LintTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/lint_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(LintTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

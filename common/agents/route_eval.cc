@@ -8,6 +8,14 @@
 
 namespace dronerl {
 
+RouteResult RouteResultFromEpisode(const EpisodeSummary& episode) {
+  return {.outcome = episode.outcome,
+          .flight_time_s = episode.sim_time_s,
+          .path_length_m = episode.path_length_m,
+          .steps = episode.steps,
+          .episode_return = episode.episode_return};
+}
+
 uint64_t RouteNoiseSeed(const std::string& set, int index) {
   uint64_t h = 1469598103934665603ull;  // FNV-1a over the set name, then the index
   for (unsigned char c : set) h = (h ^ c) * 1099511628211ull;
