@@ -79,8 +79,8 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
             << " status " << endpoints_.status << " metrics " << endpoints_.metrics << std::endl;
 
   ControlHandlers& handlers = *this;  // a private base: named here, inside the class
-  dispatcher_ =
-      std::make_unique<ControlDispatcher>(control_, limits_, registry_, security_, handlers, clock_);
+  dispatcher_ = std::make_unique<ControlDispatcher>(control_, limits_, registry_, security_,
+                                                    handlers, clock_);
   pool_eval_ =
       std::make_unique<PoolEvaluation>(config_, [this](const std::string& id, wire::Envelope& e) {
         dispatcher_->SendTo(id, EncodeEnvelope(e));

@@ -11,8 +11,8 @@
 #include <zmq.hpp>
 
 #include "common/app/config.h"
-#include "common/wire/wire.h"
 #include "common/rl/rollout.h"
+#include "common/wire/wire.h"
 #include "learner/learner_clock.h"
 #include "learner/pool_evaluation.h"
 #include "learner/rollout_barrier.h"

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "common/agents/route_eval.h"
 #include "common/agents/eval_options.h"
+#include "common/agents/route_eval.h"
 #include "common/rl/policy_weights.h"
 #include "common/sim/world.h"
 

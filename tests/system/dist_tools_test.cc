@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/base/build_info.h"
 #include "common/app/config.h"
+#include "common/base/build_info.h"
 #include "common/rl/checkpoint.h"
 #include "tests/system/dist_harness.h"
 
