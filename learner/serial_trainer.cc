@@ -18,6 +18,9 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
   std::vector<std::unique_ptr<Env>> envs;
   for (int e = 0; e < train.num_envs; ++e) envs.push_back(MakeEnv(config.env));
   RolloutCollector collector(std::move(envs), config.a2c.n_steps, CollectorSeed(train.seed));
+  // Serial mode is one host with one simulator: it waits per decision step as a worker does,
+  // so that serial and distributed runs of a slow simulator compare like for like.
+  collector.SetSimulatorLatency(MakeSimulatorLatency(config.env, train.seed, 0));
   if (!session.resumed_collector_rng().empty())
     collector.SetRngState(session.resumed_collector_rng());
   session.SetCollectorRngSource([&collector] { return collector.RngState(); });

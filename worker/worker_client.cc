@@ -128,6 +128,9 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
     for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_.env));
     collector_ = std::make_unique<RolloutCollector>(std::move(envs), config_.a2c.n_steps,
                                                     CollectorSeed(config_.train.seed), env_offset_);
+    // The emulated simulator's wait per decision step, seeded by this worker's env offset.
+    collector_->SetSimulatorLatency(
+        MakeSimulatorLatency(config_.env, config_.train.seed, env_offset_));
   }
   // One thread per worker: the pool's parallelism for evaluation is its workers.
   if (!same_setup || !tasks_) tasks_ = std::make_unique<TaskRunner>(config_, /*threads=*/1);

@@ -64,6 +64,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
     std::copy(current_obs_.begin(), current_obs_.end(), step_obs);
     norm.Normalize(current_obs_, norm_obs_);
     net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), num_envs, obs_size_), &logits_);
+    if (latency_) latency_->Wait();  // the batched simulator's call for this step
     for (int e = 0; e < num_envs; ++e) {
       const size_t i = static_cast<size_t>(t) * num_envs + e;
       const int action =

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "common/nn/running_norm.h"
 #include "common/rl/rollout.h"
 #include "common/sim/env.h"
+#include "common/sim/simulator_latency.h"
 
 namespace dronerl {
 
@@ -44,6 +46,13 @@ class RolloutCollector {
   // `net` must fit the envs (std::invalid_argument otherwise). Single-threaded.
   void Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version, Rollout* out);
 
+  // From now on each decision step (one per t, for all E envs at once) first waits as
+  // `latency` says, before the envs' physics: an emulated external simulator. Nothing (the
+  // default) waits not at all. The wait changes no RNG and no number of the rollout.
+  void SetSimulatorLatency(std::optional<SimulatorLatency> latency) {
+    latency_ = std::move(latency);
+  }
+
   // Forgets the envs' current episodes: the next Collect starts fresh episodes (on resume).
   void ResetEpisodes() { started_ = false; }
 
@@ -61,6 +70,7 @@ class RolloutCollector {
   std::vector<std::mt19937_64> rngs_;  // one per env
   bool started_ = false;
   std::vector<float> current_obs_;  // [E][obs_size], raw
+  std::optional<SimulatorLatency> latency_;
   // Reused buffers.
   std::vector<float> norm_obs_;
   MatrixRM logits_;

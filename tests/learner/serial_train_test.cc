@@ -224,3 +224,32 @@ TEST(SerialTrainTest, TrainsAcrossTownsWithHistory) {
 
 }  // namespace
 }  // namespace dronerl
+
+namespace dronerl {
+namespace {
+
+// Serial mode waits env.sim_latency_ms per decision step of its batch, as a worker does, and
+// trains the same weights as without the wait.
+TEST(SerialTrainTest, SimulatorLatencyWaitsPerDecisionStepAndChangesNoWeight) {
+  const std::string cartpole = std::string(DRONERL_SOURCE_DIR) + "/configs/cartpole.yaml";
+  // 8 envs x 5 steps: 10 iterations, 50 decision steps.
+  const std::vector<std::string> sets = {"train.total_env_steps=400", "eval.every_iters=0"};
+  std::vector<std::string> slow_sets = sets;
+  slow_sets.push_back("env.sim_latency_ms=20");
+  const fs::path plain_dir = FreshDir("latency_plain"), slow_dir = FreshDir("latency_slow");
+  const TrainResult plain =
+      RunSerialTraining(LoadConfig(cartpole, sets), {plain_dir.string(), false});
+  const TrainResult slow =
+      RunSerialTraining(LoadConfig(cartpole, slow_sets), {slow_dir.string(), false});
+  ASSERT_EQ(slow.iterations, 10);
+  EXPECT_GE(slow.wall_s, 50 * 0.020);
+  EXPECT_LT(slow.wall_s, 8 * 50 * 0.020) << "one wait per decision step, not per env";
+  proto::Checkpoint a, b;
+  ASSERT_TRUE(ReadCheckpointFile(plain.last_checkpoint, &a).ok());
+  ASSERT_TRUE(ReadCheckpointFile(slow.last_checkpoint, &b).ok());
+  EXPECT_EQ(a.weights().SerializeAsString(), b.weights().SerializeAsString());
+  EXPECT_EQ(a.collector_rng(), b.collector_rng());
+}
+
+}  // namespace
+}  // namespace dronerl

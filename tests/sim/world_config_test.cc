@@ -66,6 +66,11 @@ TEST(WorldConfigTest, ImpossibleValues) {
               "min_altitude_m");
   ExpectError("env:\n  drone:\n    physics_steps_per_control: 1\n",
               "env.drone.physics_steps_per_control = 1", "radius_m");
+  // The emulated simulator's wait: non-negative, finite and at most a minute; sigma <= 2.
+  ExpectError("env:\n  sim_latency_ms: -1\n", "env.sim_latency_ms = -1", "[0, 60000]");
+  ExpectError("env:\n  sim_latency_ms: .nan\n", "env.sim_latency_ms = nan", "[0, 60000]");
+  ExpectError("env:\n  sim_latency_ms: 1e9\n", "env.sim_latency_ms = 1e+09", "[0, 60000]");
+  ExpectError("env:\n  sim_latency_jitter: 3\n", "env.sim_latency_jitter = 3", "[0, 2]");
 }
 
 TEST(WorldConfigTest, ZonesOutsideTheWorldLimits) {
