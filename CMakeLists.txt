@@ -70,6 +70,7 @@ add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(learner)
 add_subdirectory(worker)
+add_subdirectory(relay)
 add_subdirectory(bench)
 add_subdirectory(tools)
 # The Python module (pybind11); the container image builds only the programs, without it.

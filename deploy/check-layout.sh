@@ -25,6 +25,7 @@
 #   net     -> base config proto                  (wire and net side by side)
 #   app     -> every common library and proto
 #   learner, worker -> app and everything below it, never each other
+#   relay   -> base config net proto app          (the weights relay; learner, worker never use it)
 #   bench   -> all of the above;  tools -> all of the above and bench
 #   python  -> all of the above and bench, never tools (the Python module)
 #   proto   -> (nothing but its generated headers)
@@ -58,10 +59,11 @@ MAY = {
 MAY["app"] = [lib for lib in COMMON if lib != "app"] + ["proto"]
 MAY["learner"] = MAY["app"] + ["app"]
 MAY["worker"] = MAY["app"] + ["app"]
+MAY["relay"] = ["base", "config", "net", "proto", "app"]
 MAY["bench"] = MAY["learner"] + ["learner", "worker"]
 MAY["tools"] = MAY["bench"] + ["bench"]
 MAY["python"] = MAY["bench"] + ["bench"]
-TOP_LEVEL = ["common", "learner", "worker", "bench", "tools", "python", "proto", "tests"]
+TOP_LEVEL = ["common", "learner", "worker", "relay", "bench", "tools", "python", "proto", "tests"]
 # Folders of tests/ that hold whole-system tests rather than one library's.
 SYSTEM_TESTS = ["system", "fuzz"]
 # Top-level folders that hold neither sources nor CMake files, by design.
@@ -127,7 +129,8 @@ def include_lib(inc, top_folders):
     return None
 
 
-PROGRAMS = {"dronerl-learner": "learner", "dronerl-worker": "worker", "dronerl": "tools"}
+PROGRAMS = {"dronerl-learner": "learner", "dronerl-worker": "worker", "dronerl-relay": "relay",
+            "dronerl": "tools"}
 THIRD_PARTY_WRAPPERS = {"dronerl_bullet"}  # the top-level CMakeLists.txt's Bullet target
 
 
@@ -138,7 +141,7 @@ def target_lib(name):
         return "tests/" + m.group(1), True
     if name in PROGRAMS:
         return PROGRAMS[name], True
-    if name in ("proto", "learner", "worker", "bench", "tools"):
+    if name in ("proto", "learner", "worker", "relay", "bench", "tools"):
         return name, True
     if name.startswith("dronerl_python"):
         return "python", True

@@ -28,7 +28,7 @@ dronerl_test_binary(tools tools)
 dronerl_test_binary(system tools)
 # Tests that run the programs need them built first.
 foreach(t net learner tools system)
-  add_dependencies(dronerl_${t}_tests dronerl dronerl-learner dronerl-worker)
+  add_dependencies(dronerl_${t}_tests dronerl dronerl-learner dronerl-worker dronerl-relay)
 endforeach()
 
 add_subdirectory(cluster)

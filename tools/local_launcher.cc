@@ -1,4 +1,5 @@
-// RunLocalCluster: start the learner, wait for its endpoints.json, start the workers, watch.
+// RunLocalCluster: start the learner, wait for its endpoints.json, start the relay (with
+// --relay) and the workers, watch.
 #include "tools/local_launcher.h"
 
 #include <spdlog/spdlog.h>
@@ -9,6 +10,7 @@
 #include <csignal>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "common/app/status_client.h"
@@ -81,12 +83,35 @@ int RunLocalCluster(const LocalLaunchOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
+  ChildProcess relay;  // started only with options.relay
+  std::string relay_endpoint;
+  if (options.relay) {
+    std::string error;
+    const std::string learner_weights = EndpointFromRunDir(run_dir, "weights", &error);
+    const std::string endpoint_file = run_dir + "/relay.endpoint";
+    std::filesystem::remove(endpoint_file);  // a stale one names a dead relay
+    relay = ChildProcess({bin + "/dronerl-relay", "--learner-weights", learner_weights,
+                          "--bind-host", "127.0.0.1", "--endpoint-file", endpoint_file},
+                         run_dir + "/relay.log");
+    for (int waited = 0; relay_endpoint.empty(); waited += 20) {
+      std::ifstream(endpoint_file) >> relay_endpoint;
+      if (!relay_endpoint.empty()) break;
+      if (!relay.running() || g_signal.load() || waited > 30000) {
+        spdlog::error("the relay did not start (log: {}/relay.log)", run_dir);
+        learner.Stop(5000);
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
   std::vector<ChildProcess> workers;
   for (int i = 0; i < options.workers; ++i) {
     std::vector<std::string> args = {bin + "/dronerl-worker", "--learner", control, "--role",
                                      "train"};
     if (options.envs_per_worker > 0)
       args.insert(args.end(), {"--envs", std::to_string(options.envs_per_worker)});
+    if (!relay_endpoint.empty()) args.insert(args.end(), {"--weights-endpoint", relay_endpoint});
     workers.emplace_back(args, run_dir + "/worker-" + std::to_string(i + 1) + ".log");
   }
   spdlog::info(
@@ -113,6 +138,7 @@ int RunLocalCluster(const LocalLaunchOptions& options) {
   }
   const int code = learner.Wait(-1).value_or(1);
   for (auto& w : workers) w.Stop(3000);
+  if (options.relay) relay.Stop(3000);
   if (code != 0) spdlog::error("the learner failed with exit code {}", code);
   return code;
 }

@@ -1,7 +1,8 @@
 // `dronerl train --workers N`: a learner and N workers on this machine as child processes.
 // The learner's log goes to the terminal (its progress lines), each worker's to
-// RUN_DIR/worker-<i>.log; Ctrl-C (or SIGTERM) stops the learner, which checkpoints, then the
-// workers. Every child is killed when the launcher ends, whatever happens.
+// RUN_DIR/worker-<i>.log (and with a relay, its own to RUN_DIR/relay.log); Ctrl-C (or SIGTERM)
+// stops the learner, which checkpoints, then the workers. Every child is killed when the launcher
+// ends, whatever happens.
 #pragma once
 
 #include <string>
@@ -16,8 +17,11 @@ struct LocalLaunchOptions {
   bool resume = false;
   int workers = 2;
   int envs_per_worker = 0;  // 0: the config's train.num_envs
-  std::string bin_dir;      // where dronerl-learner and dronerl-worker are; empty: beside
-                            // this program
+  // The workers take their weights through one dronerl-relay (relay/weights_relay.h), as a
+  // host of a cluster does: the learner's weights socket then has one subscriber.
+  bool relay = false;
+  std::string bin_dir;  // where dronerl-learner, -worker and -relay are; empty: beside
+                        // this program
 };
 
 // Runs the cluster until the learner exits; returns the learner's exit code (non-zero when it

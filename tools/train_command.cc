@@ -21,6 +21,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
     bool resume = false;
     bool serial = false;
     int workers = 0;
+    bool relay = false;
   };
   auto flags = std::make_shared<Flags>();
   cmd->add_option("--config", flags->config, "YAML config file")->required();
@@ -28,10 +29,14 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--run-dir", flags->run_dir, "run directory (default runs/<timestamp>)");
   cmd->add_flag("--resume", flags->resume, "continue from the run dir's newest good checkpoint");
   cmd->add_flag("--serial", flags->serial, "envs and learner in this one process");
-  cmd->add_option("--workers", flags->workers,
-                  "a learner and N worker processes on this machine (tools/local_launcher.h)")
-      ->check(CLI::Range(1, 256))
-      ->excludes("--serial");
+  auto* workers =
+      cmd->add_option("--workers", flags->workers,
+                      "a learner and N worker processes on this machine (tools/local_launcher.h)")
+          ->check(CLI::Range(1, 256))
+          ->excludes("--serial");
+  cmd->add_flag("--relay", flags->relay,
+                "with --workers: the workers take their weights through one dronerl-relay")
+      ->needs(workers);
   cmd->callback([=] {
     const Config config = LoadConfig(flags->config, flags->sets);
     if (flags->resume && flags->run_dir.empty())
@@ -43,6 +48,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
       launch.run_dir = flags->run_dir;
       launch.resume = flags->resume;
       launch.workers = flags->workers;
+      launch.relay = flags->relay;
       *exit_code = RunLocalCluster(launch);
       return;
     }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/base/resident_memory.h"
+#include "common/net/socket_security.h"
 #include "common/net/zmq_sockets.h"
 #include "common/sim/env_factory.h"
 
@@ -102,6 +103,8 @@ bool WorkerClient::Join(const std::atomic<bool>& stop) {
     ApplyWelcome(reply.welcome());
     settings.max_message_bytes = -1;
     weights_.emplace(MakeSocket(context_, zmq::socket_type::sub, SocketSide::kClient, settings));
+    // A relay is a CURVE server of its own key: the hook made this socket the learner's client.
+    if (options_.weights_keys.enabled()) SecureClientSocket(*weights_, options_.weights_keys);
     weights_->set(zmq::sockopt::subscribe, "");
     weights_->connect(weights_endpoint_);
     return true;
@@ -122,7 +125,8 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
   heartbeat_liveness_ = welcome.heartbeat_liveness();
   const auto [host, port] = SplitEndpoint(welcome.weights_endpoint());
   // The learner binds every socket on one host; reach them the way the control one was.
-  weights_endpoint_ = "tcp://" + learner_host_ + ":" + port;
+  weights_endpoint_ = options_.weights_endpoint.empty() ? "tcp://" + learner_host_ + ":" + port
+                                                        : options_.weights_endpoint;
   if (!same_setup) {
     std::vector<std::unique_ptr<Env>> envs;
     for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_.env));

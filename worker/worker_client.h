@@ -1,7 +1,8 @@
-// A training worker: DEALER to the learner's control socket + SUB to its weights. hello ->
-// welcome (config, worker id, env offset, weights) -> loop { wait for weights v, step E envs
-// n_steps with the RolloutCollector, send one rollout tagged v, heartbeat }. A lost or
-// restarted learner means new sockets, back-off and a new hello. Runs on the caller's thread.
+// A training worker: DEALER to the learner's control socket + SUB to its weights (the learner's
+// own, or a dronerl-relay's on this host: --weights-endpoint). hello -> welcome (config, worker
+// id, env offset, weights) -> loop { wait for weights v, step E envs n_steps with the
+// RolloutCollector, send one rollout tagged v, heartbeat }. A lost or restarted learner means
+// new sockets, back-off and a new hello. Runs on the caller's thread.
 #pragma once
 
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <zmq.hpp>
 
 #include "common/app/config.h"
+#include "common/net/security_options.h"
 #include "common/rl/policy_weights.h"
 #include "common/rl/rollout_collector.h"
 #include "common/wire/wire.h"
@@ -26,6 +28,12 @@ struct WorkerOptions {
   int hello_timeout_ms = 2000;   // no welcome within this: new socket, back-off, hello again
   int backoff_initial_ms = 100;  // reconnect back-off, doubling up to backoff_max_ms
   int backoff_max_ms = 2000;
+  // Where the weights broadcasts come from: "" = the learner's own weights socket (the
+  // welcome's port on the learner's host); else a dronerl-relay of this host, tcp://HOST:PORT.
+  std::string weights_endpoint;
+  // With security on and a relay: the relay's public key and this worker's secret key (the
+  // relay's allow-list holds its public key). Empty: the learner's keys serve the relay too.
+  CurveClientOptions weights_keys;
 };
 
 class WorkerClient {

@@ -25,6 +25,12 @@ int main(int argc, char** argv) {
                  "the learner's CURVE public key file (security on: with --secret-key)");
   app.add_option("--secret-key", keys.secret_key_file,
                  "this worker's CURVE secret key file; its public key must be on the allow-list");
+  app.add_option("--weights-endpoint", options.weights_endpoint,
+                 "take the weights broadcasts from this dronerl-relay tcp://HOST:PORT instead of "
+                 "from the learner");
+  std::string weights_server_key;
+  app.add_option("--weights-server-public-key", weights_server_key,
+                 "the relay's CURVE public key file (security on, with --weights-endpoint)");
   dronerl::AddCliTableFlag(app);
   CLI11_PARSE(app, argc, argv);
   options.role = role == "train"  ? dronerl::wire::ROLE_TRAIN
@@ -32,6 +38,8 @@ int main(int argc, char** argv) {
                                   : dronerl::wire::ROLE_ANY;
   const std::atomic<bool>& stop = dronerl::InstallStopSignals();
   try {
+    if (!weights_server_key.empty())
+      options.weights_keys = {weights_server_key, keys.secret_key_file};
     dronerl::UseClientKeys(keys);
     dronerl::WorkerClient worker(options);
     return worker.Run(stop);

@@ -4,9 +4,10 @@
 Usage: check_doc_commands.py ROOT BIN_DIR [FILE.md ...]
   (default: ROOT/README.md, ROOT/docs/**/*.md and the READMEs under ROOT/deploy/)
 
-Data flow: each program (dronerl, dronerl-learner, dronerl-worker in BIN_DIR) prints its table
-with the hidden flag --print-cli-table (common/base/cli_table.h): every subcommand path with its
-options, whether each takes a value, its positionals and its subcommands. Commands are taken from
+Data flow: each program (dronerl, dronerl-learner, dronerl-worker, dronerl-relay in BIN_DIR)
+prints its table with the hidden flag --print-cli-table (common/base/cli_table.h): every
+subcommand path with its options, whether each takes a value, its positionals and its
+subcommands. Commands are taken from
 fenced code blocks (untagged or sh/bash/shell/console) and from inline `code` that starts with a
 program name, then walked like CLI11 parses them: a word that names a subcommand descends into it,
 a flag must be one of the current command's options, a value follows an option that takes one.
@@ -29,7 +30,7 @@ import shlex
 import subprocess
 import sys
 
-PROGRAMS = ("dronerl", "dronerl-learner", "dronerl-worker")
+PROGRAMS = ("dronerl", "dronerl-learner", "dronerl-worker", "dronerl-relay")
 SHELL_LANGS = {"", "sh", "bash", "shell", "console"}
 # A placeholder the reader fills in: FILE, N, RUN_DIR/x.json, <name>, $RUN/...
 PLACEHOLDER = re.compile(r"^(<[^>]+>|[A-Z][A-Z0-9_]*\b.*|\$.*)$")

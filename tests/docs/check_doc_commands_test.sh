@@ -14,7 +14,7 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 
 # Each program prints its table, and the table knows a flag the docs use.
-for program in dronerl dronerl-learner dronerl-worker; do
+for program in dronerl dronerl-learner dronerl-worker dronerl-relay; do
   "$bin/$program" --print-cli-table | python3 -c 'import json, sys; json.load(sys.stdin)' ||
     { echo "FAIL: $program --print-cli-table is not JSON"; exit 1; }
 done
@@ -35,7 +35,7 @@ echo "ok: every command of README.md and docs/ fits"
 # The planted pages are checked against the same tables, printed once: a bin folder whose
 # programs print the saved table keeps each run from starting the three real programs again.
 mkdir -p "$scratch/bin"
-for program in dronerl dronerl-learner dronerl-worker; do
+for program in dronerl dronerl-learner dronerl-worker dronerl-relay; do
   "$bin/$program" --print-cli-table >"$scratch/bin/$program.json"
   printf '#!/bin/sh\ncat "%s"\n' "$scratch/bin/$program.json" >"$scratch/bin/$program"
   chmod +x "$scratch/bin/$program"

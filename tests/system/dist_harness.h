@@ -157,10 +157,13 @@ class LocalCluster {
     ASSERT_FALSE(control_.empty()) << "the learner did not start: " << LearnerLog();
   }
 
-  // Starts one dronerl-worker; returns its index.
-  size_t StartWorker(int envs, const std::string& role = "train") {
-    workers_.emplace_back(std::vector<std::string>{BinPath("dronerl-worker"), "--learner", control_,
-                                                   "--envs", std::to_string(envs), "--role", role},
+  // Starts one dronerl-worker (with `extra` flags after its own); returns its index.
+  size_t StartWorker(int envs, const std::string& role = "train",
+                     const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args = {BinPath("dronerl-worker"), "--learner", control_, "--envs",
+                                     std::to_string(envs),      "--role",    role};
+    args.insert(args.end(), extra.begin(), extra.end());
+    workers_.emplace_back(args,
                           run_dir_ + "/worker-" + std::to_string(workers_.size() + 1) + ".out");
     return workers_.size() - 1;
   }

@@ -1,0 +1,114 @@
+// dronerl-relay in a real run: a learner, one relay and two workers on loopback train the
+// smoke config to completion with both workers' weights coming through the relay, and the
+// learner's weights socket has exactly one subscriber the whole time (its TCP connections, read
+// from /proc/net/tcp), where without the relay it would have one per worker; and `dronerl train
+// --workers 2 --relay`, which wires the same.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/system/dist_harness.h"
+
+namespace dronerl {
+namespace {
+
+using testing::BinPath;
+using testing::ConfigPath;
+using testing::LocalCluster;
+using testing::ReadFile;
+using testing::TempDir;
+using testing::WaitFor;
+
+int PortOf(const std::string& endpoint) {
+  return std::stoi(endpoint.substr(endpoint.rfind(':') + 1));
+}
+
+// Established TCP connections whose local end is `port` (IPv4 and IPv6): the peers a socket
+// bound there has now.
+int EstablishedOnPort(int port) {
+  int count = 0;
+  for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      std::string slot, local, remote, state;
+      fields >> slot >> local >> remote >> state;
+      const int local_port = std::stoi(local.substr(local.rfind(':') + 1), nullptr, 16);
+      if (local_port == port && state == "01") ++count;
+    }
+  }
+  return count;
+}
+
+TEST(Relay, TwoWorkersTrainTheSmokeRunThroughOneRelay) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  auto sets = testing::FastClusterSets();
+  sets.push_back("train.total_env_steps=12000");  // long enough to look at the sockets mid-run
+  cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
+  std::string error;
+  const std::string learner_weights = EndpointFromRunDir(cluster.run_dir(), "weights", &error);
+  ASSERT_FALSE(learner_weights.empty()) << error;
+
+  const std::string endpoint_file = dir / "relay.endpoint";
+  ChildProcess relay({BinPath("dronerl-relay"), "--learner-weights", learner_weights, "--bind-host",
+                      "127.0.0.1", "--endpoint-file", endpoint_file},
+                     dir / "relay.out");
+  std::string relay_endpoint;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::istringstream(ReadFile(endpoint_file)) >> relay_endpoint;
+        return !relay_endpoint.empty() || !relay.running();
+      },
+      10000));
+  ASSERT_FALSE(relay_endpoint.empty()) << ReadFile(dir / "relay.out");
+  cluster.StartWorker(2, "train", {"--weights-endpoint", relay_endpoint});
+  cluster.StartWorker(2, "train", {"--weights-endpoint", relay_endpoint});
+
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() >= 20; }, 60000))
+      << cluster.LearnerLog();
+  // Mid-run: the learner's weights socket serves the relay alone; the relay both workers.
+  EXPECT_EQ(EstablishedOnPort(PortOf(learner_weights)), 1);
+  EXPECT_EQ(EstablishedOnPort(PortOf(relay_endpoint)), 2);
+
+  const auto learner_exit = cluster.learner().Wait(180000);
+  ASSERT_TRUE(learner_exit.has_value()) << "the run did not finish: " << cluster.LearnerLog();
+  EXPECT_EQ(*learner_exit, 0) << cluster.LearnerLog();
+  EXPECT_NE(cluster.LearnerLog().find("learner stopped (total_env_steps)"), std::string::npos)
+      << cluster.LearnerLog();
+
+  kill(relay.pid(), SIGTERM);
+  const auto relay_exit = relay.Wait(10000);
+  ASSERT_TRUE(relay_exit.has_value()) << "SIGTERM did not stop the relay";
+  EXPECT_EQ(*relay_exit, 0);
+  const std::string log = ReadFile(dir / "relay.out");
+  EXPECT_NE(log.find("relay: 2 subscribers"), std::string::npos) << log;
+  // Every iteration's broadcast passed through (the workers rarely need to ask the learner).
+  const auto at = log.find("stopped after ");
+  ASSERT_NE(at, std::string::npos) << log;
+  EXPECT_GE(std::stoll(log.substr(at + 14)), 100) << log;
+}
+
+// `dronerl train --workers 2 --relay`: the launcher starts one relay and points its workers at it.
+TEST(Relay, TrainWorkersWithRelayFinishesThroughTheRelay) {
+  TempDir dir;
+  std::vector<std::string> args = {
+      BinPath("dronerl"),       "train",     "--workers", "2", "--relay", "--config",
+      ConfigPath("smoke.yaml"), "--run-dir", dir / "run"};
+  for (const std::string& set : testing::FastClusterSets()) args.insert(args.end(), {"--set", set});
+  ChildProcess train(args, dir / "train.out");
+  const auto code = train.Wait(180000);
+  ASSERT_TRUE(code.has_value()) << "the run did not finish: " << ReadFile(dir / "train.out");
+  EXPECT_EQ(*code, 0) << ReadFile(dir / "train.out");
+  const std::string log = ReadFile(dir / "run/relay.log");
+  EXPECT_NE(log.find("relay: 2 subscribers"), std::string::npos) << log;
+  EXPECT_NE(log.find("stopped after "), std::string::npos) << "no clean stop on SIGTERM: " << log;
+}
+
+}  // namespace
+}  // namespace dronerl
