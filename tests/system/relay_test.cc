@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/net/curve_keys.h"
 #include "tests/system/dist_harness.h"
 
 namespace dronerl {
@@ -70,11 +71,15 @@ TEST(Relay, TwoWorkersTrainTheSmokeRunThroughOneRelay) {
   cluster.StartWorker(2, "train", {"--weights-endpoint", relay_endpoint});
   cluster.StartWorker(2, "train", {"--weights-endpoint", relay_endpoint});
 
-  ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() >= 20; }, 60000))
+  // Mid-run, once both workers have joined (the first starts the run alone): the relay
+  // serves both, and the learner's weights socket serves the relay alone.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return cluster.Status().iteration() >= 20 && EstablishedOnPort(PortOf(relay_endpoint)) == 2;
+      },
+      60000))
       << cluster.LearnerLog();
-  // Mid-run: the learner's weights socket serves the relay alone; the relay both workers.
   EXPECT_EQ(EstablishedOnPort(PortOf(learner_weights)), 1);
-  EXPECT_EQ(EstablishedOnPort(PortOf(relay_endpoint)), 2);
 
   const auto learner_exit = cluster.learner().Wait(180000);
   ASSERT_TRUE(learner_exit.has_value()) << "the run did not finish: " << cluster.LearnerLog();
@@ -108,6 +113,85 @@ TEST(Relay, TrainWorkersWithRelayFinishesThroughTheRelay) {
   const std::string log = ReadFile(dir / "run/relay.log");
   EXPECT_NE(log.find("relay: 2 subscribers"), std::string::npos) << log;
   EXPECT_NE(log.find("stopped after "), std::string::npos) << "no clean stop on SIGTERM: " << log;
+}
+
+// With CURVE on both sides: the relay is the learner's client with its own key (on the learner's
+// allow-list) and its workers' server with another; the workers train through it, and a
+// subscriber whose key is not on the relay's list gets no broadcast.
+TEST(Relay, CurveOnBothSidesKeepsOutAnUnknownSubscriber) {
+  ASSERT_TRUE(CurveAvailable());
+  TempDir dir;
+  const std::string keys = dir / "keys";
+  std::filesystem::create_directories(keys);
+  for (const char* name : {"learner", "relay_client", "relay_server", "worker"})
+    WriteCurveKeyPair(keys, name);
+  const std::string k = keys + "/";
+  std::ofstream(k + "learner_allowed") << ReadCurveKeyFile(k + "worker.public") << "\n"
+                                       << ReadCurveKeyFile(k + "relay_client.public") << "\n";
+  std::ofstream(k + "relay_allowed") << ReadCurveKeyFile(k + "worker.public") << "\n";
+
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  auto sets = testing::FastClusterSets();
+  sets.insert(sets.end(), {"train.total_env_steps=12000", "security.enabled=true",
+                           "security.server_secret_key_file=" + k + "learner.secret",
+                           "security.server_public_key_file=" + k + "learner.public",
+                           "security.allowed_keys_file=" + k + "learner_allowed"});
+  cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
+  std::string error;
+  const std::string learner_weights = EndpointFromRunDir(cluster.run_dir(), "weights", &error);
+  ASSERT_FALSE(learner_weights.empty()) << error;
+  const std::string endpoint_file = dir / "relay.endpoint";
+  ChildProcess relay(
+      {BinPath("dronerl-relay"), "--learner-weights", learner_weights, "--bind-host", "127.0.0.1",
+       "--endpoint-file", endpoint_file, "--server-public-key", k + "learner.public",
+       "--secret-key", k + "relay_client.secret", "--relay-secret-key", k + "relay_server.secret",
+       "--relay-public-key", k + "relay_server.public", "--allowed-keys", k + "relay_allowed"},
+      dir / "relay.out");
+  std::string relay_endpoint;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::istringstream(ReadFile(endpoint_file)) >> relay_endpoint;
+        return !relay_endpoint.empty() || !relay.running();
+      },
+      10000));
+  ASSERT_FALSE(relay_endpoint.empty()) << ReadFile(dir / "relay.out");
+
+  // An intruder: a CURVE client of the relay with a key on no list.
+  zmq::context_t context(1);
+  zmq::socket_t intruder(context, zmq::socket_type::sub);
+  const CurveKeyPair stranger = GenerateCurveKeyPair();
+  intruder.set(zmq::sockopt::linger, 0);
+  intruder.set(zmq::sockopt::curve_serverkey, ReadCurveKeyFile(k + "relay_server.public"));
+  intruder.set(zmq::sockopt::curve_publickey, stranger.public_key);
+  intruder.set(zmq::sockopt::curve_secretkey, stranger.secret_key);
+  intruder.set(zmq::sockopt::subscribe, "");
+  intruder.connect(relay_endpoint);
+
+  const std::vector<std::string> worker_keys = {
+      "--server-public-key",         k + "learner.public",     "--secret-key",
+      k + "worker.secret",           "--weights-endpoint",     relay_endpoint,
+      "--weights-server-public-key", k + "relay_server.public"};
+  cluster.StartWorker(2, "train", worker_keys);
+  cluster.StartWorker(2, "train", worker_keys);
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() >= 20; }, 60000))
+      << cluster.LearnerLog() << ReadFile(dir / "relay.out");
+  EXPECT_EQ(EstablishedOnPort(PortOf(learner_weights)), 1);
+  const auto learner_exit = cluster.learner().Wait(180000);
+  ASSERT_TRUE(learner_exit.has_value()) << "the run did not finish: " << cluster.LearnerLog();
+  EXPECT_EQ(*learner_exit, 0) << cluster.LearnerLog();
+
+  zmq::message_t leaked;
+  EXPECT_FALSE(intruder.recv(leaked, zmq::recv_flags::dontwait).has_value())
+      << "a key on no allow-list received a broadcast";
+  kill(relay.pid(), SIGTERM);
+  ASSERT_TRUE(relay.Wait(10000).has_value());
+  const std::string log = ReadFile(dir / "relay.out");
+  EXPECT_NE(log.find("relay: 2 subscribers"), std::string::npos) << log;
+  EXPECT_EQ(log.find("relay: 3 subscribers"), std::string::npos) << log;
+  const auto at = log.find("stopped after ");
+  ASSERT_NE(at, std::string::npos) << log;
+  EXPECT_GE(std::stoll(log.substr(at + 14)), 100) << log;
 }
 
 }  // namespace
