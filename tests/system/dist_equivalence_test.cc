@@ -54,9 +54,10 @@ void RunSerial(const std::filesystem::path& run_dir, int envs,
   ASSERT_EQ(serial.Wait(60000), 0);
 }
 
-// A learner whose update runs on `learner_threads` threads and two workers of `envs` each.
+// A learner whose update runs on `learner_threads` threads and two workers of `envs` each
+// (with `through_relay`, taking their weights from one dronerl-relay).
 void RunDistributed(const std::filesystem::path& run_dir, int envs, int learner_threads,
-                    const std::vector<std::string>& extra = {}) {
+                    const std::vector<std::string>& extra = {}, bool through_relay = false) {
   LocalCluster cluster(run_dir);
   std::filesystem::create_directories(run_dir);
   std::vector<std::string> sets = CommonSets(2 * envs);
@@ -64,11 +65,29 @@ void RunDistributed(const std::filesystem::path& run_dir, int envs, int learner_
   sets.push_back("cluster.learner_threads=" + std::to_string(learner_threads));
   sets.insert(sets.end(), extra.begin(), extra.end());
   cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
-  cluster.StartWorker(envs);
+  ChildProcess relay;
+  std::vector<std::string> worker_flags;
+  if (through_relay) {
+    std::string error;
+    const std::string endpoint_file = run_dir.string() + "/relay.endpoint";
+    relay = ChildProcess(
+        {BinPath("dronerl-relay"), "--learner-weights",
+         EndpointFromRunDir(run_dir, "weights", &error), "--endpoint-file", endpoint_file},
+        run_dir.string() + "/relay.out");
+    std::string endpoint;
+    ASSERT_TRUE(testing::WaitFor(
+        [&] {
+          std::ifstream(endpoint_file) >> endpoint;
+          return !endpoint.empty();
+        },
+        10000));
+    worker_flags = {"--weights-endpoint", endpoint};
+  }
+  cluster.StartWorker(envs, "train", worker_flags);
   // The second worker joins after the first has its welcome, so ids (and env offsets)
   // follow the start order: worker 1 has the first global envs, worker 2 the next.
   ASSERT_TRUE(testing::WaitFor([&] { return cluster.Status().workers_size() == 1; }, 10000));
-  cluster.StartWorker(envs);
+  cluster.StartWorker(envs, "train", worker_flags);
   ASSERT_EQ(cluster.learner().Wait(60000), 0) << cluster.LearnerLog();
 }
 
@@ -103,6 +122,20 @@ TEST(DistEquivalence, TwoWorkersEndWithSerialModesWeights) {
   RunDistributed(dir / "dist", 2, 0);
   ExpectSameTraining(NewestCheckpoint(dir / "serial"), NewestCheckpoint(dir / "dist"),
                      "2 workers x 2 envs");
+}
+
+// Through a relay and with an emulated simulator's wait (jittered, per worker): the same bits
+// again, since the relay passes the weights' bytes unchanged and the wait draws from no
+// stream of the rollout.
+TEST(DistEquivalence, ThroughARelayWithSimulatorLatencyEndWithSerialModesWeights) {
+  TempDir dir;
+  const std::vector<std::string> latency = {"env.sim_latency_ms=5", "env.sim_latency_jitter=0.5"};
+  RunSerial(dir / "serial", 4, latency);
+  RunDistributed(dir / "dist", 2, 0, latency, /*through_relay=*/true);
+  ExpectSameTraining(NewestCheckpoint(dir / "serial"), NewestCheckpoint(dir / "dist"),
+                     "2 workers x 2 envs through a relay, 5 ms latency");
+  EXPECT_NE(testing::ReadFile(dir / "dist/relay.out").find("relay: 2 subscribers"),
+            std::string::npos);
 }
 
 // 2 workers x 32 envs x 5 steps = 320 rows: five 64-row chunks, so the learner's threads
