@@ -17,7 +17,9 @@ WeightsRelay::WeightsRelay(WeightsRelayOptions options) : options_(std::move(opt
   SocketSettings settings;
   settings.linger_ms = 0;
   settings.kernel_buffer_bytes = 4 << 20;  // a weights broadcast in one go (zmq_sockets.h)
-  settings.max_message_bytes = options_.max_message_bytes;
+  // As the learner's sockets do: up to twice the limit a message is read and dropped here;
+  // beyond that libzmq drops the connection while reading the size (then Run reconnects).
+  settings.max_message_bytes = 2 * options_.max_message_bytes;
   settings.receive_hwm = 1;
   upstream_ = MakeSocket(context_, zmq::socket_type::sub, SocketSide::kClient, settings);
   // Only the newest broadcast waits here: the relay never builds a backlog of old weights.
@@ -57,12 +59,24 @@ int WeightsRelay::Run(const std::atomic<bool>& stop) {
   std::vector<zmq::message_t> frames;
   zmq::pollitem_t items[] = {{upstream_.handle(), 0, ZMQ_POLLIN, 0},
                              {downstream_.handle(), 0, ZMQ_POLLIN, 0}};
+  auto last_heard = std::chrono::steady_clock::now();
   while (!stop.load()) {
     Poll(items, 2, std::chrono::milliseconds(100));
     ReadSubscriptions();
+    // libzmq does not reconnect a connection it dropped for a protocol error (a message over
+    // ZMQ_MAXMSGSIZE is one), so after a silence the relay connects afresh. A learner that is
+    // merely idle loses nothing by it: its next broadcast finds the new connection.
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_heard > kReconnectAfterSilence) {
+      upstream_.disconnect(options_.upstream);
+      upstream_.connect(options_.upstream);
+      last_heard = now;
+      ++reconnects_;
+    }
     ReceiveStatus received;
     while ((received = ReceiveMessage(upstream_, static_cast<size_t>(options_.max_message_bytes), 1,
                                       &frames)) != ReceiveStatus::kNothing) {
+      last_heard = std::chrono::steady_clock::now();
       if (received != ReceiveStatus::kOk) {
         ++dropped_;
         continue;
@@ -73,8 +87,10 @@ int WeightsRelay::Run(const std::atomic<bool>& stop) {
       ++forwarded_;
     }
   }
-  spdlog::info("relay: stopped after {} broadcasts forwarded ({} dropped), {} subscribers",
-               forwarded_, dropped_, subscribers_);
+  spdlog::info(
+      "relay: stopped after {} broadcasts forwarded ({} dropped, {} upstream reconnects), {} "
+      "subscribers",
+      forwarded_, dropped_, reconnects_, subscribers_);
   return 0;
 }
 

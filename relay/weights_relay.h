@@ -5,11 +5,13 @@
 // each broadcast's bytes unchanged: it parses nothing, and every worker still checks each
 // message as it decodes it (common/wire/wire.h), so the trust boundary stays at the worker.
 //
-// What it holds is bounded: a message over max_message_bytes drops the learner's connection
-// (ZMQ_MAXMSGSIZE, as the learner's sockets do), the upstream queue holds only the newest
-// broadcast (ZMQ_CONFLATE: a worker wants the latest weights, never a backlog), each
-// subscriber's queue a few messages (a slow worker misses broadcasts and asks the learner on its
-// control socket, as it would behind the learner's own PUB), and subscription frames are tiny.
+// What it holds is bounded: a message over max_message_bytes is dropped, one over twice that
+// drops the learner's connection while its size is read (ZMQ_MAXMSGSIZE, as the learner's
+// sockets do; the relay reconnects after kReconnectAfterSilence), the upstream queue holds
+// only the newest broadcast (ZMQ_CONFLATE: a worker wants the latest weights, never a
+// backlog), each subscriber's queue a few messages (a slow worker misses broadcasts and asks
+// the learner on its control socket, as it would behind the learner's own PUB), and
+// subscription frames are tiny.
 //
 // Security (CURVE): towards the learner the relay is a client with its own key pair, whose
 // public key must be on the learner's allow-list; towards its workers it is a CURVE server with
@@ -20,6 +22,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -58,6 +61,9 @@ class WeightsRelay {
   int64_t dropped() const { return dropped_; }      // over max_message_bytes, not forwarded
   int subscribers() const { return subscribers_; }  // the workers subscribed now
 
+  // After this long without a broadcast the relay connects to the learner afresh.
+  static constexpr std::chrono::seconds kReconnectAfterSilence{5};
+
  private:
   void ReadSubscriptions();
 
@@ -70,6 +76,7 @@ class WeightsRelay {
   int64_t forwarded_ = 0;
   int64_t dropped_ = 0;
   int subscribers_ = 0;
+  int64_t reconnects_ = 0;
 };
 
 }  // namespace dronerl

@@ -194,5 +194,68 @@ TEST(Relay, CurveOnBothSidesKeepsOutAnUnknownSubscriber) {
   EXPECT_GE(std::stoll(log.substr(at + 14)), 100) << log;
 }
 
+// What the relay holds is bounded: a broadcast over --max-message-mb never reaches a worker
+// (up to twice the limit the relay reads and drops it; beyond, libzmq drops the publisher's
+// connection as it reads the size), and the relay reconnects and forwards the next one. The
+// publisher here is a plain PUB of the test's own.
+TEST(Relay, ABroadcastOverTheSizeLimitIsNotPassedOn) {
+  TempDir dir;
+  zmq::context_t context(1);
+  zmq::socket_t publisher(context, zmq::socket_type::pub);
+  publisher.set(zmq::sockopt::linger, 0);
+  publisher.bind("tcp://127.0.0.1:*");
+  const std::string upstream = publisher.get(zmq::sockopt::last_endpoint);
+  const std::string endpoint_file = dir / "relay.endpoint";
+  ChildProcess relay({BinPath("dronerl-relay"), "--learner-weights", upstream, "--max-message-mb",
+                      "1", "--endpoint-file", endpoint_file},
+                     dir / "relay.out");
+  std::string relay_endpoint;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::istringstream(ReadFile(endpoint_file)) >> relay_endpoint;
+        return !relay_endpoint.empty() || !relay.running();
+      },
+      10000));
+  ASSERT_FALSE(relay_endpoint.empty()) << ReadFile(dir / "relay.out");
+  zmq::socket_t worker(context, zmq::socket_type::sub);
+  worker.set(zmq::sockopt::linger, 0);
+  worker.set(zmq::sockopt::subscribe, "");
+  worker.connect(relay_endpoint);
+  const std::string small(1000, 's');
+  const std::string large(3 << 19, 'l');  // 1.5 MB: over the 1 MB limit, read and dropped
+  const std::string huge(3 << 20, 'h');   // 3 MB: over twice it, the connection is dropped
+  // Both ends joined: small messages come through.
+  zmq::message_t received;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        publisher.send(zmq::buffer(small), zmq::send_flags::dontwait);
+        return worker.recv(received, zmq::recv_flags::dontwait).has_value();
+      },
+      10000));
+  publisher.send(zmq::buffer(large), zmq::send_flags::none);
+  publisher.send(zmq::buffer(huge), zmq::send_flags::none);
+  // The relay survives, connects afresh after its silence and forwards again; nothing of
+  // the two large messages ever arrives.
+  int small_after = 0;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        publisher.send(zmq::buffer(small), zmq::send_flags::dontwait);
+        while (worker.recv(received, zmq::recv_flags::dontwait)) {
+          EXPECT_EQ(received.size(), small.size()) << "the relay passed on an oversized message";
+          ++small_after;
+        }
+        return small_after >= 3;
+      },
+      20000));
+  EXPECT_TRUE(relay.running());
+  kill(relay.pid(), SIGTERM);
+  const auto code = relay.Wait(10000);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+  const std::string log = ReadFile(dir / "relay.out");
+  EXPECT_NE(log.find("(1 dropped, "), std::string::npos) << log;  // the 1.5 MB one
+  EXPECT_EQ(log.find(", 0 upstream reconnects"), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace dronerl
