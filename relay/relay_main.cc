@@ -9,12 +9,15 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/base/build_info.h"
 #include "common/base/cli_table.h"
 #include "common/base/stop_signal.h"
 #include "relay/weights_relay.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dronerl-relay: republishes a dronerl learner's weights to the workers of a host"};
+  app.set_version_flag("--version", std::string(dronerl::BuildLine()),
+                       "print the commit and build flags of this program, then exit");
   dronerl::WeightsRelayOptions options;
   int max_message_mb = 64;
   std::string endpoint_file;
