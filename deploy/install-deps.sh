@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
 # Idempotent: installs only what is missing. Run as root (or with sudo).
-#   deploy/install-deps.sh [--containers | --fuzz | --lint]
+#   deploy/install-deps.sh [--main-job | --containers | --fuzz | --lint]
+# --main-job: only what configuring, building and running the main job needs
+# (deploy/run-main-job.sh): the test-only daemons and clients (Slurm, munge, Prometheus, pytest,
+# python3-zmq, python3-yaml) are left for the test command, which installs the whole list.
 # --containers adds what the container tests need (tests/cluster/containers_test.sh,
 # kube_play_test.sh): podman with runc, netavark, aardvark-dns (names on a podman network) and
 # iptables, catatonit (the pause binary of `podman kube play`'s pod), and debootstrap for the
@@ -31,6 +34,12 @@ packages=(
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
   libcpp-httplib-dev nlohmann-json3-dev prometheus
 )
+if [ "${1:-}" = "--main-job" ]; then
+  test_only=" slurmctld slurmd slurm-client munge prometheus python3-pytest python3-zmq python3-yaml "
+  kept=()
+  for p in "${packages[@]}"; do [[ "$test_only" == *" $p "* ]] || kept+=("$p"); done
+  packages=("${kept[@]}")
+fi
 if [ "${1:-}" = "--containers" ]; then
   packages+=(podman runc netavark aardvark-dns iptables catatonit debootstrap)
 fi

@@ -36,7 +36,7 @@ B=build/bin
 PY=${PYTHON:-python3}
 [ -n "${PYTHON:-}" ] || [ ! -x /usr/bin/python3 ] || PY=/usr/bin/python3
 
-bash deploy/install-deps.sh
+bash deploy/install-deps.sh --main-job
 if [ -z "${MAIN_JOB_SKIP_BUILD:-}" ]; then bash deploy/build.sh dronerl dronerl-learner dronerl-worker; fi
 built=$(( $(date +%s) - t0 ))
 train_s=$(( BUDGET_S - built - RESERVE_S ))
