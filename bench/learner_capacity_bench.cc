@@ -87,17 +87,9 @@ class ReplayPeers {
       zmq::pollitem_t item{weights_->handle(), 0, ZMQ_POLLIN, 0};
       zmq::poll(&item, 1, std::chrono::milliseconds(20));
       zmq::message_t message;
-      while (weights_->recv(message, zmq::recv_flags::dontwait)) {
-        wire::Envelope e;
-        if (DecodeEnvelope(message.data(), message.size(), limits_, &e).ok() && e.has_weights() &&
-            e.weights().version() > version) {
-          version = e.weights().version();
-          sent_for_version = false;
-          last_progress = Clock::now();
-        }
-      }
-      for (auto& peer : peers_) {  // drain heartbeats and replies; keep the peers heard
-        while (peer.recv(message, zmq::recv_flags::dontwait)) {
+      // Newer weights, from the broadcast or a reply on a peer's socket, start the next round.
+      const auto drain = [&](zmq::socket_t& socket) {
+        while (socket.recv(message, zmq::recv_flags::dontwait)) {
           wire::Envelope e;
           if (DecodeEnvelope(message.data(), message.size(), limits_, &e).ok() && e.has_weights() &&
               e.weights().version() > version) {
@@ -106,8 +98,10 @@ class ReplayPeers {
             last_progress = Clock::now();
           }
         }
-      }
-      if (Since(last_progress) > 0.1) {  // a missed broadcast: ask, and keep heartbeating
+      };
+      drain(*weights_);
+      for (auto& peer : peers_) drain(peer);  // heartbeats and replies; keep the peers heard
+      if (Since(last_progress) > 0.1) {       // a missed broadcast: ask, and keep heartbeating
         for (auto& peer : peers_) {
           wire::Envelope request;
           request.mutable_weights_request()->set_have_version(version);

@@ -64,6 +64,7 @@ double DistributedRate(const ScalingBenchOptions& o, const std::string& bin, int
   }
   if (control.empty()) throw std::runtime_error("the learner did not listen: " + error);
   std::vector<ChildProcess> workers;
+  workers.reserve(o.workers);
   for (int w = 0; w < o.workers; ++w)
     workers.emplace_back(
         std::vector<std::string>{bin + "/dronerl-worker", "--learner", control, "--envs",

@@ -53,7 +53,7 @@ EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm
   }
   const double took =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const EvalReport report = Aggregate("policy", "train", results, took);
+  EvalReport report = Aggregate("policy", "train", results, took);
   char line[256];
   std::snprintf(line, sizeof line, "%lld,%.3f,%llu,%.2f,%.2f,%.2f,%.2f\n",
                 static_cast<long long>(env_steps), wall_s, static_cast<unsigned long long>(version),

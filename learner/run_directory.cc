@@ -27,7 +27,7 @@ std::string TimestampName() {
 }
 }  // namespace
 
-RunDirectory::RunDirectory(std::string path, const Config& config, bool resume)
+RunDirectory::RunDirectory(const std::string& path, const Config& config, bool resume)
     : path_(path.empty() ? TimestampName() : path) {
   std::error_code ec;
   fs::create_directories(path_ / "checkpoints", ec);

@@ -23,7 +23,7 @@ class RunDirectory {
   // Throws std::runtime_error, having written nothing, when another process holds the
   // directory's lock, or when a fresh run (no `resume`) finds another run's checkpoints there;
   // and on I/O failure.
-  RunDirectory(std::string path, const Config& config, bool resume);
+  RunDirectory(const std::string& path, const Config& config, bool resume);
   ~RunDirectory();  // restores the previous default logger
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;

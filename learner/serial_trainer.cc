@@ -16,6 +16,7 @@ TrainResult RunSerialTraining(const Config& config, const TrainRunOptions& optio
   // Serial mode stays on one thread: its cores are the collector's and the update's in turn.
   TrainingSession session(config, options.run_dir, options.resume, /*learner_threads=*/1);
   std::vector<std::unique_ptr<Env>> envs;
+  envs.reserve(train.num_envs);
   for (int e = 0; e < train.num_envs; ++e) envs.push_back(MakeEnv(config.env));
   RolloutCollector collector(std::move(envs), config.a2c.n_steps, CollectorSeed(train.seed));
   // Serial mode is one host with one simulator: it waits per decision step as a worker does,

@@ -227,13 +227,15 @@ void BindPolicy(py::module_& m) {
 PYBIND11_MODULE(_core, m) {
   using namespace dronerl;
   m.doc() = "dronerl's C++ core: envs, the vector env, policies, status (see dronerl/__init__.py)";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const ConfigError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+  // pybind11 takes a translator as void (*)(std::exception_ptr), so p is taken by value.
+  py::register_exception_translator(
+      [](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
+        try {
+          if (p) std::rethrow_exception(p);
+        } catch (const ConfigError& e) {
+          PyErr_SetString(PyExc_ValueError, e.what());
+        }
+      });
   py::list outcomes;
   for (int i = 0; i < kOutcomeCount; ++i)
     outcomes.append(ReportOutcomeName(static_cast<Outcome>(i)));

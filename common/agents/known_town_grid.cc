@@ -127,8 +127,9 @@ double ReferencePathCache::Length(const Route& route, GridPlanner& planner) {
   return path.found ? path.length_m : -1.0;
 }
 
-PlannerStats AddReferenceLengths(std::shared_ptr<const World> world, const AStarOptions& options,
-                                 const std::string& set, std::span<RouteResult> results) {
+PlannerStats AddReferenceLengths(const std::shared_ptr<const World>& world,
+                                 const AStarOptions& options, const std::string& set,
+                                 std::span<RouteResult> results) {
   ReferencePathCache cache(world, options);
   GridPlanner planner(options.max_expansions);
   for (RouteResult& r : results)

@@ -73,8 +73,9 @@ class ReferencePathCache {
 // Sets reference_length_m of every result (routes of `set`, by RouteResult::route) to its
 // known-map shortest path, for SPL; any agent's results. One thread; about 0.1 ms a route once
 // the few altitudes' grids are built. Returns the figures of its searches.
-PlannerStats AddReferenceLengths(std::shared_ptr<const World> world, const AStarOptions& options,
-                                 const std::string& set, std::span<RouteResult> results);
+PlannerStats AddReferenceLengths(const std::shared_ptr<const World>& world,
+                                 const AStarOptions& options, const std::string& set,
+                                 std::span<RouteResult> results);
 
 // Length of a plan-view polyline in metres.
 double PolylineLength(const std::vector<PlanePoint>& points);

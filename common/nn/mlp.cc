@@ -73,7 +73,7 @@ void Mlp::InitOrthogonal(std::span<float> params, double hidden_gain, double out
       for (int c = 0; c < cols; ++c) a(r, c) = normal(rng);
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
     Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, cols);
-    const Eigen::MatrixXd r = qr.matrixQR();
+    const Eigen::MatrixXd& r = qr.matrixQR();
     for (int c = 0; c < cols; ++c)
       if (r(c, c) < 0) q.col(c) *= -1.0;
     // w_torch [out][in]: q if out >= in, else q^T. Ours is its transpose, [in][out].
