@@ -5,18 +5,9 @@
 #include <cmath>
 #include <thread>
 
+#include "common/base/split_mix64.h"
+
 namespace dronerl {
-namespace {
-
-// SplitMix64's finaliser: nearby inputs (train seeds, env offsets) give unrelated stream seeds,
-// so two workers' streams do not overlap (GaussianStream's own steps are additive).
-uint64_t Mix(uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 SimulatorLatency::SimulatorLatency(double median_ms, double jitter, uint64_t seed)
     : median_ms_(median_ms), jitter_(jitter) {
@@ -39,8 +30,10 @@ std::optional<SimulatorLatency> MakeSimulatorLatency(const EnvOptions& env, uint
                                                      int64_t first_env_index) {
   if (env.sim_latency_ms == 0) return std::nullopt;
   // Apart from the collector's and the network's streams: a constant of this stream's own.
-  const uint64_t seed =
-      Mix(Mix(train_seed ^ 0x5AD1A7E9C0FFEE11ull) ^ static_cast<uint64_t>(first_env_index));
+  // Hashed, so nearby inputs (train seeds, env offsets) give unrelated stream seeds and two
+  // workers' streams do not overlap (GaussianStream's own steps are additive).
+  const uint64_t seed = SplitMix64::Hash(SplitMix64::Hash(train_seed ^ 0x5AD1A7E9C0FFEE11ull) ^
+                                         static_cast<uint64_t>(first_env_index));
   return SimulatorLatency(env.sim_latency_ms, env.sim_latency_jitter, seed);
 }
 
