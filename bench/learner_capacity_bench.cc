@@ -14,6 +14,7 @@
 #include <zmq.hpp>
 
 #include "bench/bench_scratch.h"
+#include "bench/broadcast_size.h"
 #include "common/app/config.h"
 #include "common/app/status_client.h"
 #include "common/base/build_info.h"
@@ -293,15 +294,9 @@ CapacityBenchResult RunCapacityBench(const CapacityBenchOptions& o) {
   const std::string rollout_bytes = EncodeEnvelope(prepared[0]);
   r.rollout_message_bytes = static_cast<double>(rollout_bytes.size());
   r.rollout_bytes_per_env_step = r.rollout_message_bytes / static_cast<double>(rollout.env_steps());
-  {
-    wire::Envelope weights;
-    weights.mutable_weights()->set_version(1);
-    *weights.mutable_weights()->mutable_policy() =
-        ToProto(initial.net(), initial.normalizer(), 1, /*actor_only=*/true);
-    r.weights_broadcast_bytes = static_cast<double>(EncodeEnvelope(weights).size());
-    r.weights_bytes_per_env_step =
-        r.weights_broadcast_bytes / static_cast<double>(rollout.env_steps() * o.peers);
-  }
+  r.weights_broadcast_bytes = WeightsBroadcastBytes(config);
+  r.weights_bytes_per_env_step =
+      r.weights_broadcast_bytes / static_cast<double>(rollout.env_steps() * o.peers);
 
   // 3. Per thread count, one after the other: the in-process profile, then a real learner.
   ScratchDir scratch;

@@ -44,6 +44,17 @@ ChildProcess StartWorkerProcess(
   return ChildProcess(wrap ? wrap(std::move(argv)) : argv, log_path);
 }
 
+std::vector<std::string> LongRunSets(const std::vector<std::string>& sets, double wall_s) {
+  std::vector<std::string> all = sets;
+  all.insert(all.end(),
+             {"train.total_env_steps=100000000000", "train.max_wall_s=" + std::to_string(wall_s),
+              "train.checkpoint_every_iters=100000000", "train.log_every_s=1000",
+              // Training throughput only: serial mode would fly its greedy checks inline and
+              // the learner on a background thread, which are different work.
+              "eval.every_iters=0"});
+  return all;
+}
+
 bool QueryLearnerStatus(const std::string& endpoint, wire::StatusReport* report) {
   const StatusAnswer answer = QueryStatus(endpoint, 2000, 2);
   std::string error;

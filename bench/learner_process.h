@@ -31,6 +31,10 @@ ChildProcess StartWorkerProcess(
     const std::string& log_path,
     const std::function<std::vector<std::string>(std::vector<std::string>)>& wrap = nullptr);
 
+// `sets` plus what a throughput measurement needs: a run that ends only at `wall_s`, no
+// checkpoints, progress lines or greedy checks during it.
+std::vector<std::string> LongRunSets(const std::vector<std::string>& sets, double wall_s);
+
 // One status query (2 s); false when the learner does not answer.
 bool QueryLearnerStatus(const std::string& endpoint, wire::StatusReport* report);
 

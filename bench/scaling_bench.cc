@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "bench/bench_scratch.h"
+#include "bench/learner_process.h"
 #include "common/app/config.h"
 #include "common/app/status_client.h"
 #include "common/base/build_info.h"
@@ -23,17 +24,6 @@ namespace dronerl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::vector<std::string> LongRunSets(const std::vector<std::string>& sets, double wall_s) {
-  std::vector<std::string> all = sets;
-  all.insert(all.end(),
-             {"train.total_env_steps=100000000000", "train.max_wall_s=" + std::to_string(wall_s),
-              "train.checkpoint_every_iters=100000000", "train.log_every_s=1000",
-              // Training throughput only: serial mode would fly its greedy checks inline and
-              // the learner on a background thread, which are different work.
-              "eval.every_iters=0"});
-  return all;
-}
 
 double SerialRate(const ScalingBenchOptions& o, const std::filesystem::path& dir) {
   const Config config = LoadConfig(o.config_path, LongRunSets(o.sets, o.seconds));

@@ -1,11 +1,12 @@
-// `dronerl bench scaling|learner-capacity|silent-peer|chaos`: the distributed system's benchmarks
-// (bench/), as children of `dronerl bench`. Each prints one JSON object.
+// `dronerl bench scaling|cluster|learner-capacity|silent-peer|chaos`: the distributed system's
+// benchmarks (bench/), as children of `dronerl bench`. Each prints one JSON object.
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "bench/chaos_bench.h"
+#include "bench/cluster_bench.h"
 #include "bench/learner_capacity_bench.h"
 #include "bench/scaling_bench.h"
 #include "bench/silent_peer_bench.h"
@@ -31,6 +32,42 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
     cmd->callback([=] {
       std::cout << ToJson(RunScalingBench(*o)) << std::endl;
       *exit_code = 0;
+    });
+  }
+  {
+    auto* cmd = bench.add_subcommand(
+        "cluster",
+        "a learner and W workers on emulated hosts (network namespaces, tbf-shaped links)");
+    auto o = std::make_shared<ClusterBenchOptions>();
+    auto relay = std::make_shared<std::string>("on");
+    auto json = std::make_shared<bool>(false);
+    cmd->add_option("--config", o->config_path, "YAML config file");
+    cmd->add_option("--set", o->sets, "override a field: section.key=value (repeatable)");
+    cmd->add_option("--hosts", o->hosts, "emulated worker hosts")->check(CLI::Range(1, 64));
+    cmd->add_option("--workers-per-host", o->workers_per_host,
+                    "workers on each host, one point each, e.g. 1,2,4,8")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 64));
+    cmd->add_option("--link-mbit", o->link_mbit, "every link's rate, both directions")
+        ->check(CLI::Range(1.0, 100000.0));
+    cmd->add_option("--relay", *relay,
+                    "on: a dronerl-relay per host; off: every worker "
+                    "subscribes to the learner")
+        ->check(CLI::IsMember({"on", "off"}));
+    cmd->add_option("--straggler-factor", o->straggler_factor,
+                    "one worker waits this many times env.sim_latency_ms (1: none)")
+        ->check(CLI::Range(1.0, 100.0));
+    cmd->add_option("--seconds", o->seconds, "measured seconds per point")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--warmup-s", o->warmup_s, "trained seconds before each measurement")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_flag("--json", *json, "print JSON (the only format)");
+    cmd->callback([=] {
+      o->relay = *relay == "on";
+      const ClusterBenchResult result = RunClusterBench(*o);
+      std::cout << ToJson(result) << std::endl;
+      if (!result.skipped.empty()) std::cerr << "SKIP: " << result.skipped << std::endl;
+      *exit_code = result.skipped.empty() ? 0 : 77;  // 77: cannot run here (ctest's skip)
     });
   }
   {

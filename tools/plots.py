@@ -17,6 +17,11 @@ Writes map.png, learning_curve.png, outcomes.png and checkpoint_curve.png into R
 Draws an ablation's grouped bars from CSV rows of `suite, world` and the reached figures
 `default_reached_pct`, `towns_reached_pct`, `worst_town_reached_pct` (an empty cell: not run),
 e.g. docs/figures/worlds_ablation.csv.
+
+  python3 tools/plots.py --scaling PNG JSON [JSON ...]
+
+Draws env steps/s and efficiency against the number of workers W, one line per
+`dronerl bench cluster --json` output (relay, link rate, straggler and --set in its label).
 """
 import csv
 import glob
@@ -254,7 +259,49 @@ def draw_ablation(csv_path, png_path):
     return png_path
 
 
+def scaling_label(result):
+    label = f"relay {'on' if result['relay'] else 'off'}, {result['link_mbit']} Mbit/s"
+    if result.get("straggler_factor", 1) != 1:
+        label += f", straggler x{result['straggler_factor']:g}"
+    extra = [s for s in result.get("sets", []) if "jitter" in s or "sync_fraction" in s]
+    return label + "".join(f", {s.split('.')[-1]}" for s in extra)
+
+
+def draw_scaling(png_path, json_paths):
+    fig, (rate, eff) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for path in json_paths:
+        with open(path) as f:
+            result = json.load(f)
+        points = sorted((int(w), p) for w, p in result["by_workers"].items())
+        ws = [1] + [w for w, _ in points]
+        label = scaling_label(result)
+        rate.plot(ws, [result["single_worker_steps_per_sec"]] + [p["steps_per_sec"] for _, p in points],
+                  marker="o", label=label)
+        eff.plot(ws, [1.0] + [p["efficiency"] for _, p in points], marker="o", label=label)
+    ws_ideal = sorted({int(w) for path in json_paths for w in json.load(open(path))["by_workers"]})
+    for ax, title, ylabel in ((rate, "training throughput", "env steps/s"),
+                              (eff, "efficiency (steps/s over W x one worker)", "efficiency")):
+        ax.set_xscale("log", base=2)
+        ax.set_xticks([1] + ws_ideal)
+        ax.set_xticklabels([str(w) for w in [1] + ws_ideal])
+        ax.set_xlabel("workers W")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3)
+    eff.axhline(0.9, ls="--", color="gray", lw=0.8, label="0.90 (the bar)")
+    eff.set_ylim(0, 1.1)
+    eff.legend(fontsize=7, loc="lower left")
+    fig.suptitle("dronerl bench cluster: emulated hosts (namespaces, tbf links)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)
+    return png_path
+
+
 def main():
+    if len(sys.argv) >= 4 and sys.argv[1] == "--scaling":
+        print(f"plots: {draw_scaling(sys.argv[2], sys.argv[3:])}")
+        return 0
     if len(sys.argv) == 4 and sys.argv[1] == "--ablation":
         print(f"plots: {draw_ablation(sys.argv[2], sys.argv[3])}")
         return 0

@@ -132,9 +132,12 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
     for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_.env));
     collector_ = std::make_unique<RolloutCollector>(std::move(envs), config_.a2c.n_steps,
                                                     CollectorSeed(config_.train.seed), env_offset_);
-    // The emulated simulator's wait per decision step, seeded by this worker's env offset.
+    // The emulated simulator's wait per decision step, seeded by this worker's env offset
+    // and scaled for this worker alone (--sim-latency-scale: a slower host).
+    EnvOptions latency_env = config_.env;
+    latency_env.sim_latency_ms *= options_.sim_latency_scale;
     collector_->SetSimulatorLatency(
-        MakeSimulatorLatency(config_.env, config_.train.seed, env_offset_));
+        MakeSimulatorLatency(latency_env, config_.train.seed, env_offset_));
   }
   // One thread per worker: the pool's parallelism for evaluation is its workers.
   if (!same_setup || !tasks_) tasks_ = std::make_unique<TaskRunner>(config_, /*threads=*/1);

@@ -34,6 +34,9 @@ struct WorkerOptions {
   // With security on and a relay: the relay's public key and this worker's secret key (the
   // relay's allow-list holds its public key). Empty: the learner's keys serve the relay too.
   CurveClientOptions weights_keys;
+  // Multiplies the learner's env.sim_latency_ms for this worker only: an emulated slower
+  // host (bench cluster's straggler). 1 = the config's latency.
+  double sim_latency_scale = 1.0;
 };
 
 class WorkerClient {

@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--weights-endpoint", options.weights_endpoint,
                  "take the weights broadcasts from this dronerl-relay tcp://HOST:PORT instead of "
                  "from the learner");
+  app.add_option("--sim-latency-scale", options.sim_latency_scale,
+                 "multiply the config's env.sim_latency_ms for this worker (an emulated slower "
+                 "host; 1 = as configured)")
+      ->check(CLI::Range(0.0, 1000.0));
   std::string weights_server_key;
   app.add_option("--weights-server-public-key", weights_server_key,
                  "the relay's CURVE public key file (security on, with --weights-endpoint)");

@@ -47,3 +47,8 @@ add_test(NAME ClusterPrometheusScrapeTest
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_scrape_test.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(ClusterPrometheusScrapeTest PROPERTIES TIMEOUT 180)
+# `dronerl bench cluster` itself, 2 emulated hosts x 2 workers (network namespaces, tbf).
+add_test(NAME ClusterBenchTest
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster_bench_test.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ClusterBenchTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 RUN_SERIAL TRUE)
