@@ -2,8 +2,6 @@
 // setns(2) moves this process into the learner's namespace, /proc/self/net/dev counts.
 #include "bench/emulated_cluster.h"
 
-#include <fcntl.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,16 +9,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench/network_namespace.h"
+
 namespace dronerl {
 namespace {
-
-std::string FindProgram(const std::string& name) {
-  for (const char* dir : {"/usr/sbin/", "/sbin/", "/usr/bin/", "/bin/"}) {
-    const std::string path = dir + name;
-    if (::access(path.c_str(), X_OK) == 0) return path;
-  }
-  return "";
-}
 
 std::string HostAddress(int host) {
   return "198.18.80." + std::to_string(10 + host);
@@ -34,8 +26,8 @@ EmulatedCluster::EmulatedCluster(int hosts, double link_mbit)
     reason_ = "network namespaces need root";
     return;
   }
-  ip_ = FindProgram("ip");
-  tc_ = FindProgram("tc");
+  ip_ = FindSystemProgram("ip");
+  tc_ = FindSystemProgram("tc");
   if (ip_.empty() || tc_.empty()) {
     reason_ = "no ip or tc (iproute2); deploy/install-deps.sh installs it";
     return;
@@ -49,13 +41,10 @@ EmulatedCluster::EmulatedCluster(int hosts, double link_mbit)
   if (!AddLink("l", std::string(kLearnerAddress), link_mbit)) return;
   for (int h = 0; h < hosts; ++h)
     if (!AddLink("h" + std::to_string(h), HostAddress(h), link_mbit)) return;
-  const int fd = ::open(("/run/netns/" + Namespace("l")).c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0 || ::setns(fd, CLONE_NEWNET) != 0) {
-    if (fd >= 0) ::close(fd);
+  if (!EnterNetworkNamespace(Namespace("l"))) {
     reason_ = "setns into the learner's namespace failed";
     return;
   }
-  ::close(fd);
   available_ = true;
 }
 

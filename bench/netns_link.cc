@@ -1,11 +1,11 @@
 // NetnsLink: `ip` makes the namespaces and the veth pair; setns(2) moves this process.
 #include "bench/netns_link.h"
 
-#include <fcntl.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <cstdlib>
+
+#include "bench/network_namespace.h"
 
 namespace dronerl {
 
@@ -14,12 +14,7 @@ NetnsLink::NetnsLink() : prefix_("drlchaos" + std::to_string(::getpid())) {
     reason_ = "network namespaces need root";
     return;
   }
-  for (const char* path : {"/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip", "/bin/ip"}) {
-    if (::access(path, X_OK) == 0) {
-      ip_ = path;
-      break;
-    }
-  }
+  ip_ = FindSystemProgram("ip");
   if (ip_.empty()) {
     reason_ = "no ip (iproute2); deploy/install-deps.sh installs it";
     return;
@@ -36,13 +31,10 @@ NetnsLink::NetnsLink() : prefix_("drlchaos" + std::to_string(::getpid())) {
     reason_ = "this machine cannot make network namespaces or veth pairs (ip netns/link failed)";
     return;
   }
-  const int fd = ::open(("/run/netns/" + cluster).c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0 || ::setns(fd, CLONE_NEWNET) != 0) {
-    if (fd >= 0) ::close(fd);
+  if (!EnterNetworkNamespace(cluster)) {
     reason_ = "setns into the cluster's namespace failed";
     return;
   }
-  ::close(fd);
   available_ = true;
 }
 
