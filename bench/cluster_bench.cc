@@ -41,6 +41,23 @@ double Number(const Json& json, const char* key) {
   return it != json.end() && it->is_number() ? it->get<double>() : 0.0;
 }
 
+// The machine's CPU time so far (all cores), busy and in all, from /proc/stat's first line.
+struct CpuTime {
+  double busy = 0, total = 0;
+};
+CpuTime MachineCpu() {
+  std::ifstream stat("/proc/stat");
+  std::string cpu;
+  stat >> cpu;
+  CpuTime t;
+  double value = 0;
+  for (int field = 0; field < 8 && stat >> value; ++field) {  // user nice system idle iowait ...
+    t.total += value;
+    if (field != 3 && field != 4) t.busy += value;
+  }
+  return t;
+}
+
 // A relay in host `host`'s namespace, its workers' endpoint read from its endpoint file.
 ChildProcess StartRelay(const EmulatedCluster& cluster, int host, const std::string& bin,
                         const std::string& weights, const std::string& run_dir,
@@ -111,6 +128,7 @@ ClusterPoint MeasurePoint(const ClusterBenchOptions& o, const EmulatedCluster& c
   // means give the iteration's time split.
   const Json first = StatusJson(learner.status);
   const LinkCounters link0 = cluster.LearnerLink();
+  const CpuTime cpu0 = MachineCpu();
   const auto t0 = Clock::now();
   ClusterPoint p;
   p.workers = workers;
@@ -130,9 +148,11 @@ ClusterPoint MeasurePoint(const ClusterBenchOptions& o, const EmulatedCluster& c
   }
   const double elapsed = Seconds(Clock::now() - t0).count();
   const LinkCounters link1 = cluster.LearnerLink();
+  const CpuTime cpu1 = MachineCpu();
   if (first.is_null() || samples == 0) throw std::runtime_error("no status during the measurement");
   for (double* mean : {&p.waiting_us, &p.collect_us, &p.update_us, &p.publish_us}) *mean /= samples;
   const double iteration_us = p.waiting_us + p.update_us + p.publish_us;
+  p.machine_cpu_busy = (cpu1.busy - cpu0.busy) / std::max(1.0, cpu1.total - cpu0.total);
   p.update_share = iteration_us > 0 ? p.update_us / iteration_us : 0.0;
   const double steps = Number(last, "env_steps") - Number(first, "env_steps");
   p.iterations = Number(last, "iteration") - Number(first, "iteration");
@@ -201,7 +221,8 @@ std::string ToJson(const ClusterBenchResult& r) {
         {"rows_per_iteration", Fixed(p.rows_per_iteration, 1)},
         {"rollout_spread_us_p50", Fixed(p.rollout_spread_us_p50, 0)},
         {"rollout_spread_us_p99", Fixed(p.rollout_spread_us_p99, 0)},
-        {"iterations", Fixed(p.iterations, 0)}};
+        {"iterations", Fixed(p.iterations, 0)},
+        {"machine_cpu_busy", Fixed(p.machine_cpu_busy, 3)}};
   const ClusterBenchOptions& o = r.options;
   Json json = {{"bench", "cluster"},
                {"build", std::string(BuildLine())},

@@ -39,6 +39,9 @@ struct ClusterPoint {
   double rows_per_iteration = 0;
   double rollout_spread_us_p50 = 0, rollout_spread_us_p99 = 0;
   double iterations = 0;  // during the measurement
+  // The whole machine's cores busy during it (every emulated host shares them): where it
+  // nears 1, the figure measures this machine, not the cluster.
+  double machine_cpu_busy = 0;
 };
 
 struct ClusterBenchResult {
