@@ -45,6 +45,23 @@ int EstablishedOnPort(int port) {
   return count;
 }
 
+// A dronerl-relay with `args` after --endpoint-file DIR/relay.endpoint, output in
+// DIR/relay.out; `endpoint` gets where its workers connect ("" when it never listened).
+ChildProcess StartRelay(const TempDir& dir, const std::vector<std::string>& args,
+                        std::string* endpoint) {
+  const std::string endpoint_file = dir / "relay.endpoint";
+  std::vector<std::string> argv = {BinPath("dronerl-relay"), "--endpoint-file", endpoint_file};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess relay(argv, dir / "relay.out");
+  (void)WaitFor(
+      [&] {
+        std::istringstream(ReadFile(endpoint_file)) >> *endpoint;
+        return !endpoint->empty() || !relay.running();
+      },
+      10000);
+  return relay;
+}
+
 TEST(Relay, TwoWorkersTrainTheSmokeRunThroughOneRelay) {
   TempDir dir;
   LocalCluster cluster(dir / "run");
@@ -56,17 +73,9 @@ TEST(Relay, TwoWorkersTrainTheSmokeRunThroughOneRelay) {
   const std::string learner_weights = EndpointFromRunDir(cluster.run_dir(), "weights", &error);
   ASSERT_FALSE(learner_weights.empty()) << error;
 
-  const std::string endpoint_file = dir / "relay.endpoint";
-  ChildProcess relay({BinPath("dronerl-relay"), "--learner-weights", learner_weights, "--bind-host",
-                      "127.0.0.1", "--endpoint-file", endpoint_file},
-                     dir / "relay.out");
   std::string relay_endpoint;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        std::istringstream(ReadFile(endpoint_file)) >> relay_endpoint;
-        return !relay_endpoint.empty() || !relay.running();
-      },
-      10000));
+  ChildProcess relay = StartRelay(
+      dir, {"--learner-weights", learner_weights, "--bind-host", "127.0.0.1"}, &relay_endpoint);
   ASSERT_FALSE(relay_endpoint.empty()) << ReadFile(dir / "relay.out");
   cluster.StartWorker(2, "train", {"--weights-endpoint", relay_endpoint});
   cluster.StartWorker(2, "train", {"--weights-endpoint", relay_endpoint});
@@ -141,20 +150,14 @@ TEST(Relay, CurveOnBothSidesKeepsOutAnUnknownSubscriber) {
   std::string error;
   const std::string learner_weights = EndpointFromRunDir(cluster.run_dir(), "weights", &error);
   ASSERT_FALSE(learner_weights.empty()) << error;
-  const std::string endpoint_file = dir / "relay.endpoint";
-  ChildProcess relay(
-      {BinPath("dronerl-relay"), "--learner-weights", learner_weights, "--bind-host", "127.0.0.1",
-       "--endpoint-file", endpoint_file, "--server-public-key", k + "learner.public",
-       "--secret-key", k + "relay_client.secret", "--relay-secret-key", k + "relay_server.secret",
-       "--relay-public-key", k + "relay_server.public", "--allowed-keys", k + "relay_allowed"},
-      dir / "relay.out");
   std::string relay_endpoint;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        std::istringstream(ReadFile(endpoint_file)) >> relay_endpoint;
-        return !relay_endpoint.empty() || !relay.running();
-      },
-      10000));
+  ChildProcess relay = StartRelay(
+      dir,
+      {"--learner-weights", learner_weights, "--bind-host", "127.0.0.1", "--server-public-key",
+       k + "learner.public", "--secret-key", k + "relay_client.secret", "--relay-secret-key",
+       k + "relay_server.secret", "--relay-public-key", k + "relay_server.public", "--allowed-keys",
+       k + "relay_allowed"},
+      &relay_endpoint);
   ASSERT_FALSE(relay_endpoint.empty()) << ReadFile(dir / "relay.out");
 
   // An intruder: a CURVE client of the relay with a key on no list.
@@ -205,17 +208,9 @@ TEST(Relay, ABroadcastOverTheSizeLimitIsNotPassedOn) {
   publisher.set(zmq::sockopt::linger, 0);
   publisher.bind("tcp://127.0.0.1:*");
   const std::string upstream = publisher.get(zmq::sockopt::last_endpoint);
-  const std::string endpoint_file = dir / "relay.endpoint";
-  ChildProcess relay({BinPath("dronerl-relay"), "--learner-weights", upstream, "--max-message-mb",
-                      "1", "--endpoint-file", endpoint_file},
-                     dir / "relay.out");
   std::string relay_endpoint;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        std::istringstream(ReadFile(endpoint_file)) >> relay_endpoint;
-        return !relay_endpoint.empty() || !relay.running();
-      },
-      10000));
+  ChildProcess relay =
+      StartRelay(dir, {"--learner-weights", upstream, "--max-message-mb", "1"}, &relay_endpoint);
   ASSERT_FALSE(relay_endpoint.empty()) << ReadFile(dir / "relay.out");
   zmq::socket_t worker(context, zmq::socket_type::sub);
   worker.set(zmq::sockopt::linger, 0);
