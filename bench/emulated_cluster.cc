@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +14,19 @@
 
 namespace dronerl {
 namespace {
+
+// Namespaces an earlier bench left behind when it was killed (no destructor ran): named
+// "drlc" + its pid + a role, and that pid is gone.
+void RemoveStaleNamespaces(const std::string& ip) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator("/run/netns", error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("drlc", 0) != 0) continue;
+    const std::string pid = name.substr(4, name.find_first_not_of("0123456789", 4) - 4);
+    if (pid.empty() || std::filesystem::exists("/proc/" + pid)) continue;
+    (void)std::system((ip + " netns del " + name + " > /dev/null 2>&1").c_str());
+  }
+}
 
 std::string HostAddress(int host) {
   return "198.18.80." + std::to_string(10 + host);
@@ -32,6 +46,7 @@ EmulatedCluster::EmulatedCluster(int hosts, double link_mbit)
     reason_ = "no ip or tc (iproute2); deploy/install-deps.sh installs it";
     return;
   }
+  RemoveStaleNamespaces(ip_);
   const std::string sw = Namespace("sw");
   if (!Run(ip_, "netns add " + sw) || !Run(ip_, "-n " + sw + " link add br0 type bridge") ||
       !Run(ip_, "-n " + sw + " link set br0 up")) {
