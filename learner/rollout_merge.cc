@@ -1,6 +1,9 @@
-// MergeRollouts: [t][worker][e] -> [t][global e], truncations re-indexed in the same order.
+// MergeRollouts: [t][worker][e] -> [t][global e], truncations re-indexed in the same order; a
+// part shorter than the longest (a preempted worker's) drops out of the rows after its last
+// step (common/rl/rollout.h's uneven layout).
 #include "learner/rollout_merge.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "common/wire/wire.h"
@@ -11,28 +14,36 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   if (parts.empty()) throw std::invalid_argument("MergeRollouts: no rollouts");
   const wire::Rollout& first = *parts.front();
   int total_envs = 0;
+  int n_steps = 0;
+  bool uneven = false;
+  size_t rows = 0;
   for (const wire::Rollout* p : parts) {
-    if (p->n_steps() != first.n_steps() || p->obs_size() != first.obs_size() ||
-        p->policy_version() != first.policy_version())
+    if (p->obs_size() != first.obs_size() || p->policy_version() != first.policy_version())
       throw std::invalid_argument("MergeRollouts: rollouts of different shapes or versions");
     total_envs += p->num_envs();
+    n_steps = std::max(n_steps, p->n_steps());
+    uneven = uneven || p->n_steps() != first.n_steps();
+    rows += static_cast<size_t>(p->num_envs()) * p->n_steps();
   }
   const size_t obs = static_cast<size_t>(first.obs_size());
-  const size_t n = static_cast<size_t>(total_envs) * first.n_steps();
   out->num_envs = total_envs;
-  out->n_steps = first.n_steps();
+  out->n_steps = n_steps;
   out->obs_size = first.obs_size();
   out->policy_version = first.policy_version();
+  out->steps_per_env.clear();
+  if (uneven)
+    for (const wire::Rollout* p : parts)
+      out->steps_per_env.insert(out->steps_per_env.end(), p->num_envs(), p->n_steps());
   out->obs.clear();
-  out->obs.reserve(n * obs);
+  out->obs.reserve(rows * obs);
   out->actions.clear();
-  out->actions.reserve(n);
+  out->actions.reserve(rows);
   out->rewards.clear();
-  out->rewards.reserve(n);
+  out->rewards.reserve(rows);
   out->terminated.clear();
-  out->terminated.reserve(n);
+  out->terminated.reserve(rows);
   out->truncated.clear();
-  out->truncated.reserve(n);
+  out->truncated.reserve(rows);
   out->truncated_index.clear();
   out->truncated_obs.clear();
   out->last_obs.clear();
@@ -40,10 +51,11 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   out->episodes.clear();
 
   std::vector<size_t> next_cut(parts.size(), 0);  // per part: first truncation not yet copied
-  for (int t = 0; t < first.n_steps(); ++t) {
-    int offset = 0;
+  for (int t = 0; t < n_steps; ++t) {
     for (size_t k = 0; k < parts.size(); ++k) {
       const wire::Rollout& p = *parts[k];
+      if (t >= p.n_steps()) continue;          // preempted before step t
+      const size_t row = out->actions.size();  // the block's row of this part's env 0 at t
       const size_t begin = static_cast<size_t>(t) * p.num_envs();
       const size_t end = begin + p.num_envs();
       const float* observations = p.observations().data();
@@ -60,13 +72,11 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
       while (c < static_cast<size_t>(p.truncated_index_size()) &&
              static_cast<size_t>(p.truncated_index(static_cast<int>(c))) < end) {
         const size_t e = p.truncated_index(static_cast<int>(c)) - begin;
-        out->truncated_index.push_back(
-            static_cast<int32_t>(static_cast<size_t>(t) * total_envs + offset + e));
+        out->truncated_index.push_back(static_cast<int32_t>(row + e));
         const float* cut_obs = p.truncated_obs().data() + c * obs;
         out->truncated_obs.insert(out->truncated_obs.end(), cut_obs, cut_obs + obs);
         ++c;
       }
-      offset += p.num_envs();
     }
   }
   for (const wire::Rollout* p : parts) {

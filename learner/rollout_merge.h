@@ -13,8 +13,10 @@
 
 namespace dronerl {
 
-// `parts` passed DecodeEnvelope's rollout check against the learner's shape and share n_steps,
-// obs_size and policy_version (the barrier guarantees it); std::invalid_argument otherwise.
+// `parts` passed DecodeEnvelope's rollout check against the learner's shape and share obs_size
+// and policy_version (the barrier guarantees it); std::invalid_argument otherwise. Parts of
+// different n_steps (preempted workers' shorter rollouts) give the uneven layout of
+// common/rl/rollout.h (steps_per_env); parts of one n_steps the uniform one, as before.
 // `out` is overwritten (its buffers reused).
 void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out);
 

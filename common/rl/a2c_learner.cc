@@ -25,15 +25,23 @@ OptimizerOptions OptimizerOptionsOf(const A2COptions& a) {
   return o;
 }
 
-// Update's precondition: the block's arrays match its shape and the network's, actions lie in
-// the action space, truncations name truncated steps. Cheap beside the update it guards.
+// Update's precondition: the block's arrays match its shape (rollout.h's layout, uneven env
+// lengths included) and the network's, actions lie in the action space, truncations name
+// truncated rows. Cheap beside the update it guards.
 void AssertFitsNetwork(const Rollout& r, const NetworkShape& shape) {
   const std::string where = "A2CLearner::Update: block ";
   if (r.obs_size != shape.obs_size)
     throw std::invalid_argument(where + "obs_size " + std::to_string(r.obs_size) +
                                 ", the network expects " + std::to_string(shape.obs_size));
   if (r.num_envs <= 0 || r.n_steps <= 0) throw std::invalid_argument(where + "empty");
-  const size_t n = static_cast<size_t>(r.num_envs) * r.n_steps;
+  if (!r.steps_per_env.empty()) {
+    if (r.steps_per_env.size() != static_cast<size_t>(r.num_envs))
+      throw std::invalid_argument(where + "steps_per_env does not name every env");
+    for (int32_t steps : r.steps_per_env)
+      if (steps < 1 || steps > r.n_steps)
+        throw std::invalid_argument(where + "steps_per_env outside [1, n_steps]");
+  }
+  const size_t n = static_cast<size_t>(r.rows());
   const size_t obs = static_cast<size_t>(r.obs_size);
   if (r.obs.size() != n * obs || r.actions.size() != n || r.rewards.size() != n ||
       r.terminated.size() != n || r.truncated.size() != n ||
@@ -96,8 +104,8 @@ A2CStats A2CLearner::Update(const Rollout& r) {
   const NetworkShape& shape = net_.shape();
   const int obs_size = shape.obs_size;
   AssertFitsNetwork(r, shape);
-  const size_t rows = static_cast<size_t>(r.num_envs) * r.n_steps;  // > 0, asserted
-  const size_t boot_rows = r.num_envs + r.truncated_index.size();   // last obs, then cuts
+  const size_t rows = static_cast<size_t>(r.rows());               // > 0, asserted
+  const size_t boot_rows = r.num_envs + r.truncated_index.size();  // last obs, then cuts
   const ThreadTeam::Burst burst(*team_);  // helpers stay awake between the phases below
 
   // 1. The normaliser learns from this block's raw observations (into a copy: a skipped

@@ -8,10 +8,12 @@
 
 namespace dronerl {
 
-// values [n_steps*E] = V(obs[t][e]); last_values [E] = V(last_obs[e]); truncated_values
-// [truncated_index.size()] = V(truncated_obs[k]). Writes advantages and returns [n_steps*E]:
-//   delta_t = r_t + gamma * V_next_t - V_t, where V_next_t is V(obs[t+1]) (or last_values) if
-//             the step did not end an episode, V(final obs) if it was truncated, 0 if terminated;
+// values [rows] = V(obs[row]); last_values [E] = V(last_obs[e]); truncated_values
+// [truncated_index.size()] = V(truncated_obs[k]). Writes advantages and returns [rows]; along
+// each env's own rows (its L_e steps, rollout.h):
+//   delta_t = r_t + gamma * V_next_t - V_t, where V_next_t is V(obs[t+1]) (or last_values
+//             after the env's last step) if the step did not end an episode, V(final obs) if
+//             it was truncated, 0 if terminated;
 //   A_t = delta_t + gamma * lambda * (1 - done_t) * A_{t+1};  R_t = A_t + V_t.
 // gae_lambda = 1 gives plain n-step returns (SB3's default). Throws std::invalid_argument on
 // inconsistent sizes.

@@ -35,7 +35,7 @@ void RolloutCollector::StartEpisodes() {
 }
 
 void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
-                               Rollout* out) {
+                               Rollout* out, const EarlyStop* early_stop) {
   if (net.shape().obs_size != obs_size_ || net.shape().action_count != action_count_ ||
       norm.size() != obs_size_)
     throw std::invalid_argument("RolloutCollector: the policy (" + net.shape().ToString() +
@@ -49,6 +49,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
   out->n_steps = n_steps_;
   out->obs_size = obs_size_;
   out->policy_version = version;
+  out->steps_per_env.clear();
   out->obs.resize(n * obs);
   out->actions.resize(n);
   out->rewards.resize(n);
@@ -59,6 +60,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
   out->episodes.clear();
   norm_obs_.resize(num_envs * obs);
 
+  bool stop_requested = false;
   for (int t = 0; t < n_steps_; ++t) {
     float* step_obs = out->obs.data() + static_cast<size_t>(t) * num_envs * obs;
     std::copy(current_obs_.begin(), current_obs_.end(), step_obs);
@@ -84,8 +86,25 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
       out->episodes.push_back(envs_[e]->summary());
       envs_[e]->Reset(rngs_[e](), env_obs);
     }
+    if (!early_stop || t + 1 == n_steps_) continue;
+    stop_requested = stop_requested || early_stop->requested();
+    if (stop_requested && t + 1 >= early_stop->min_steps) {
+      Shorten(t + 1, out);
+      break;
+    }
   }
   out->last_obs = current_obs_;
+}
+
+void RolloutCollector::Shorten(int steps, Rollout* out) const {
+  // Truncations and episodes so far all lie in the first `steps` steps.
+  const size_t n = static_cast<size_t>(steps) * envs_.size();
+  out->n_steps = steps;
+  out->obs.resize(n * static_cast<size_t>(obs_size_));
+  out->actions.resize(n);
+  out->rewards.resize(n);
+  out->terminated.resize(n);
+  out->truncated.resize(n);
 }
 
 std::string RolloutCollector::RngState() const {

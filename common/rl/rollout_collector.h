@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -26,6 +27,14 @@ constexpr uint64_t CollectorSeed(uint64_t train_seed) {
   return train_seed ^ 0x9E3779B97F4A7C15ull;
 }
 
+// A preempted worker's way out of a rollout (cluster.sync_fraction): `requested` is asked once
+// after each decision step until it says yes; the rollout then ends once it holds `min_steps`
+// steps (at once if it already does).
+struct EarlyStop {
+  int min_steps = 1;
+  std::function<bool()> requested;
+};
+
 class RolloutCollector {
  public:
   // Takes ownership of the envs (all of the same observation and action sizes; throws
@@ -43,8 +52,11 @@ class RolloutCollector {
 
   // Steps every env n_steps times, sampling actions from softmax(actor(normalise(obs))).
   // Episodes that end are reset at once (auto-reset) and continue in the same rollout.
-  // `net` must fit the envs (std::invalid_argument otherwise). Single-threaded.
-  void Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version, Rollout* out);
+  // With `early_stop`, the rollout may end sooner (out->n_steps says where); the envs keep
+  // their state, so the next Collect goes on from there. `net` must fit the envs
+  // (std::invalid_argument otherwise). Single-threaded.
+  void Collect(const ActorCritic& net, const RunningNorm& norm, uint64_t version, Rollout* out,
+               const EarlyStop* early_stop = nullptr);
 
   // From now on each decision step (one per t, for all E envs at once) first waits as
   // `latency` says, before the envs' physics: an emulated external simulator. Nothing (the
@@ -62,6 +74,7 @@ class RolloutCollector {
 
  private:
   void StartEpisodes();
+  void Shorten(int steps, Rollout* out) const;  // the rollout ends after `steps` steps
 
   std::vector<std::unique_ptr<Env>> envs_;
   int n_steps_;
