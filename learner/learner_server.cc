@@ -85,8 +85,9 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
       std::make_unique<PoolEvaluation>(config_, [this](const std::string& id, wire::Envelope& e) {
         dispatcher_->SendTo(id, EncodeEnvelope(e));
       });
-  loop_ =
-      std::make_unique<TrainingLoop>(config_, session_, registry_, *pool_eval_, weights_, clock_);
+  loop_ = std::make_unique<TrainingLoop>(
+      config_, session_, registry_, *pool_eval_, weights_, clock_,
+      [this](const std::string& id, const std::string& bytes) { dispatcher_->SendTo(id, bytes); });
 }
 
 LearnerServer::~LearnerServer() = default;
@@ -256,6 +257,10 @@ wire::StatusReport LearnerServer::StatusMessage() const {
   in.bad_messages = dispatcher_->bad_messages();
   in.steps_per_sec = loop_->steps_per_sec();
   in.iteration_us = &loop_->iteration_us();
+  in.stragglers_preempted = loop_->stragglers_preempted();
+  in.rows_per_iteration = loop_->rows_per_iteration();
+  in.rollout_spread_us_p50 = loop_->rollout_spread().Quantile(0.50);
+  in.rollout_spread_us_p99 = loop_->rollout_spread().Quantile(0.99);
   in.run_dir = run_dir_;
   in.uptime_s = clock_.WallS();
   in.now_ms = clock_.NowMs();

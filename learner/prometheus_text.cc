@@ -90,6 +90,16 @@ std::string PrometheusText(const wire::StatusReport& r, const ProcessFigures& pr
   w.Sample("dronerl_iteration_seconds", t.collect() * 1e-6, Label("phase", "collect"));
   w.Sample("dronerl_iteration_seconds", t.update() * 1e-6, Label("phase", "update"));
   w.Sample("dronerl_iteration_seconds", t.publish() * 1e-6, Label("phase", "publish"));
+  w.One("dronerl_stragglers_preempted_total", "counter",
+        "Preempts sent to barrier stragglers (cluster.sync_fraction).", r.stragglers_preempted());
+  w.One("dronerl_rows_per_iteration", "gauge", "Mean env steps per update over the last second.",
+        r.rows_per_iteration());
+  w.Family("dronerl_rollout_spread_seconds", "gauge",
+           "First to last accepted rollout of an iteration, over the last 1000 iterations.");
+  w.Sample("dronerl_rollout_spread_seconds", r.rollout_spread_us_p50() * 1e-6,
+           Label("quantile", "0.5"));
+  w.Sample("dronerl_rollout_spread_seconds", r.rollout_spread_us_p99() * 1e-6,
+           Label("quantile", "0.99"));
   w.One("dronerl_bad_messages_total", "counter", "Malformed messages counted and dropped.",
         r.bad_messages());
   w.One("dronerl_security_refused_total", "counter",

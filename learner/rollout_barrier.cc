@@ -11,8 +11,17 @@ void RolloutBarrier::Open(uint64_t version, const std::vector<uint32_t>& expecte
   open_ = true;
   opened_ms_ = now_ms;
   pending_.clear();
-  for (uint32_t id : expected)
+  members_.clear();
+  for (uint32_t id : expected) {
+    members_.insert(id);
     if (!received_.count(id)) pending_.insert(id);
+  }
+}
+
+size_t RolloutBarrier::DeliveredMembers() const {
+  size_t delivered = 0;
+  for (uint32_t id : members_) delivered += received_.count(id);
+  return delivered;
 }
 
 RolloutBarrier::OfferResult RolloutBarrier::Offer(uint32_t worker_id, wire::Rollout&& rollout) {
@@ -32,6 +41,7 @@ size_t RolloutBarrier::TakeMerged(Rollout* block) {
   parts_.clear();
   received_.clear();
   pending_.clear();
+  members_.clear();
   open_ = false;
   return taken;
 }

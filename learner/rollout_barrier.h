@@ -4,7 +4,8 @@
 // the update. A rollout of v that arrives before the barrier opens (a worker quicker than the
 // last member to join), or from a worker that joined later, is kept but not waited for.
 // Rollouts are held as decoded (wire form, moved out of their envelope, not copied) and merged
-// straight into the block (learner/rollout_merge.h).
+// straight into the block (learner/rollout_merge.h). Preempted members (cluster.sync_fraction)
+// deliver shorter rollouts; the barrier still completes when every member has delivered.
 // Single-threaded (the learner's loop owns it); time comes in as milliseconds.
 #pragma once
 
@@ -48,6 +49,8 @@ class RolloutBarrier {
     return open_ && now_ms - opened_ms_ >= timeout_ms;
   }
   size_t received() const { return received_.size(); }
+  size_t members() const { return members_.size(); }  // whom Open waited for
+  size_t DeliveredMembers() const;                    // of those, how many have delivered
   const std::set<uint32_t>& pending() const { return pending_; }  // members not yet delivered
 
   // Merges the held rollouts, ordered by worker id, into `block` (its buffers reused) and
@@ -61,6 +64,7 @@ class RolloutBarrier {
   bool open_ = false;
   int64_t opened_ms_ = 0;
   std::set<uint32_t> pending_;
+  std::set<uint32_t> members_;
   std::map<uint32_t, wire::Rollout> received_;  // ordered by worker id
   std::vector<const wire::Rollout*> parts_;     // received_ in order, for the merge
 };

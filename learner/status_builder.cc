@@ -54,6 +54,10 @@ wire::StatusReport BuildStatusReport(const LearnerStatusInputs& in) {
   report.set_run_dir(in.run_dir);
   report.set_uptime_s(in.uptime_s);
   *report.mutable_iteration_us() = *in.iteration_us;
+  report.set_stragglers_preempted(static_cast<double>(in.stragglers_preempted));
+  report.set_rows_per_iteration(in.rows_per_iteration);
+  report.set_rollout_spread_us_p50(in.rollout_spread_us_p50);
+  report.set_rollout_spread_us_p99(in.rollout_spread_us_p99);
   report.set_rss_mib(static_cast<double>(SelfResidentKb()) / 1024.0);
   uint32_t alive = 0;
   for (const auto& [id, w] : in.registry->workers()) {
@@ -72,6 +76,7 @@ wire::StatusReport BuildStatusReport(const LearnerStatusInputs& in) {
     s->set_missed_barriers(w.missed_barriers);
     s->set_barriers_missed(w.barriers_missed_total);
     s->set_rss_mib(static_cast<double>(w.rss_kb) / 1024.0);
+    s->set_preempted(w.preempted);
     alive += w.alive;
   }
   report.set_workers_alive(alive);

@@ -33,6 +33,10 @@ struct LearnerStatusInputs {
   uint32_t bad_messages = 0;
   double steps_per_sec = 0.0;
   const wire::IterationTimes* iteration_us = nullptr;  // the last window's means
+  int64_t stragglers_preempted = 0;                    // Preempts sent, in all
+  double rows_per_iteration = 0.0;                     // the last window's mean
+  double rollout_spread_us_p50 = 0.0;                  // over the last 1000 iterations
+  double rollout_spread_us_p99 = 0.0;
   std::string run_dir;
   double uptime_s = 0.0;
   int64_t now_ms = 0;  // for each worker's time since it was last heard

@@ -1,5 +1,6 @@
 // TrainingLoop: barrier pacing (min_workers before the first update, time-outs, lagging
-// members), the update on the merged block, the weights broadcast and the time split.
+// members, preempted stragglers), the update on the merged block, the weights broadcast and the
+// time split.
 #include "learner/training_loop.h"
 
 #include <spdlog/spdlog.h>
@@ -11,13 +12,14 @@ namespace dronerl {
 
 TrainingLoop::TrainingLoop(const Config& config, TrainingSession& session, WorkerRegistry& registry,
                            PoolEvaluation& pool_eval, zmq::socket_t& weights_pub,
-                           const LearnerClock& clock)
+                           const LearnerClock& clock, ControlSend send)
     : config_(config),
       session_(session),
       registry_(registry),
       pool_eval_(pool_eval),
       weights_pub_(weights_pub),
       clock_(clock),
+      send_(std::move(send)),
       barrier_(session.version()) {
   EncodeWeights();
 }
@@ -26,6 +28,9 @@ RolloutShape TrainingLoop::ExpectedRollout(const WorkerRecord& worker) const {
   RolloutShape shape;
   shape.num_envs = worker.envs;
   shape.n_steps = config_.a2c.n_steps;
+  // A preempted worker's rollout is shorter; at sync_fraction 1 every one is n_steps exactly.
+  if (config_.cluster.preempts())
+    shape.min_n_steps = config_.cluster.MinRolloutSteps(config_.a2c.n_steps);
   shape.obs_size = session_.obs_size();
   shape.action_count = session_.action_count();
   return shape;
@@ -41,6 +46,7 @@ void TrainingLoop::OnRollout(WorkerRecord& worker, wire::Rollout&& rollout) {
       spdlog::info("worker {} re-enters the barrier (rollout of version {} accepted)", worker.id,
                    version);
     worker.env_steps += steps;
+    spread_.OnAccepted(clock_.NowUs());
     split_sums_.collect += collect_us;
     ++split_sums_.rollouts;
   } else {
@@ -83,6 +89,7 @@ void TrainingLoop::Advance() {
     }
     return;
   }
+  MaybePreempt();
   const bool timed_out = barrier_.TimedOut(now, config_.cluster.barrier_timeout_ms);
   if (!barrier_.complete() && !timed_out) return;
   if (barrier_.received() == 0) {  // everyone it waited for died or stayed silent: wait anew
@@ -101,11 +108,12 @@ void TrainingLoop::Advance() {
         id, config_.cluster.max_missed_barriers);
   const int64_t complete_us = clock_.NowUs();
   barrier_.TakeMerged(&block_);
+  spread_.OnIteration();
   session_.Update(block_);
   updated_ = true;
   const int64_t updated_us = clock_.NowUs();
   PublishWeights();
-  NoteIterationTimes(complete_us, updated_us, clock_.NowUs());
+  NoteIterationTimes(complete_us, updated_us, clock_.NowUs(), block_.rows());
   pool_eval_.OnIteration(session_.iterations());
   StartDueCheck();
   session_.MaybeLog();
@@ -116,11 +124,32 @@ void TrainingLoop::Advance() {
   }
 }
 
-void TrainingLoop::NoteIterationTimes(int64_t complete_us, int64_t updated_us,
-                                      int64_t published_us) {
+void TrainingLoop::MaybePreempt() {
+  const auto& c = config_.cluster;
+  if (!c.preempts() || preempted_version_ == barrier_.version() || barrier_.pending().empty())
+    return;
+  if (barrier_.DeliveredMembers() < c.SyncQuorum(barrier_.members())) return;
+  preempted_version_ = barrier_.version();
+  wire::Envelope envelope;
+  envelope.mutable_preempt()->set_policy_version(barrier_.version());
+  const std::string bytes = EncodeEnvelope(envelope);
+  for (uint32_t id : barrier_.pending()) {
+    WorkerRecord* w = registry_.Find(id);
+    if (!w || !w->alive) continue;
+    send_(w->routing_id, bytes);
+    ++w->preempted;
+    ++stragglers_preempted_;
+  }
+  spdlog::debug("version {}: {} of {} members delivered, {} preempted", barrier_.version(),
+                barrier_.DeliveredMembers(), barrier_.members(), barrier_.pending().size());
+}
+
+void TrainingLoop::NoteIterationTimes(int64_t complete_us, int64_t updated_us, int64_t published_us,
+                                      int64_t rows) {
   split_sums_.waiting += static_cast<double>(complete_us - barrier_opened_us_);
   split_sums_.update += static_cast<double>(updated_us - complete_us);
   split_sums_.publish += static_cast<double>(published_us - updated_us);
+  split_sums_.rows += static_cast<double>(rows);
   ++split_sums_.iterations;
   const double wall = clock_.WallS();
   if (wall - rate_window_start_s_ < 1.0) return;
@@ -132,6 +161,7 @@ void TrainingLoop::NoteIterationTimes(int64_t complete_us, int64_t updated_us,
   split_means_.set_waiting(split_sums_.waiting / n);
   split_means_.set_update(split_sums_.update / n);
   split_means_.set_publish(split_sums_.publish / n);
+  rows_per_iteration_ = split_sums_.rows / n;
   split_means_.set_collect(split_sums_.rollouts > 0
                                ? split_sums_.collect / static_cast<double>(split_sums_.rollouts)
                                : 0.0);

@@ -32,7 +32,8 @@ struct WorkerRecord {
   uint32_t missed_barriers = 0;
   uint32_t barriers_missed_total = 0;
   bool lagging = false;
-  int64_t rss_kb = 0;  // resident memory, from its last heartbeat (0: not reported)
+  int64_t rss_kb = 0;      // resident memory, from its last heartbeat (0: not reported)
+  uint32_t preempted = 0;  // Preempts the learner sent it (cluster.sync_fraction)
   bool trains() const { return role != wire::ROLE_EVAL; }
 };
 

@@ -37,6 +37,12 @@ void PrintSummary(const std::string& endpoint, const wire::StatusReport& s) {
         "per iteration: waiting %.0f us (workers stepping %.0f us), update %.0f us, "
         "publish %.0f us\n",
         t.waiting(), t.collect(), t.update(), t.publish());
+  if (s.rows_per_iteration() > 0)
+    std::printf(
+        "rows/iteration %.0f  rollout spread p50 %.0f us, p99 %.0f us  stragglers preempted "
+        "%.0f\n",
+        s.rows_per_iteration(), s.rollout_spread_us_p50(), s.rollout_spread_us_p99(),
+        s.stragglers_preempted());
   if (s.workers_size() == 0) return;
   std::printf("%5s  %-20s %-5s %-5s %10s %12s %8s %5s %8s\n", "id", "host", "role", "alive",
               "heard_ms", "env_steps", "dropped", "envs", "pid");

@@ -1,5 +1,6 @@
 // WorkerClient: the Lazy Pirate style join (time-out, new socket, back-off) and the rollout
-// loop with heartbeats both ways.
+// loop with heartbeats both ways; control messages read during a rollout (to see a Preempt)
+// wait in a queue for the loop.
 #include "worker/worker_client.h"
 
 #include <spdlog/spdlog.h>
@@ -74,6 +75,7 @@ bool WorkerClient::Join(const std::atomic<bool>& stop) {
   settings.max_message_bytes = 2 * static_cast<int64_t>(limits_.max_message_bytes);
   control_.reset();
   weights_.reset();
+  deferred_.clear();
   control_.emplace(MakeSocket(context_, zmq::socket_type::dealer, SocketSide::kClient, settings));
   control_->connect(options_.learner);
   wire::Envelope envelope;
@@ -140,6 +142,7 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
   if (!same_setup || !tasks_) tasks_ = std::make_unique<TaskRunner>(config_, /*threads=*/1);
   policy_.reset();
   last_rolled_version_.reset();
+  preempted_version_.reset();
   AdoptWeights(welcome.weights());
   spdlog::info("worker {}: joined the learner at {} ({} envs from global env {}, version {})",
                worker_id_, options_.learner, envs_, env_offset_, learner_version_);
@@ -179,36 +182,12 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
           message.has_weights())
         AdoptWeights(message.weights());
     }
-    ReceiveStatus received;
-    while ((received = ReceiveMessage(*control_, limits_.max_message_bytes, 1, &frames)) !=
-           ReceiveStatus::kNothing) {
-      if (received != ReceiveStatus::kOk) continue;
-      wire::Envelope message;
-      const Status status = DecodeEnvelope(frames[0].data(), frames[0].size(), limits_, &message);
-      if (!status.ok()) {
-        spdlog::warn("worker {}: bad message from the learner dropped: {}", worker_id_,
-                     status.message());
-        continue;
-      }
+    ReadControl();
+    while (!deferred_.empty()) {
+      wire::Envelope message = std::move(deferred_.front());
+      deferred_.pop_front();
       last_heard_ms = NowMs();
-      if (message.has_reject()) {
-        spdlog::info("worker {}: learner says '{}'", worker_id_, message.reject().reason());
-        return SessionEnd::kRejected;
-      }
-      if (message.has_heartbeat())
-        learner_version_ = std::max(learner_version_, message.heartbeat().policy_version());
-      if (message.has_weights()) AdoptWeights(message.weights());
-      if (message.has_task() && !tasks_->Start(message.task())) {
-        // Say so at once: the learner hands the task to another worker instead of waiting
-        // for its deadline.
-        spdlog::warn("worker {}: task {} refused, a task is still running", worker_id_,
-                     message.task().task_id());
-        wire::Envelope refusal;
-        refusal.mutable_task_result()->set_job_id(message.task().job_id());
-        refusal.mutable_task_result()->set_task_id(message.task().task_id());
-        refusal.mutable_task_result()->set_error("refused: this worker is still running a task");
-        Send(refusal);
-      }
+      if (!HandleControl(message)) return SessionEnd::kRejected;
     }
     if (auto result = tasks_->TakeResult()) {
       wire::Envelope envelope;
@@ -240,9 +219,61 @@ WorkerClient::SessionEnd WorkerClient::Serve(const std::atomic<bool>& stop) {
   return SessionEnd::kStopped;
 }
 
+void WorkerClient::ReadControl() {
+  ReceiveStatus received;
+  while ((received = ReceiveMessage(*control_, limits_.max_message_bytes, 1, &control_frames_)) !=
+         ReceiveStatus::kNothing) {
+    if (received != ReceiveStatus::kOk) continue;
+    wire::Envelope message;
+    const Status status =
+        DecodeEnvelope(control_frames_[0].data(), control_frames_[0].size(), limits_, &message);
+    if (!status.ok()) {
+      spdlog::warn("worker {}: bad message from the learner dropped: {}", worker_id_,
+                   status.message());
+      continue;
+    }
+    if (message.has_preempt())
+      preempted_version_ =
+          std::max(preempted_version_.value_or(0), message.preempt().policy_version());
+    deferred_.push_back(std::move(message));
+  }
+}
+
+bool WorkerClient::HandleControl(const wire::Envelope& message) {
+  if (message.has_reject()) {
+    spdlog::info("worker {}: learner says '{}'", worker_id_, message.reject().reason());
+    return false;
+  }
+  if (message.has_heartbeat())
+    learner_version_ = std::max(learner_version_, message.heartbeat().policy_version());
+  if (message.has_weights()) AdoptWeights(message.weights());
+  if (message.has_task() && !tasks_->Start(message.task())) {
+    // Say so at once: the learner hands the task to another worker instead of waiting
+    // for its deadline.
+    spdlog::warn("worker {}: task {} refused, a task is still running", worker_id_,
+                 message.task().task_id());
+    wire::Envelope refusal;
+    refusal.mutable_task_result()->set_job_id(message.task().job_id());
+    refusal.mutable_task_result()->set_task_id(message.task().task_id());
+    refusal.mutable_task_result()->set_error("refused: this worker is still running a task");
+    Send(refusal);
+  }
+  return true;
+}
+
 void WorkerClient::CollectAndSend() {
   const auto begin = std::chrono::steady_clock::now();
-  collector_->Collect(policy_->net, policy_->norm, policy_->version, &rollout_);
+  const uint64_t version = policy_->version;
+  // Preemption (cluster.sync_fraction < 1): one non-blocking read of the control socket per
+  // decision step; at 1.0 the socket is not touched during a rollout.
+  EarlyStop early_stop;
+  early_stop.min_steps = config_.cluster.MinRolloutSteps(config_.a2c.n_steps);
+  early_stop.requested = [this, version] {
+    ReadControl();
+    return preempted_version_ == version;
+  };
+  collector_->Collect(policy_->net, policy_->norm, version, &rollout_,
+                      config_.cluster.preempts() ? &early_stop : nullptr);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   auto* wire_rollout = rollout_envelope_.mutable_rollout();

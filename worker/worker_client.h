@@ -1,12 +1,15 @@
 // A training worker: DEALER to the learner's control socket + SUB to its weights (the learner's
 // own, or a dronerl-relay's on this host: --weights-endpoint). hello -> welcome (config, worker
 // id, env offset, weights) -> loop { wait for weights v, step E envs n_steps with the
-// RolloutCollector, send one rollout tagged v, heartbeat }. A lost or restarted learner means
-// new sockets, back-off and a new hello. Runs on the caller's thread.
+// RolloutCollector, send one rollout tagged v, heartbeat }. With cluster.sync_fraction < 1 the
+// learner may preempt a rollout (a Preempt for v): the worker then sends what it has, at least
+// cluster.min_rollout_fraction of n_steps. A lost or restarted learner means new sockets,
+// back-off and a new hello. Runs on the caller's thread.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,6 +59,11 @@ class WorkerClient {
   SessionEnd Serve(const std::atomic<bool>& stop);
   void ApplyWelcome(const wire::Welcome& welcome);
   void AdoptWeights(const wire::Weights& weights);
+  // Reads every waiting control message into deferred_ (bad ones logged and dropped), noting
+  // the newest version a Preempt names.
+  void ReadControl();
+  // One control message from the learner; false when it rejected this worker (hello again).
+  bool HandleControl(const wire::Envelope& message);
   void CollectAndSend();
   void Send(wire::Envelope& envelope);
   int64_t NowMs() const;
@@ -83,6 +91,9 @@ class WorkerClient {
   std::unique_ptr<PolicySnapshot> spare_policy_;  // the previous version, reused for the next
   std::optional<uint64_t> last_rolled_version_;
   uint64_t learner_version_ = 0;
+  std::deque<wire::Envelope> deferred_;        // read, not yet handled (e.g. during a rollout)
+  std::optional<uint64_t> preempted_version_;  // the newest version a Preempt named
+  std::vector<zmq::message_t> control_frames_;
   Rollout rollout_;
   wire::Envelope rollout_envelope_;
   int64_t rollouts_sent_ = 0;

@@ -74,6 +74,14 @@ inline auto InRange(double lo, double hi) {
     return "must be in [" + ToConfigString(lo) + ", " + ToConfigString(hi) + "]";
   };
 }
+// lo < v <= hi (a fraction that may not be 0).
+inline auto InOpenClosed(double lo, double hi) {
+  return [lo, hi](auto v) -> std::string {
+    const double d = static_cast<double>(v);
+    if (std::isfinite(d) && d > lo && d <= hi) return "";
+    return "must be in (" + ToConfigString(lo) + ", " + ToConfigString(hi) + "]";
+  };
+}
 inline auto OneOf(std::initializer_list<const char*> choices) {
   std::vector<std::string> allowed(choices.begin(), choices.end());
   return [allowed](const std::string& v) -> std::string {

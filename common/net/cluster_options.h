@@ -1,6 +1,9 @@
 // Options of the distributed system: where the learner binds, the barrier, heartbeats, limits.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <string>
 
 #include "common/config/config_fields.h"
@@ -33,6 +36,20 @@ struct ClusterOptions {
   // weights while it runs, so on a shared machine the update may use every core. Any count
   // gives the same weights; serial mode always updates on its one thread.
   int learner_threads = 0;
+  // DD-PPO's preemption of stragglers: once ceil(sync_fraction x members) of a barrier's
+  // members have delivered, the learner tells the rest to stop collecting (1.0: wait for all,
+  // never preempt). A preempted worker sends what it has, but at least
+  // ceil(min_rollout_fraction x a2c.n_steps) steps.
+  double sync_fraction = 1.0;
+  double min_rollout_fraction = 0.25;
+
+  // Members that must have delivered before the rest are preempted, of `members`.
+  size_t SyncQuorum(size_t members) const { return CeilOf(sync_fraction, members); }
+  // The fewest steps a preempted worker sends, of `n_steps`.
+  int MinRolloutSteps(int n_steps) const {
+    return static_cast<int>(CeilOf(min_rollout_fraction, static_cast<size_t>(n_steps)));
+  }
+  bool preempts() const { return sync_fraction < 1.0; }
 
   template <class V>
   void Visit(V& v) {
@@ -51,6 +68,15 @@ struct ClusterOptions {
     v.Field("min_workers", min_workers, InRange(1, 4096));
     v.Field("serve_after_training", serve_after_training);
     v.Field("learner_threads", learner_threads, InRange(0, 256));
+    v.Field("sync_fraction", sync_fraction, InOpenClosed(0.0, 1.0));
+    v.Field("min_rollout_fraction", min_rollout_fraction, InOpenClosed(0.0, 1.0));
+  }
+
+ private:
+  // ceil(fraction x n) in [1, n] (n > 0); the epsilon keeps 0.7 x 10 at 7, not 8.
+  static size_t CeilOf(double fraction, size_t n) {
+    const auto k = static_cast<size_t>(std::ceil(fraction * static_cast<double>(n) - 1e-9));
+    return std::clamp<size_t>(k, 1, std::max<size_t>(n, 1));
   }
 };
 

@@ -103,7 +103,12 @@ Status CheckRollout(const wire::Rollout& r, const WireLimits& limits,
   if (expected.num_envs && r.num_envs() != expected.num_envs)
     return Status::InvalidArgument("rollout.num_envs " + std::to_string(r.num_envs()) +
                                    ", expected " + std::to_string(expected.num_envs));
-  if (expected.n_steps && r.n_steps() != expected.n_steps)
+  if (expected.n_steps && expected.min_n_steps &&
+      (r.n_steps() < expected.min_n_steps || r.n_steps() > expected.n_steps))
+    return Status::InvalidArgument("rollout.n_steps " + std::to_string(r.n_steps()) +
+                                   ", expected " + std::to_string(expected.min_n_steps) + " to " +
+                                   std::to_string(expected.n_steps));
+  if (expected.n_steps && !expected.min_n_steps && r.n_steps() != expected.n_steps)
     return Status::InvalidArgument("rollout.n_steps " + std::to_string(r.n_steps()) +
                                    ", expected " + std::to_string(expected.n_steps));
   if (expected.obs_size && r.obs_size() != expected.obs_size)

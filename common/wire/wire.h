@@ -23,6 +23,9 @@ struct RolloutShape {
   int n_steps = 0;
   int obs_size = 0;
   int action_count = 0;  // actions must lie in [0, action_count)
+  // With n_steps: a preempted worker's shorter rollout (cluster.sync_fraction < 1) may hold
+  // from this many steps up to n_steps; 0 admits n_steps exactly.
+  int min_n_steps = 0;
 };
 
 // Serialises `envelope` after stamping the current protocol version. Never fails.

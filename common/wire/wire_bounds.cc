@@ -109,6 +109,7 @@ size_t MaxBodyBytes(const FieldDescriptor* body, const WireLimits& l) {
     case wire::Envelope::kWeightsRequestFieldNumber:
       return l.max_small_body_bytes;
     case wire::Envelope::kRejectFieldNumber:
+    case wire::Envelope::kPreemptFieldNumber:
       return l.allow_learner_bodies ? l.max_small_body_bytes : 0;
     case wire::Envelope::kWelcomeFieldNumber:
     case wire::Envelope::kWeightsFieldNumber:

@@ -6,7 +6,7 @@
 // seconds to parse before any check could see it (a 2-byte entry becomes a 32-byte string).
 //
 // What it bounds (WireLimits, common/wire/wire_limits.h):
-// - each body's size: small bodies (hello, heartbeat, weights request, reject) at
+// - each body's size: small bodies (hello, heartbeat, weights request, reject, preempt) at
 //   max_small_body_bytes; bodies only a learner sends, when the limits refuse them;
 // - each repeated field's count: rollout arrays from max_envs x max_n_steps x max_obs_size,
 //   route ids and results at max_routes, capabilities, hidden layers, policy parameters; any

@@ -13,7 +13,7 @@ namespace dronerl {
 
 struct WireLimits {
   size_t max_message_bytes = 64u << 20;     // one envelope, all frames together
-  size_t max_small_body_bytes = 64u << 10;  // hello, heartbeat, weights request, reject
+  size_t max_small_body_bytes = 64u << 10;  // hello, heartbeat, weights request, reject, preempt
   size_t max_string_bytes = 1u << 20;       // any string field (config_yaml is the longest)
   int max_envs = 4096;                      // per rollout
   int max_n_steps = 65536;
@@ -27,8 +27,8 @@ struct WireLimits {
   // Observations (rollout obs, last_obs, truncated_obs) beyond +-this are a bad message: finite
   // but huge values would poison the learner's observation normaliser (a2c.max_abs_observation).
   double max_abs_observation = std::numeric_limits<double>::infinity();
-  // Bodies only a learner sends (welcome, weights, task, reject, eval job result). The learner
-  // sets this false, so that one arriving there is refused before it is parsed.
+  // Bodies only a learner sends (welcome, weights, task, reject, preempt, eval job result). The
+  // learner sets this false, so that one arriving there is refused before it is parsed.
   bool allow_learner_bodies = true;
 
   // Steps (envs x n_steps) of the largest rollout these limits admit.

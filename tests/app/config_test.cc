@@ -78,6 +78,28 @@ TEST(ConfigTest, ImpossibleValueIsRefused) {
             std::string::npos);
 }
 
+// Preemption's two fractions: (0, 1], and their ceilings of members and steps.
+TEST(ConfigTest, PreemptionFractionsAreCheckedAndRoundUp) {
+  EXPECT_NE(ErrorOf("", {"cluster.sync_fraction=0"}).find("must be in (0, 1]"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"cluster.sync_fraction=1.5"}).find("cluster.sync_fraction"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("", {"cluster.min_rollout_fraction=0"}).find("must be in (0, 1]"),
+            std::string::npos);
+  const Config defaults = ParseConfig("", "test.yaml");
+  EXPECT_EQ(defaults.cluster.sync_fraction, 1.0);
+  EXPECT_FALSE(defaults.cluster.preempts());
+  EXPECT_EQ(defaults.cluster.SyncQuorum(7), 7u);
+  EXPECT_EQ(defaults.cluster.MinRolloutSteps(5), 2);  // ceil(0.25 x 5)
+  EXPECT_EQ(defaults.cluster.MinRolloutSteps(8), 2);
+  const Config c = ParseConfig("", "test.yaml", {"cluster.sync_fraction=0.7"});
+  EXPECT_TRUE(c.cluster.preempts());
+  EXPECT_EQ(c.cluster.SyncQuorum(10), 7u);  // 0.7 x 10 rounds to 7, not 8
+  EXPECT_EQ(c.cluster.SyncQuorum(2), 2u);
+  EXPECT_EQ(c.cluster.SyncQuorum(1), 1u);
+  const Config small = ParseConfig("", "test.yaml", {"cluster.sync_fraction=0.01"});
+  EXPECT_EQ(small.cluster.SyncQuorum(3), 1u);  // at least one member
+}
+
 TEST(ConfigTest, BadOverrideIsNamed) {
   EXPECT_NE(ErrorOf("", {"nokeyvalue"}).find("expected key=value"), std::string::npos);
   EXPECT_NE(ErrorOf("", {"a2c.bogus=1"}).find("--set"), std::string::npos);

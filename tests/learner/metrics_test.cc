@@ -30,6 +30,10 @@ wire::StatusReport SampleReport() {
   r.mutable_security()->set_refused(3);
   r.mutable_iteration_us()->set_waiting(1500);
   r.mutable_iteration_us()->set_update(250);
+  r.set_stragglers_preempted(5);
+  r.set_rows_per_iteration(96);
+  r.set_rollout_spread_us_p50(2500);
+  r.set_rollout_spread_us_p99(40000);
   auto* w = r.add_workers();
   w->set_id(4);
   w->set_host("node\"a\\b\nc");
@@ -52,6 +56,11 @@ TEST(PrometheusText, HasEveryFamilyWithTypes) {
            "dronerl_iteration_seconds{phase=\"update\"} 0.00025\n",
            "dronerl_iteration_seconds{phase=\"publish\"} 0\n",
            "dronerl_bad_messages_total 2\n",
+           "# TYPE dronerl_stragglers_preempted_total counter\ndronerl_stragglers_preempted_total "
+           "5\n",
+           "dronerl_rows_per_iteration 96\n",
+           "dronerl_rollout_spread_seconds{quantile=\"0.5\"} 0.0025\n",
+           "dronerl_rollout_spread_seconds{quantile=\"0.99\"} 0.04\n",
            "dronerl_security_refused_total 3\n",
            "dronerl_worker_env_steps_total{worker=\"4\",host=\"node\\\"a\\\\b\\nc\"} 3072\n",
            "dronerl_learner_state{state=\"training\"} 1\n",
