@@ -131,6 +131,7 @@ void WorkerClient::ApplyWelcome(const wire::Welcome& welcome) {
                                                         : options_.weights_endpoint;
   if (!same_setup) {
     std::vector<std::unique_ptr<Env>> envs;
+    envs.reserve(static_cast<size_t>(envs_));
     for (int e = 0; e < envs_; ++e) envs.push_back(MakeEnv(config_.env));
     collector_ = std::make_unique<RolloutCollector>(std::move(envs), config_.a2c.n_steps,
                                                     CollectorSeed(config_.train.seed), env_offset_);

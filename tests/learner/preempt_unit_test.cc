@@ -82,6 +82,7 @@ TEST(PreemptDecode, AShorterRolloutPassesOnlyWithinTheAdmittedRange) {
 TEST(PreemptMerge, PartsOfDifferentLengthsInterleaveTimeMajor) {
   const std::vector<Rollout> parts = {Part(2, 5, 0.0f), Part(3, 2, 100.0f), Part(1, 5, 200.0f)};
   std::vector<wire::Rollout> sent;
+  sent.reserve(parts.size());
   for (const Rollout& p : parts) sent.push_back(Wire(p));
   const wire::Rollout* received[] = {&sent[0], &sent[1], &sent[2]};
   Rollout merged;
@@ -130,6 +131,7 @@ TEST(PreemptMerge, PartsOfDifferentLengthsInterleaveTimeMajor) {
 TEST(PreemptMerge, AdvantagesOfAnUnevenBlockEqualEachPartsOwn) {
   const std::vector<Rollout> parts = {Part(2, 6, 0.0f), Part(3, 2, 100.0f), Part(2, 4, 200.0f)};
   std::vector<wire::Rollout> sent;
+  sent.reserve(parts.size());
   for (const Rollout& p : parts) sent.push_back(Wire(p));
   const wire::Rollout* received[] = {&sent[0], &sent[1], &sent[2]};
   Rollout merged;

@@ -19,6 +19,7 @@ std::vector<std::unique_ptr<Env>> CartPoles(int n) {
   env.kind = "cartpole";
   env.cartpole.max_episode_steps = 3;  // episodes end on both sides of the early stop
   std::vector<std::unique_ptr<Env>> envs;
+  envs.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) envs.push_back(MakeEnv(env));
   return envs;
 }
