@@ -3,7 +3,8 @@
 # slurmctld, slurmd; tests/cluster/slurm_cluster.sh), submits deploy/slurm/dronerl.sbatch with
 # configs/smoke.yaml and CURVE keys, asks the learner for its status while the job runs, and
 # checks the job's exit code, state and checkpoint, and that the worker stopped at the end
-# exited 0 with no error line from srun. Every daemon is stopped on any exit.
+# exited 0 with no error line from srun. The worker takes its weights from the node's
+# dronerl-relay (the script's default), which must serve it and exit 0 too. Every daemon is stopped on any exit.
 #   tests/cluster/slurm_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 SOURCE_DIR=$(cd "$1" && pwd)
@@ -35,12 +36,13 @@ trap 'exit 130' INT TERM
 SLURM_REAPER_REMOVES=$TMP slurm_cluster_start "$TMP/slurm"
 
 # The job's shared storage is $TMP/shared; the key directory holds the learner's key pair, one
-# worker key pair and the allow-list naming that worker.
+# worker key pair, the relay's key pair and the allow-list naming the worker and the relay.
 RUN_DIR=$TMP/shared/run
 KEYS=$TMP/shared/keys
 "$BIN_DIR/dronerl" keygen --out "$KEYS" --name learner > /dev/null
 "$BIN_DIR/dronerl" keygen --out "$KEYS" --name worker > /dev/null
-grep -v '^#' "$KEYS/worker.public" > "$KEYS/allowed_keys"
+"$BIN_DIR/dronerl" keygen --out "$KEYS" --name relay > /dev/null
+grep -hv '^#' "$KEYS/worker.public" "$KEYS/relay.public" > "$KEYS/allowed_keys"
 
 CONFIG=$SOURCE_DIR/configs/smoke.yaml
 # Learner + 1 worker: one task per CPU of a 2-CPU machine, with the script's --exact steps.
@@ -48,7 +50,7 @@ JOB_ID=$(DRONERL_BIN=$BIN_DIR DRONERL_CONFIG=$CONFIG \
   DRONERL_SET="--set train.total_env_steps=40000 --set train.max_wall_s=20" \
   DRONERL_RUN_DIR=$RUN_DIR DRONERL_KEYS=$KEYS DRONERL_ENVS=4 DRONERL_BIND_HOST=127.0.0.1 \
   DRONERL_CONTROL_PORT=$(free_port) DRONERL_WEIGHTS_PORT=$(free_port) \
-  DRONERL_STATUS_PORT=$(free_port) \
+  DRONERL_STATUS_PORT=$(free_port) DRONERL_RELAY_PORT=$(free_port) \
   sbatch --parsable --ntasks=2 --time=3 --chdir="$TMP/shared" -o "$TMP/shared/job.out" \
   "$SOURCE_DIR/deploy/slurm/dronerl.sbatch")
 echo "submitted job $JOB_ID"
@@ -86,6 +88,9 @@ checkpoints=$(find "$RUN_DIR" -type f \( -name '*.ckpt' -o -name 'checkpoint*' \
 echo "checkpoint: $checkpoints"
 grep -q "learner exited with 0" "$TMP/shared/job.out" || fail "the batch script did not see the learner end cleanly"
 grep -q "workers exited with 0" "$TMP/shared/job.out" || fail "the worker did not exit 0 on SIGTERM"
+grep -q "relays exited with 0" "$TMP/shared/job.out" || fail "the relay did not exit 0 on SIGTERM"
+grep -q "relay: 1 subscribers" "$RUN_DIR/relay-$SLURM_NODE.log" ||
+  fail "the node's relay never served the worker: $(cat "$RUN_DIR/relay-$SLURM_NODE.log")"
 bad=$(grep -iwE 'error|killed' "$TMP/shared/job.out" || true)
 [ -z "$bad" ] || fail "the job's output has error or Killed lines: $bad"
-echo "PASS: Slurm job $JOB_ID_DONE completed with exit code 0:0, status answered, checkpoint written"
+echo "PASS: Slurm job $JOB_ID_DONE completed with exit code 0:0, status answered, checkpoint written, the worker's weights came through the node's relay"
