@@ -1,7 +1,8 @@
 # The dronerl image: built on Debian 12 with the same packages as deploy/install-deps.sh, then
-# only the three programs and their runtime libraries in a slim Debian 12 image that runs as a
-# non-root user, with tini as PID 1 (signals reach the program, zombies are reaped). Used by
-# deploy/k8s/ for the learner and the workers. Built and run with podman by
+# only the four programs (dronerl, dronerl-learner, dronerl-worker, dronerl-relay) and their
+# runtime libraries in a slim Debian 12 image that runs as a non-root user, with tini as PID 1
+# (signals reach the program, zombies are reaped). Used by deploy/k8s/ for the learner, the
+# workers and the per-node relays. Built and run with podman by
 # deploy/container-image.sh and tests/cluster/containers_test.sh, kube_play_test.sh.
 #   docker build -f deploy/Dockerfile -t dronerl:0.1.0 .   (--cpuset-cpus 0 compiles on one core)
 FROM debian:12 AS build
@@ -15,8 +16,9 @@ COPY . .
 # tests/ is not in the context (.dockerignore): the image builds no test, nor the Python module.
 RUN mkdir -p tests && echo "# no tests in the image" > tests/CMakeLists.txt \
     && cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRONERL_MARCH=x86-64-v3 -DDRONERL_PYTHON=OFF \
-    && cmake --build build -j"$(nproc)" --target dronerl dronerl-learner dronerl-worker \
-    && strip --strip-debug build/bin/dronerl build/bin/dronerl-learner build/bin/dronerl-worker
+    && cmake --build build -j"$(nproc)" --target dronerl dronerl-learner dronerl-worker dronerl-relay \
+    && strip --strip-debug build/bin/dronerl build/bin/dronerl-learner build/bin/dronerl-worker \
+         build/bin/dronerl-relay
 
 FROM debian:12-slim
 # /var/lib/dronerl/run, the run directory's mount point, belongs to the user, so that a fresh
@@ -28,15 +30,16 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
     && groupadd --gid 10001 dronerl \
     && useradd --uid 10001 --gid 10001 --no-create-home --home-dir /var/lib/dronerl dronerl \
     && mkdir -p /var/lib/dronerl/run && chown -R dronerl:dronerl /var/lib/dronerl
-COPY --from=build /src/build/bin/dronerl /src/build/bin/dronerl-learner /src/build/bin/dronerl-worker /usr/local/bin/
+COPY --from=build /src/build/bin/dronerl /src/build/bin/dronerl-learner /src/build/bin/dronerl-worker \
+     /src/build/bin/dronerl-relay /usr/local/bin/
 COPY --from=build /src/configs /usr/share/dronerl/configs
 USER 10001:10001
 WORKDIR /var/lib/dronerl
-# control (ROUTER), weights (PUB), status (REP), metrics (HTTP): the ports of
-# deploy/k8s/configmap.yaml
-EXPOSE 5555 5556 5557 9464
+# control (ROUTER), weights (PUB), status (REP), metrics (HTTP): the learner's ports of
+# deploy/k8s/configmap.yaml; 5560: the relay's (deploy/k8s/relay.yaml)
+EXPOSE 5555 5556 5557 9464 5560
 # tini is PID 1: it forwards SIGTERM to the program and reaps zombies. The program is the
-# command: dronerl (the default), dronerl-learner or dronerl-worker, with their flags.
+# command: dronerl (the default), dronerl-learner, dronerl-worker or dronerl-relay, with their flags.
 ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 ENTRYPOINT ["/usr/bin/tini", "--"]
 CMD ["dronerl", "--help"]

@@ -4,6 +4,7 @@ kind: Kustomization
 resources:
   - configmap.yaml
   - learner.yaml
+  - relay.yaml
   - worker.yaml
 images:
   - name: dronerl

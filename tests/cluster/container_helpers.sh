@@ -39,15 +39,15 @@ open(sys.argv[2], 'w').write(docs[0]['data']['config.yaml'])" "$SOURCE_DIR/deplo
 }
 
 # CURVE keys in $1, made by the image's `dronerl keygen`: the learner's pair, the worker
-# pool's, the operator's (status); allowed_keys. (The tests use only the image's programs.)
+# pool's, the per-node relays', the operator's (status); allowed_keys (all but the learner's). (The tests use only the image's programs.)
 make_keys() {
   local name
   mkdir -p "$1" && chown 10001:10001 "$1"
-  for name in learner worker operator; do
+  for name in learner worker relay operator; do
     podman run --rm --read-only --network none -v "$1:/keys" "$IMAGE" \
       dronerl keygen --out /keys --name "$name" > /dev/null || fail "keygen $name"
   done
-  grep -hv '^#' "$1/worker.public" "$1/operator.public" > "$1/allowed_keys"
+  grep -hv '^#' "$1/worker.public" "$1/relay.public" "$1/operator.public" > "$1/allowed_keys"
 }
 
 # Training of a few seconds' size on the ConfigMap's config (the smoke config's town and routes,

@@ -3,7 +3,10 @@
 container engine can: every manifest parses, the Service, the containers and the config name
 the same three ports, the worker dials the Service's control port, images agree, the config is
 a valid dronerl config (checked by the real `dronerl config`), every key file the config names
-is mounted from the Secret, and the programs' flags exist.
+is mounted from the Secret, and the programs' flags exist. The relay: a DaemonSet (one per
+node) with a hostPort, dialing the Service's weights port, and every worker takes its weights
+from its own node's relay (the downward API's status.hostIP at the relay's hostPort), with
+CURVE keys on both of the relay's sides.
 
     k8s_manifests_test.py SOURCE_DIR BIN_DIR
 """
@@ -39,6 +42,7 @@ for name in sorted(os.listdir(K8S)):
 
 learner = docs[("Deployment", "dronerl-learner")]
 worker = docs[("Deployment", "dronerl-worker")]
+relay = docs.get(("DaemonSet", "dronerl-relay"))
 service = docs[("Service", "dronerl-learner")]
 config_map = docs[("ConfigMap", "dronerl-config")]
 secret = docs[("Secret", "dronerl-keys")]
@@ -46,6 +50,11 @@ check(("PersistentVolumeClaim", "dronerl-run") in docs, "no PersistentVolumeClai
 kustomization = yaml.safe_load(open(os.path.join(K8S, "kustomization.yaml")))
 check("secret.yaml" not in kustomization["resources"],
       "kustomization must not apply the placeholder Secret over the real one")
+check(relay is not None, "no DaemonSet dronerl-relay (one weights relay per node)")
+check("relay.yaml" in kustomization["resources"], "kustomization does not apply relay.yaml")
+if relay is None:
+    print("FAIL:\n  " + "\n  ".join(failures))
+    sys.exit(1)
 
 config = yaml.safe_load(config_map["data"]["config.yaml"])
 cluster = config["cluster"]
@@ -88,6 +97,37 @@ image_name = learner_container["image"].split(":")[0]
 check(any(i["name"] == image_name for i in kustomization.get("images", [])),
       "kustomization does not pin the image")
 
+# One relay per node, and each worker takes its weights from its own node's relay: the relay
+# DaemonSet dials the Service's weights port and listens on a hostPort (its --port, on every
+# address of the pod); the worker's --weights-endpoint is that port at the node's address, an
+# env var from the downward API's status.hostIP that Kubernetes expands in args ($(VAR)).
+def flag(args, name):
+    return args[args.index(name) + 1] if name in args else None
+
+relay_container = relay["spec"]["template"]["spec"]["containers"][0]
+relay_args = relay_container["args"]
+relay_port = flag(relay_args, "--port")
+relay_ports = relay_container.get("ports", [])
+check(relay_port is not None and any(str(p.get("hostPort")) == relay_port == str(p.get("containerPort"))
+                                     for p in relay_ports),
+      f"the relay's --port {relay_port} is not a hostPort of its container ({relay_ports})")
+check(flag(relay_args, "--bind-host") == "0.0.0.0", "the relay must bind 0.0.0.0 for its hostPort")
+check(flag(relay_args, "--learner-weights") == f"tcp://{service['metadata']['name']}:{ports['weights']}",
+      f"the relay dials {flag(relay_args, '--learner-weights')}, not the Service's weights port")
+check(relay["spec"]["selector"]["matchLabels"] == relay["spec"]["template"]["metadata"]["labels"],
+      "the relay DaemonSet does not select its own pods")
+check(relay["spec"]["selector"]["matchLabels"] != learner["spec"]["selector"]["matchLabels"],
+      "the relay's pods must not match the learner's Service selector")
+worker_env = {e["name"]: e for e in worker_container.get("env", [])}
+endpoint = flag(worker_args, "--weights-endpoint") or ""
+m = re.fullmatch(r"tcp://\$\((\w+)\):(\d+)", endpoint)
+check(m is not None, f"the worker's --weights-endpoint {endpoint!r} is not tcp://$(VAR):PORT")
+if m:
+    field = worker_env.get(m.group(1), {}).get("valueFrom", {}).get("fieldRef", {}).get("fieldPath")
+    check(field == "status.hostIP", f"the worker's {m.group(1)} is {field}, not the node's status.hostIP")
+    check(m.group(2) == relay_port, f"the worker dials the relay's port {m.group(2)}, the relay has {relay_port}")
+check(relay_container["image"] == learner_container["image"], "relay and learner images differ")
+
 # Every key file the config names, and every file the worker names, is mounted from the Secret.
 def mounted_files(pod_spec, container):
     files = {}
@@ -106,10 +146,27 @@ learner_files = mounted_files(learner["spec"]["template"]["spec"], learner_conta
 for field in ("server_secret_key_file", "server_public_key_file", "allowed_keys_file"):
     check(security[field] in learner_files, f"security.{field} {security[field]} is not mounted")
 worker_files = mounted_files(worker["spec"]["template"]["spec"], worker_container)
-for flag in ("--server-public-key", "--secret-key"):
-    path = worker_args[worker_args.index(flag) + 1]
-    check(path in worker_files, f"worker {flag} {path} is not mounted")
+for name in ("--server-public-key", "--secret-key", "--weights-server-public-key"):
+    path = flag(worker_args, name)
+    check(path in worker_files, f"worker {name} {path} is not mounted")
 check("learner.secret" not in worker_files.values(), "workers must never get the learner's secret")
+# The relay: CURVE towards the learner (the learner's public key, its own secret key) and to
+# its workers (its own key pair, the allow-list); the workers trust the relay's public key.
+relay_files = mounted_files(relay["spec"]["template"]["spec"], relay_container)
+relay_keys = {}
+for name in ("--server-public-key", "--secret-key", "--relay-secret-key", "--relay-public-key",
+             "--allowed-keys"):
+    path = flag(relay_args, name)
+    check(path in relay_files, f"relay {name} {path} is not mounted")
+    relay_keys[name] = relay_files.get(path)
+check(relay_keys["--server-public-key"] == "learner.public", "the relay must trust the learner's public key")
+check(relay_keys["--secret-key"] == relay_keys["--relay-secret-key"] == "relay.secret" and
+      relay_keys["--relay-public-key"] == "relay.public", f"the relay's key pair is not relay.*: {relay_keys}")
+check(relay_keys["--allowed-keys"] == "allowed_keys", "the relay's allow-list is not the workers' allowed_keys")
+check(worker_files.get(flag(worker_args, "--weights-server-public-key")) == relay_keys["--relay-public-key"],
+      "the workers' --weights-server-public-key is not the relay's public key")
+check("learner.secret" not in relay_files.values() and "worker.secret" not in relay_files.values(),
+      "the relay must get neither the learner's nor the workers' secret key")
 
 # The learner's --config is the ConfigMap's config.yaml where the ConfigMap is mounted.
 learner_volumes = {v["name"]: v for v in learner["spec"]["template"]["spec"]["volumes"]}
@@ -128,15 +185,19 @@ dockerfile = open(os.path.join(SOURCE, "deploy", "Dockerfile")).read()
 check(len(re.findall(r"^FROM debian:12", dockerfile, re.M)) >= 2, "Dockerfile is not a multi-stage Debian 12 build")
 user = re.search(r"^USER (\d+)", dockerfile, re.M)
 check(user is not None and user.group(1) != "0", "the image must run as a non-root numeric USER")
-for deployment in (learner, worker):
+for deployment in (learner, worker, relay):
     ctx = deployment["spec"]["template"]["spec"]["securityContext"]
     check(ctx.get("runAsNonRoot") is True and str(ctx.get("runAsUser")) == (user.group(1) if user else ""),
           f"{deployment['metadata']['name']} does not run as the image's non-root user")
-for program in ("dronerl-learner", "dronerl-worker"):
-    check(program in dockerfile, f"the image does not contain {program}")
-    check(any(program in " ".join(c["command"] + c["args"]) for c in (learner_container, worker_container)),
+dockerfile_lines = re.sub(r"\\\n", " ", dockerfile)  # continued lines joined
+for program in ("dronerl-learner", "dronerl-worker", "dronerl-relay"):
+    check(re.search(rf"^COPY .*/{program}\b", dockerfile_lines, re.M) is not None and
+          re.search(rf"--target .*\b{program}\b", dockerfile_lines) is not None,
+          f"the image does not build and contain {program}")
+    check(any(program in " ".join(c["command"] + c["args"])
+              for c in (learner_container, worker_container, relay_container)),
           f"no container runs {program}")
-for port in list(ports.values()) + [metrics_port]:
+for port in list(ports.values()) + [metrics_port, int(relay_port or 0)]:
     check(re.search(rf"^EXPOSE .*\b{port}\b", dockerfile, re.M) is not None, f"image does not EXPOSE {port}")
 # The image's build stage has every C++ library package the build needs (install-deps.sh's),
 # and its runtime stage the runtime package of each shared library the programs link.
@@ -147,7 +208,7 @@ for package in packages:
     if re.fullmatch(r"(lib\S+-dev|cppzmq-dev|protobuf-compiler)", package):
         check(re.search(rf"\b{re.escape(package)}\b", build_stage) is not None,
               f"the Dockerfile's build stage lacks {package} (deploy/install-deps.sh has it)")
-programs = [os.path.join(BIN, p) for p in ("dronerl", "dronerl-learner", "dronerl-worker")]
+programs = [os.path.join(BIN, p) for p in ("dronerl", "dronerl-learner", "dronerl-worker", "dronerl-relay")]
 if all(os.access(p, os.X_OK) for p in programs):
     for program in programs:  # the libraries it names itself (NEEDED); apt brings their own
         needed = re.findall(r"\(NEEDED\).*\[(.+)\]",
@@ -173,7 +234,8 @@ os.unlink(f.name)
 check(result.returncode == 0, f"dronerl config rejects the ConfigMap: {(result.stdout + result.stderr).strip()}")
 
 # The flags the manifests pass exist in the programs (when they are built).
-for program, container in (("dronerl-learner", learner_container), ("dronerl-worker", worker_container)):
+for program, container in (("dronerl-learner", learner_container), ("dronerl-worker", worker_container),
+                           ("dronerl-relay", relay_container)):
     path = os.path.join(BIN, program)
     if not os.access(path, os.X_OK):
         print(f"note: {program} is not built; its flags are not checked")
@@ -187,5 +249,6 @@ for program, container in (("dronerl-learner", learner_container), ("dronerl-wor
 if failures:
     print("FAIL:\n  " + "\n  ".join(failures))
     sys.exit(1)
-print(f"PASS: {len(docs)} manifests parse; ports {ports}; worker dials {learner_address}; "
+print(f"PASS: {len(docs)} manifests parse; ports {ports}; worker dials {learner_address}, its weights "
+      f"{endpoint} (its node's relay, a DaemonSet with hostPort {relay_port}); "
       f"image {learner_container['image']} runs as uid {user.group(1)}; config valid")
