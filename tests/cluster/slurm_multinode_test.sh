@@ -64,8 +64,9 @@ KEYS=$TMP/shared/keys
 grep -hv '^#' "$KEYS/worker.public" "$KEYS/relay.public" > "$KEYS/allowed_keys"
 
 # Heartbeats every 200 ms, dropped after 5 missed: a 1 s time-out; the cut lasts 3 s at least.
-# The job stops itself after 30 s of training: every stage below took under 20 s of it on this
-# 2-core machine with a load average of 18.
+# The job stops itself after 40 s of training: every stage below took under 20 s of it on this
+# 2-core machine with a load average of 18 (before the relay check; with it, 2026-12-18, at a
+# load average of 10: 21 s).
 HEARTBEAT_MS=200
 LIVENESS=5
 TIMEOUT_MS=$((HEARTBEAT_MS * LIVENESS))
@@ -74,7 +75,7 @@ CUT_S=3
 # relay on each of n2 and n3 (the script's default). Each namespace is its own host, so the
 # script's default ports (5555-5557, the relays' 5560) and bind address (0.0.0.0) serve as they are.
 JOB_ID=$(DRONERL_BIN=$BIN_DIR DRONERL_CONFIG=$SOURCE_DIR/configs/smoke.yaml \
-  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=30
+  DRONERL_SET="--set train.total_env_steps=1000000000 --set train.max_wall_s=40
     --set cluster.heartbeat_interval_ms=$HEARTBEAT_MS --set cluster.heartbeat_liveness=$LIVENESS
     --set cluster.barrier_timeout_ms=500" \
   DRONERL_RUN_DIR=$RUN_DIR DRONERL_KEYS=$KEYS DRONERL_ENVS=4 \
@@ -108,12 +109,16 @@ pids_in() {
   [ ${#found[@]} -gt 0 ] || return 1
   printf '%s\n' "${found[@]}" | sort -n | paste -sd, -
 }
-# Host $1's established TCP connections whose $2 ("sport" or "dport") is $3, one line each:
-# "PEER_ADDRESS PROGRAM PID" (ss -p; the kernel's socket table of that namespace).
-tcp_on_port() {
-  netns_run "$1" ss -Htnp state established "( $2 = :$3 )" |
-    sed -n 's/^[^ ]* *[^ ]* *[^ ]* *\([^ ]*\) *users:(("\([^"]*\)",pid=\([0-9]*\),.*/\1 \2 \3/p' |
-    sed 's/:[0-9]*\( \)/\1/' | sort
+# Host $1's established TCP connections (IPv4), one line each: "LOCAL_PORT PEER_ADDRESS
+# PEER_PORT PROGRAM PID", from the kernel's socket table of that namespace (ss). PROGRAM and
+# PID come with $2 = -p (which reads every process's fds: slow on a busy machine), else "-".
+tcp_table() {
+  # shellcheck disable=SC2086  # $2 is an optional flag
+  netns_run "$1" ss -Htn ${2:-} state established |
+    awk '{ split($3, l, ":"); split($4, p, ":"); prog = "-"; pid = "-"
+           if (match($0, /users:\(\("[^"]*",pid=[0-9]+/)) {
+             split(substr($0, RSTART + 9, RLENGTH - 9), u, "\",pid="); prog = u[1]; pid = u[2] }
+           print l[2], p[1], p[2], prog, pid }'
 }
 
 alive_pids='sorted(w["pid"] for w in d["workers"] if w["alive"])'
@@ -134,29 +139,42 @@ echo "$LAST_STATUS"
 # One weights copy per node: the learner's weights port (5556) has one peer per worker node,
 # at that node's address, and on that node it is the relay; each relay's port (5560, on its
 # node's loopback) has that node's two workers as peers, and no worker holds a connection to
-# the learner's weights port. ZeroMQ connects in the background: poll for 15 s.
+# the learner's weights port. ZeroMQ connects in the background: poll for 10 s.
+one_peer_per_node() {
+  learner_peers=$(tcp_table n1 | awk '$1 == 5556 { print $2 }' | sort | paste -sd' ' -)
+  [ "$learner_peers" = "${NETNS_ADDR[n2]} ${NETNS_ADDR[n3]}" ]
+}
+deadline=$((SECONDS + 10))
+until one_peer_per_node || [ $SECONDS -ge $deadline ]; do sleep 0.2; done
+one_peer_per_node || fail "the learner's weights port has the peers [$learner_peers], not one per" \
+  "worker node (${NETNS_ADDR[n2]} ${NETNS_ADDR[n3]})"
 R2=$(pids_in n2 dronerl-relay) || fail "no relay runs on n2"
 R3=$(pids_in n3 dronerl-relay) || fail "no relay runs on n3"
-pids_of() { awk '{ print $3 }' | sort -n | paste -sd, -; }
+# The pids (column 5) of host table $1's lines where column $2 is $3, sorted, comma-separated.
+pids_where() { awk -v c="$2" -v v="$3" '$c == v { print $5 }' <<< "$1" | sort -n | paste -sd, -; }
 relays_serve() {
-  learner_peers=$(tcp_on_port n1 sport 5556 | awk '{ print $1 }' | paste -sd' ' -)
-  [ "$learner_peers" = "${NETNS_ADDR[n2]} ${NETNS_ADDR[n3]}" ] || return 1
-  local node relay workers
+  one_peer_per_node || return 1
+  local node relay workers table
   for node in n2 n3; do
     relay=$R2 workers=$W2
     [ "$node" = n3 ] && relay=$R3 workers=$W3
-    [ "$(tcp_on_port "$node" dport 5556 | pids_of)" = "$relay" ] || return 1
-    # the relay's end of each of those connections: two, both the relay's
-    [ "$(tcp_on_port "$node" sport 5560 | pids_of)" = "$relay,$relay" ] || return 1
-    [ "$(tcp_on_port "$node" dport 5560 | pids_of)" = "$workers" ] || return 1
+    table=$(tcp_table "$node" -p)
+    TABLES[$node]=$table
+    # to the learner's weights port: the relay alone
+    [ "$(pids_where "$table" 3 5556)" = "$relay" ] || return 1
+    # the relay's port: both ends on this node, the relay's two and the two workers'
+    [ "$(pids_where "$table" 1 5560)" = "$relay,$relay" ] || return 1
+    [ "$(pids_where "$table" 3 5560)" = "$workers" ] || return 1
   done
 }
-for _ in $(seq 75); do relays_serve && break; sleep 0.2; done
+declare -A TABLES=()
+deadline=$((SECONDS + 10))
+until relays_serve || [ $SECONDS -ge $deadline ]; do sleep 0.2; done
 if ! relays_serve; then
   fail "the weights do not go through one relay per node (relays $R2 $R3, workers $W2 $W3):" \
     "learner's weights peers [$learner_peers] (want ${NETNS_ADDR[n2]} ${NETNS_ADDR[n3]});" \
-    "n2: to 5556 [$(tcp_on_port n2 dport 5556 | xargs)], to 5560 [$(tcp_on_port n2 dport 5560 | xargs)];" \
-    "n3: to 5556 [$(tcp_on_port n3 dport 5556 | xargs)], to 5560 [$(tcp_on_port n3 dport 5560 | xargs)]"
+    "n2's connections (local port, peer, peer port, program, pid): [${TABLES[n2]:-}];" \
+    "n3's: [${TABLES[n3]:-}]"
 fi
 say "one weights copy per node: the learner's weights peers are the relays of n2 (pid $R2) and n3 (pid $R3), each serving its node's two workers"
 
