@@ -165,13 +165,18 @@ AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint
   map_.Reset();
   has_nearest_hit_ = false;
   trajectory_.clear();
+  readings_.clear();
+  if (record_) readings_.push_back(ReadFlight(env, obs));
   const double vmax = drone_.max_speed_mps;
   const double brake = options_.brake_accel_fraction * drone_.max_accel_mps2;
   const double lag_s = 1.0 / drone_.velocity_gain_per_s;
   auto step = [&](const Eigen::Vector3d& setpoint) {
     const StepResult r = env.StepVelocity(setpoint, obs);
     ++result.steps;
-    if (record_) trajectory_.push_back(env.position());
+    if (record_) {
+      trajectory_.push_back(env.position());
+      readings_.push_back(ReadFlight(env, obs));
+    }
     return r.done();
   };
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/agents/eval_options.h"
+#include "common/agents/flight_readings.h"
 #include "common/agents/lidar_grid_map.h"
 #include "common/agents/path_follower.h"
 #include "common/agents/route_eval.h"
@@ -57,9 +58,11 @@ class AStarAgent : public RouteAgent {
   // FlyDetailed as a RouteResult (reference_length_m left unknown: see AddReferenceLengths).
   RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
 
-  // Keep the positions of the last flight, one per control step (off by default).
+  // Keep the positions of the last flight, one per control step (off by default), and its
+  // readings: readings()[0] at the start, readings()[i + 1] after step i.
   void set_record_trajectory(bool on) { record_ = on; }
   const std::vector<Eigen::Vector3d>& trajectory() const { return trajectory_; }
+  const std::vector<FlightReadings>& readings() const { return readings_; }
   const LidarGridMap& map() const { return map_; }
   const PathFollower& follower() const { return follower_; }
 
@@ -90,6 +93,7 @@ class AStarAgent : public RouteAgent {
   Eigen::Vector2d nearest_hit_ = Eigen::Vector2d::Zero();
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;
+  std::vector<FlightReadings> readings_;
 };
 
 }  // namespace dronerl

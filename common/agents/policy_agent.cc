@@ -30,6 +30,8 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
                                 " (env.sensors.range or history differs from the training config)");
   env.Reset(route, noise_seed, obs_);
   trajectory_.clear();
+  readings_.clear();
+  if (record_) readings_.push_back(ReadFlight(env, obs_));
   StepResult step;
   // Its own stream, apart from the sensor noise's (which noise_seed also seeds).
   std::mt19937_64 actions(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
@@ -41,7 +43,10 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
     const std::span<const float> logits{logits_.data(), static_cast<size_t>(logits_.cols())};
     step =
         env.Step(sample_ ? SampleAction(logits, UniformUnit(actions)) : GreedyAction(logits), obs_);
-    if (record_) trajectory_.push_back(env.position());
+    if (record_) {
+      trajectory_.push_back(env.position());
+      readings_.push_back(ReadFlight(env, obs_));
+    }
   } while (!step.done());
   return RouteResultFromEpisode(env.summary());
 }

@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "common/agents/flight_readings.h"
 #include "common/agents/route_eval.h"
 #include "common/rl/policy_weights.h"
 
@@ -19,9 +20,11 @@ class PolicyAgent : public RouteAgent {
   explicit PolicyAgent(std::shared_ptr<const PolicySnapshot> policy, bool sample = false);
   RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
 
-  // Records the drone's position after every control step of the next flights (for traces).
+  // Records the drone's position after every control step of the next flights (for traces),
+  // and its readings: readings()[0] at the start, readings()[i + 1] after step i.
   void set_record_trajectory(bool on) { record_ = on; }
   const std::vector<Eigen::Vector3d>& trajectory() const { return trajectory_; }
+  const std::vector<FlightReadings>& readings() const { return readings_; }
 
  private:
   std::shared_ptr<const PolicySnapshot> policy_;
@@ -30,6 +33,7 @@ class PolicyAgent : public RouteAgent {
   bool sample_ = false;
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;
+  std::vector<FlightReadings> readings_;
 };
 
 }  // namespace dronerl
