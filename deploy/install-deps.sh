@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package dronerl needs to build, test and draw its pictures.
+# Installs every Debian 12 package dronerl needs to build, test and draw its pictures (ffmpeg:
+# the .mp4 flight replays of `dronerl replay`).
 # Idempotent: installs only what is missing. Run as root (or with sudo).
 #   deploy/install-deps.sh [--main-job | --containers | --fuzz | --lint]
 # --main-job: only what configuring, building and running the main job needs
@@ -29,7 +30,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
   libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev
-  python3 python3-matplotlib python3-zmq
+  python3 python3-matplotlib python3-zmq ffmpeg
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
   libcpp-httplib-dev nlohmann-json3-dev prometheus

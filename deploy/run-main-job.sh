@@ -12,7 +12,8 @@
 #   3. evaluates A2C (best.pb) and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl
 #      eval --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;
 #   4. stops the cluster (SIGTERM: the learner checkpoints, then the workers stop), writes
-#      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py).
+#      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py)
+#      and two flight replays (dronerl replay: replay_reached.mp4, replay_crashed.mp4).
 # Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
 # Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 300: both 1,000-route
 # evaluations, the pictures and shutdown), TRACES (routes with flown paths, default 8),
@@ -155,4 +156,27 @@ if "$PY" tools/plots.py "$RUN"; then
 else
   echo "main job: tools/plots.py failed; the JSON and CSV files are in $RUN" >&2
 fi
+
+# Two flight replays beside the pictures (dronerl replay, tools/replay.py): the first evaluation
+# route A2C reached and the first it crashed on (an obstacle or the floor), from its per-route
+# CSV; the same flights as the report's (same policy, route and noise seed).
+read -r reached crashed < <("$PY" - "$RUN/eval_policy_routes.csv" <<'PY' || echo "- -"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+first = lambda outcomes: next((r["route"] for r in rows if r["outcome"] in outcomes), "-")
+print(first({"reached"}), first({"crash_obstacle", "crash_floor"}))
+PY
+)
+replay() {  # route, name
+  local start rc=0
+  start=$(date +%s)
+  PYTHON="$PY" "$B/dronerl" replay --checkpoint "$checkpoint" --route "$1" \
+    --out "$RUN/replay_$2.mp4" >"$RUN/replay_$2.log" 2>&1 || rc=$?
+  echo "main job: replay of eval route $1 ($2): rc ${rc}, $(( $(date +%s) - start )) s wall"
+  [ "$rc" -eq 0 ] || tail -n 3 "$RUN/replay_$2.log" >&2
+}
+if [ "$reached" != "-" ]; then replay "$reached" reached; else
+  echo "main job: A2C reached no evaluation route: no replay_reached.mp4"; fi
+if [ "$crashed" != "-" ]; then replay "$crashed" crashed; else
+  echo "main job: A2C crashed on no evaluation route: no replay_crashed.mp4"; fi
 echo "main job: done in $(( $(date +%s) - t0 )) s; run dir $RUN (table: $RUN/table.md)"

@@ -53,3 +53,10 @@ set_tests_properties(DocCommandsTest PROPERTIES TIMEOUT 120)
 # The lint (clang-format, clang-tidy) fails on planted faults and passes a clean file.
 add_test(NAME LintTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/lint_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(LintTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# `dronerl replay` writes an .mp4 that ffprobe reads, from traces with attitude and ranges;
+# skips (77) only without ffmpeg or matplotlib.
+add_test(NAME ReplayTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/replay_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ReplayTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)

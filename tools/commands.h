@@ -21,6 +21,7 @@ void AddAStarBench(CLI::App& bench, int* exit_code);         // tools/astar_benc
 void AddKeygenCommand(CLI::App& app, int* exit_code);
 void AddConfigCommand(CLI::App& app, int* exit_code);
 void AddExportCommand(CLI::App& app, int* exit_code);
+void AddReplayCommand(CLI::App& app, int* exit_code);
 
 // The Table 1 Markdown of `dronerl report` for these evaluation report files.
 std::string RenderReportTable(const std::vector<std::string>& paths);

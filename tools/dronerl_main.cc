@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   dronerl::AddKeygenCommand(app, &exit_code);
   dronerl::AddConfigCommand(app, &exit_code);
   dronerl::AddExportCommand(app, &exit_code);
+  dronerl::AddReplayCommand(app, &exit_code);
   dronerl::AddCliTableFlag(app);
   try {
     app.parse(argc, argv);
