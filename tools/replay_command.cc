@@ -55,7 +55,7 @@ fs::path ReplayScript() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec && fs::exists(self.parent_path() / "replay.py")) return self.parent_path() / "replay.py";
-  const fs::path source = fs::path(DRONERL_SOURCE_DIR) / "tools" / "replay.py";
+  fs::path source = fs::path(DRONERL_SOURCE_DIR) / "tools" / "replay.py";
   if (!std::string(DRONERL_SOURCE_DIR).empty() && fs::exists(source)) return source;
   throw std::runtime_error("replay: tools/replay.py is neither beside " + self.string() +
                            " nor in the source tree " + DRONERL_SOURCE_DIR);
@@ -85,6 +85,15 @@ fs::path MakeTempDir() {
                              fs::temp_directory_path().string());
   return pattern;
 }
+
+// Removes the temp data dir however the command ends.
+struct RemoveDirOnExit {
+  fs::path dir;
+  ~RemoveDirOnExit() {
+    std::error_code ec;
+    if (!dir.empty()) fs::remove_all(dir, ec);
+  }
+};
 
 Json FlightJson(const std::string& agent, const fs::path& trace, const RouteResult& r) {
   return Json{{"agent", agent},
@@ -137,6 +146,7 @@ void RunReplay(const ReplayFlags& f) {
 
   const bool own_dir = f.data_dir.empty();
   const fs::path dir = own_dir ? MakeTempDir() : fs::path(f.data_dir);
+  const RemoveDirOnExit cleanup{own_dir ? dir : fs::path()};
   fs::create_directories(dir);
   std::vector<std::string> agents;
   if (f.compare) {
@@ -180,7 +190,6 @@ void RunReplay(const ReplayFlags& f) {
   ChildProcess draw({Python(), ReplayScript().string(), scene_path.string(), out.string(), "--fps",
                      std::to_string(f.fps), "--max-frames", std::to_string(f.max_frames)});
   const int rc = draw.Wait(-1).value_or(-1);
-  if (own_dir) fs::remove_all(dir);
   if (rc != 0)
     throw std::runtime_error("replay: tools/replay.py failed (exit " + std::to_string(rc) +
                              "); see its message above");
