@@ -7,7 +7,8 @@ Reads (each optional; a picture whose inputs are missing is skipped with a messa
   town.json                       `dronerl town --json`: obstacles, zones, limits
   metrics.csv                     training metrics (env_steps, wall_s, success_rate, mean_return)
   eval_<agent>.json               `dronerl eval --json` reports (agent, *_pct ...)
-  eval_<agent>_traces.csv         flown paths of a few routes: route,t_s,x,y,z
+  eval_<agent>_traces.csv         flown paths of a few routes: route,t_s,x,y,z (then attitude and
+                                  range readings, docs/evaluation.md; not drawn here)
   checkpoint_curve.csv            tools/checkpoint_curve.py: every checkpoint flown on the
                                   default town and on held-out towns
 Writes map.png, learning_curve.png, outcomes.png and checkpoint_curve.png into RUN_DIR.
