@@ -16,8 +16,8 @@
 #      and two flight replays (dronerl replay: replay_reached.mp4, replay_crashed.mp4).
 # Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
 # Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 300: both 1,000-route
-# evaluations, the pictures, the two replays and shutdown), TRACES (routes with flown paths, default 8),
-# MAIN_JOB_SKIP_BUILD=1 (use the programs already in build/bin), MAIN_JOB_CONFIG (default
+# evaluations, the pictures, the two replays and shutdown), TRACES (routes with flown paths,
+# default 8), MAIN_JOB_SKIP_BUILD=1 (use the programs already in build/bin), MAIN_JOB_CONFIG (default
 # configs/default.yaml), HELD_OUT_TOWNS (default 1000000-1000009: towns no config trains on,
 # flown after Table 1 with the same policy; HELD_OUT_ROUTES routes each, default 1000).
 set -euo pipefail
