@@ -3,8 +3,29 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace dronerl {
+namespace {
+
+// Holds a VectorEnv's in-use flag for one Step or Reset; refuses a second holder.
+class ExclusiveUse {
+ public:
+  ExclusiveUse(std::atomic<bool>& flag, const char* what) : flag_(flag) {
+    if (flag_.exchange(true))
+      throw std::runtime_error(std::string("VectorEnv.") + what +
+                               ": another thread is stepping or resetting this VectorEnv; "
+                               "a VectorEnv is for one thread at a time (use one per thread)");
+  }
+  ~ExclusiveUse() { flag_.store(false); }
+  ExclusiveUse(const ExclusiveUse&) = delete;
+  ExclusiveUse& operator=(const ExclusiveUse&) = delete;
+
+ private:
+  std::atomic<bool>& flag_;
+};
+
+}  // namespace
 
 AutoresetMode ParseAutoresetMode(const std::string& name) {
   if (name == "next_step") return AutoresetMode::kNextStep;
@@ -22,6 +43,7 @@ VectorEnv::VectorEnv(const Config& config, int num_envs, AutoresetMode mode) : m
 }
 
 void VectorEnv::Reset(std::optional<uint64_t> seed, float* obs) {
+  const ExclusiveUse use(in_use_, "reset");
   const size_t n = observation_size();
   for (size_t i = 0; i < envs_.size(); ++i) {
     std::optional<uint64_t> env_seed;
@@ -33,6 +55,7 @@ void VectorEnv::Reset(std::optional<uint64_t> seed, float* obs) {
 }
 
 void VectorEnv::Step(const int64_t* actions, const VectorStepOutput& out) {
+  const ExclusiveUse use(in_use_, "step");
   if (!started_) throw std::logic_error("step() needs reset() first");
   const int64_t count = action_count();
   for (size_t i = 0; i < envs_.size(); ++i)

@@ -8,8 +8,12 @@
 //     first observation and final_obs the ended episode's last one.
 // Env i of Reset(seed) is seeded with seed + i, so it equals GymEnv i reset(seed=seed + i)
 // and then reset() after every episode.
+// One thread at a time: Step and Reset run with the GIL released, so a second thread could
+// enter while the first steps the same envs; it gets std::runtime_error (Python's
+// RuntimeError) at once instead, and the first goes on undisturbed.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -49,6 +53,7 @@ class VectorEnv {
   const GymEnv& env(int i) const { return *envs_[i]; }
 
   // Resets every env (env i with seed + i when a seed is given); obs [num_envs][obs_size].
+  // Step and Reset throw std::runtime_error while another thread is in either.
   void Reset(std::optional<uint64_t> seed, float* obs);
 
   // One action per env. Checks every action before stepping any env (std::invalid_argument
@@ -60,6 +65,7 @@ class VectorEnv {
   AutoresetMode mode_;
   std::vector<uint8_t> reset_next_;  // next_step: envs to reset at the next Step
   bool started_ = false;
+  std::atomic<bool> in_use_{false};  // a Step or Reset is running
 };
 
 }  // namespace dronerl

@@ -149,6 +149,10 @@ class VectorEnv(_core._VectorEnv):
     dronerl.OUTCOMES), info["episode_return"] and info["episode_steps"] its figures; the masks
     info["_outcome"] etc. say which envs ended. reset(seed=s) seeds env i with s + i, so env i
     equals make_env(...).reset(seed=s + i) followed by reset() after each episode.
+
+    One thread at a time: step and reset release the GIL, so a second thread that calls either
+    while another is inside raises RuntimeError at once (no lock, no waiting), and the first goes
+    on undisturbed. Use one VectorEnv per thread.
     """
 
     def __init__(self, num_envs, config=DEFAULT_CONFIG, overrides=None, autoreset_mode="next_step"):
