@@ -1,7 +1,8 @@
-// The learner's Prometheus endpoint: GET /metrics over HTTP (Debian's cpp-httplib), served
+// The learner's Prometheus endpoint: GET /metrics over HTTP/1.1 (a small poll(2) server,
+// learner/metrics_server.cc, with limits on request size, time and connections), served
 // from its own thread out of the last status snapshot the learner published. The learner's
 // loop only copies a snapshot in (Publish, a mutex held for a protobuf copy); a slow or
-// hostile scraper ties up this thread, never the learner.
+// hostile scraper costs this thread a connection slot, never the learner.
 #pragma once
 
 #include <memory>

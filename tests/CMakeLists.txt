@@ -24,6 +24,10 @@ dronerl_test_binary(wire dronerl_wire)
 dronerl_test_binary(net dronerl_net)
 dronerl_test_binary(app dronerl_app)
 dronerl_test_binary(learner learner)
+# The metrics tests scrape with Debian's cpp-httplib client, a second HTTP implementation.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(dronerl_learner_tests PRIVATE PkgConfig::HTTPLIB)
 dronerl_test_binary(tools tools)
 dronerl_test_binary(system tools)
 # Tests that run the programs need them built first.
