@@ -6,12 +6,13 @@
 // its request-line reader appends to a std::string until it sees '\n' and checks
 // CPPHTTPLIB_REQUEST_URI_MAX_LENGTH only afterwards, and its read time-out is per recv(),
 // so a peer that keeps sending is never cut off. Measured on the httplib build (2026-12-18,
-// a loaded 2-core machine): an endless request line in 64 KiB writes raised a real
-// dronerl-learner's RSS from 17 to 94 MiB in 10 s (issue 25: 20 to 820 MiB in 20 s) and the
-// connection stayed open; MetricsServerLimits' endless line had 123 MB taken in 5 s, a
-// slow-loris client was held 8 s (the whole test), and with 300 idle connections open a scrape
-// got no answer in 10 s: each connection holds the one pool thread for its read time-out, and
-// more threads would only divide that.
+// a loaded 2-core machine, tests/system/metrics_flood_test.py): an endless request line in
+// 64 KiB writes raised a real dronerl-learner's RSS from 17 to 1037 MiB in 20 s (599 MiB
+// taken) and the connection stayed open; with 300 idle connections open a scrape got no
+// answer in 5 s: each connection holds the one pool thread for its read time-out, and more
+// threads would only divide that. In MetricsServerLimits a slow-loris client was held 8 s (the
+// whole test). This server: cut off after 64 KiB sent, RSS 13 -> 13 MiB, the scrape beside
+// 300 idle connections answered in 1 ms.
 //
 // Here one thread multiplexes every connection, so an idle or slow peer costs a table entry,
 // never the thread. Limits:

@@ -35,6 +35,13 @@ foreach(t net learner tools system)
   add_dependencies(dronerl_${t}_tests dronerl dronerl-learner dronerl-worker dronerl-relay)
 endforeach()
 
+# A real dronerl-learner's /metrics against an endless request line (its RSS read from /proc)
+# and 300 idle connections, over raw sockets.
+add_test(NAME MetricsFloodTest
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/metrics_flood_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(MetricsFloodTest PROPERTIES TIMEOUT 120)
+
 add_subdirectory(cluster)
 if(DRONERL_PYTHON)
   add_subdirectory(python)
