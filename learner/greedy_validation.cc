@@ -1,11 +1,16 @@
 // GreedyValidation: FlyRoutes with the PolicyAgent on training routes.
 #include "learner/greedy_validation.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 
 #include "common/agents/policy_agent.h"
@@ -28,10 +33,21 @@ GreedyValidation::GreedyValidation(const Config& config, const std::filesystem::
   } else {
     towns_.push_back(world_);
   }
-  const bool fresh = !std::filesystem::exists(csv_path);
-  csv_.open(csv_path, std::ios::app);
-  if (fresh)
-    csv_ << "env_steps,wall_s,version,reached_pct,crash_obstacle_pct,crash_floor_pct,failed_pct\n";
+  // O_NOFOLLOW: a link planted in the run directory would have rows appended elsewhere.
+  const int fd =
+      ::open(csv_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0 && errno == ELOOP)
+    throw std::runtime_error("refusing to open " + csv_path.string() +
+                             ": it is a symbolic link (not followed; remove it)");
+  if (fd < 0)
+    throw std::runtime_error("cannot open " + csv_path.string() + ": " + std::strerror(errno));
+  struct stat st {};
+  const bool fresh = ::fstat(fd, &st) == 0 && st.st_size == 0;
+  csv_.reset(::fdopen(fd, "a"));
+  if (fresh && csv_)
+    std::fputs(
+        "env_steps,wall_s,version,reached_pct,crash_obstacle_pct,crash_floor_pct,failed_pct\n",
+        csv_.get());
 }
 
 EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm, uint64_t version,
@@ -59,7 +75,10 @@ EvalReport GreedyValidation::Run(const ActorCritic& net, const RunningNorm& norm
                 static_cast<long long>(env_steps), wall_s, static_cast<unsigned long long>(version),
                 report.reached_pct, report.crash_obstacle_pct, report.crash_floor_pct,
                 report.failed_pct);
-  csv_ << line << std::flush;
+  if (csv_) {
+    std::fputs(line, csv_.get());
+    std::fflush(csv_.get());
+  }
   return report;
 }
 

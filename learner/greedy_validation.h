@@ -6,8 +6,8 @@
 // TrainingSession).
 #pragma once
 
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <vector>
 
@@ -42,8 +42,8 @@ class GreedyValidation {
   int every_iters_ = 0;
   int routes_ = 0;
   int threads_ = 0;
-  bool sample_actions_ = false;  // eval.sample_actions
-  std::ofstream csv_;
+  bool sample_actions_ = false;                                       // eval.sample_actions
+  std::unique_ptr<FILE, int (*)(FILE*)> csv_{nullptr, &std::fclose};  // greedy_eval.csv
 };
 
 }  // namespace dronerl

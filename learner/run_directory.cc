@@ -1,13 +1,18 @@
 // RunDirectory: layout of a run's outputs and the log tee.
 #include "learner/run_directory.h"
 
-#include <spdlog/sinks/basic_file_sink.h>
+#include <fcntl.h>
+#include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
 
 #include "common/base/build_info.h"
@@ -25,6 +30,35 @@ std::string TimestampName() {
   std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
   return std::string("runs/") + buf;
 }
+// train.log's sink. spdlog's file sink opens by name and would follow a link planted in the
+// run directory, so the file is opened here with O_NOFOLLOW and the sink writes to that fd.
+class LogFileSink final : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  explicit LogFileSink(const fs::path& path)
+      : fd_(::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644)) {
+    if (fd_ < 0 && errno == ELOOP)
+      throw std::runtime_error("refusing to open " + path.string() +
+                               ": it is a symbolic link (not followed; remove it)");
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  }
+  ~LogFileSink() override { ::close(fd_); }
+  LogFileSink(const LogFileSink&) = delete;
+  LogFileSink& operator=(const LogFileSink&) = delete;
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    spdlog::memory_buf_t line;
+    formatter_->format(msg, line);
+    // A log line that does not fit (full disk) is lost; training goes on.
+    (void)!::write(fd_, line.data(), line.size());
+  }
+  void flush_() override {}  // every line is written through at once
+
+ private:
+  int fd_;
+};
+
 }  // namespace
 
 RunDirectory::RunDirectory(const std::string& path, const Config& config, bool resume)
@@ -49,8 +83,7 @@ RunDirectory::RunDirectory(const std::string& path, const Config& config, bool r
   WriteFileAtomically(config_file, "# " + std::string(BuildLine()) + "\n" + ConfigToYaml(config));
 
   previous_logger_ = spdlog::default_logger();
-  auto file_sink =
-      std::make_shared<spdlog::sinks::basic_file_sink_mt>((path_ / "train.log").string());
+  auto file_sink = std::make_shared<LogFileSink>(path_ / "train.log");
   std::vector<spdlog::sink_ptr> sinks(previous_logger_->sinks().begin(),
                                       previous_logger_->sinks().end());
   sinks.push_back(file_sink);

@@ -30,7 +30,11 @@ RunDirectoryLock::~RunDirectoryLock() {
 Status RunDirectoryLock::Acquire(const std::filesystem::path& dir) {
   const std::string path = (dir / "lock").string();
   // O_CLOEXEC: workers a launcher starts must not inherit (and so keep) the lock.
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // O_NOFOLLOW: a planted link would have the pid written (and truncated) elsewhere.
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0 && errno == ELOOP)
+    return Status::IoError("refusing to open " + path +
+                           ": it is a symbolic link (not followed; remove it)");
   if (fd < 0) return Status::IoError("cannot open " + path + ": " + std::strerror(errno));
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;

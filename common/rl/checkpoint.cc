@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -52,7 +53,9 @@ void WriteFileAtomically(const fs::path& path, const std::string& bytes) {
   static std::atomic<uint64_t> writes{0};
   const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." +
                        std::to_string(writes.fetch_add(1));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // O_EXCL | O_NOFOLLOW: a file or link planted at the temporary's name is refused, never
+  // written through.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) Fail("cannot create", tmp);
   size_t written = 0;
   while (written < bytes.size()) {
@@ -71,6 +74,14 @@ void WriteFileAtomically(const fs::path& path, const std::string& bytes) {
     Fail("cannot fsync", tmp);
   }
   ::close(fd);
+  // rename() replaces a link without following it, so the file a planted link points to is
+  // safe either way; refusing says that someone planted one, where replacing it would hide it.
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("refusing to replace " + path.string() +
+                             ": it is a symbolic link (not followed; remove it)");
+  }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     ::unlink(tmp.c_str());
     Fail("cannot rename into", path);
@@ -97,7 +108,7 @@ fs::path CheckpointStore::WriteAs(const proto::Checkpoint& checkpoint,
   if (!checkpoint.SerializeToString(file.mutable_payload()))
     throw std::runtime_error("cannot serialize the checkpoint");
   file.set_payload_fnv1a64(Fnv1a64(file.payload()));
-  const fs::path path = dir_ / filename;
+  fs::path path = dir_ / filename;
   WriteFileAtomically(path, file.SerializeAsString());
   return path;
 }
@@ -105,7 +116,7 @@ fs::path CheckpointStore::WriteAs(const proto::Checkpoint& checkpoint,
 fs::path CheckpointStore::Write(const proto::Checkpoint& checkpoint, int64_t iteration) {
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint-%012lld.pb", static_cast<long long>(iteration));
-  const fs::path path = WriteAs(checkpoint, name);
+  fs::path path = WriteAs(checkpoint, name);
   // Prune only this run's series: the files this store wrote or adopted, never a file some
   // other run left beside them (whatever its iteration).
   owned_.erase(std::remove(owned_.begin(), owned_.end(), path), owned_.end());
@@ -136,6 +147,7 @@ std::vector<fs::path> CheckpointStore::List() const {
   }
   std::sort(found.begin(), found.end(), [](auto& a, auto& b) { return a.first > b.first; });
   std::vector<fs::path> paths;
+  paths.reserve(found.size());
   for (auto& [it, p] : found) paths.push_back(p);
   return paths;
 }

@@ -58,8 +58,9 @@ class CheckpointStore {
 // open", Corruption "truncated or corrupt: hash mismatch", "not a dronerl checkpoint", ...).
 Status ReadCheckpointFile(const std::filesystem::path& path, proto::Checkpoint* out);
 
-// Writes `bytes` to `path` atomically (temporary file in the same directory, fsync, rename,
-// fsync of the directory). Throws std::runtime_error naming the path on failure.
+// Writes `bytes` to `path` atomically (temporary file in the same directory, created with
+// O_EXCL | O_NOFOLLOW, fsync, rename, fsync of the directory). Throws std::runtime_error naming
+// the path on failure, and when `path` is a symbolic link (never followed or replaced).
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace dronerl

@@ -37,7 +37,11 @@ double EpisodeWindow::success_rate() const {
 }
 
 MetricsCsv::MetricsCsv(const std::filesystem::path& path) : path_(path) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  // O_NOFOLLOW: a link planted in the run directory would have rows appended elsewhere.
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw std::runtime_error("refusing to open " + path.string() +
+                             ": it is a symbolic link (not followed; remove it)");
   if (fd_ < 0)
     throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
   struct stat st {};
