@@ -168,14 +168,22 @@ void TrainingSession::NoteEvalSuccess(double rate) {
   if (!candidate || rate <= counters_.best_eval_rate) return;
   counters_.best_eval_rate = rate;
   candidate->mutable_counters()->set_best_eval_rate(rate);
+  (void)WriteBest(std::move(*candidate));
+}
+
+bool TrainingSession::WriteBest(proto::Checkpoint best) {
   try {
-    best_checkpoint_ = store_.WriteAs(*candidate, "best.pb").string();
+    best_checkpoint_ = store_.WriteAs(best, "best.pb").string();
   } catch (const std::exception& e) {  // a full or read-only disk: training goes on
     NoteCheckpointError(std::string("best.pb not written: ") + e.what());
-    return;
+    unwritten_best_ = std::move(best);
+    return false;
   }
-  spdlog::info("best so far: {:.1f}% on the training routes at iteration {} -> {}", 100.0 * rate,
-               candidate->counters().iterations(), best_checkpoint_);
+  unwritten_best_.reset();
+  spdlog::info("best so far: {:.1f}% on the training routes at iteration {} -> {}",
+               100.0 * best.counters().best_eval_rate(), best.counters().iterations(),
+               best_checkpoint_);
+  return true;
 }
 
 Status TrainingSession::SaveCheckpoint() {
@@ -188,6 +196,10 @@ Status TrainingSession::SaveCheckpoint() {
     NoteCheckpointError(std::string("checkpoint not written: ") + e.what());
     return Status::IoError(last_checkpoint_error_);
   }
+  // A best.pb that could not be written is retried here until it is, its error kept until then
+  // (else the run's best would be lost for good and the status would say all is well).
+  if (unwritten_best_ && !WriteBest(*unwritten_best_))
+    return Status::IoError(last_checkpoint_error_);
   if (!last_checkpoint_error_.empty()) {
     spdlog::info("checkpoints are written again: {} (the last error was: {})", last_checkpoint_,
                  last_checkpoint_error_);

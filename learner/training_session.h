@@ -75,8 +75,10 @@ class TrainingSession {
   double wall_s() const;  // training wall time, continued across --resume
   double steps_per_sec() const { return steps_per_sec_; }
 
-  // Writes checkpoint-<iteration>.pb. A failure (full disk, read-only directory) is logged
-  // and kept as last_checkpoint_error() until the next checkpoint succeeds; training goes on.
+  // Writes checkpoint-<iteration>.pb, then retries a best.pb whose write failed. A failure
+  // (full disk, read-only directory, a planted link) is logged and kept as
+  // last_checkpoint_error() until a checkpoint and the pending best.pb both succeed; training
+  // goes on.
   [[nodiscard]] Status SaveCheckpoint();
   // The last failed checkpoint or best.pb write, and metrics.csv row; "" after a success.
   const std::string& last_checkpoint_error() const { return last_checkpoint_error_; }
@@ -86,7 +88,8 @@ class TrainingSession {
   void HoldBestCandidate();
   // That evaluation's success rate (0..1): written in the next metrics.csv row, and the held
   // checkpoint becomes checkpoints/best.pb when the rate beats every earlier one of this run
-  // (across --resume). A failed best.pb write is logged; training goes on.
+  // (across --resume). A failed best.pb write is logged and retried at each later checkpoint
+  // until it succeeds (a newer best replaces it); training goes on.
   void NoteEvalSuccess(double rate);
   double best_eval_rate() const { return counters_.best_eval_rate; }
   int64_t skipped_updates() const { return learner_->skipped_updates(); }
@@ -96,6 +99,8 @@ class TrainingSession {
   void RefreshWeights();
   proto::Checkpoint MakeCheckpointNow();
   void NoteCheckpointError(const std::string& error);
+  // Writes best.pb; on failure keeps it as unwritten_best_. True when written.
+  bool WriteBest(proto::Checkpoint best);
 
   Config config_;
   RunDirectory run_;
@@ -121,6 +126,7 @@ class TrainingSession {
   double pending_eval_success_ = -1.0;
   std::optional<proto::Checkpoint> best_candidate_;
   std::string best_checkpoint_;
+  std::optional<proto::Checkpoint> unwritten_best_;  // a best.pb still to write
   std::function<std::string()> collector_rng_;
   std::string resumed_collector_rng_;
 };
