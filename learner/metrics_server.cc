@@ -106,6 +106,9 @@ struct MetricsServer::Impl {
   std::string url;
   int port = 0;
   std::list<Connection> connections;
+  // After accept() fails for want of descriptors (EMFILE), the listening socket stays
+  // readable: it is left out of poll() a while instead of spinning.
+  Clock::time_point accept_paused_until;
 
   void Serve();
   void Accept(Clock::time_point now);
@@ -213,7 +216,10 @@ void MetricsServer::Impl::Receive(Connection& c, Clock::time_point now) {
 void MetricsServer::Impl::Accept(Clock::time_point now) {
   for (;;) {
     const int fd = accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-    if (fd < 0) return;  // EAGAIN: all taken; EMFILE and the like: the next round retries
+    if (fd < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR &&
+        errno != ECONNABORTED)
+      accept_paused_until = now + std::chrono::milliseconds(100);  // EMFILE and the like
+    if (fd < 0) return;
     if (connections.size() >= kMaxConnections) {
       auto oldest = connections.end();
       for (auto it = connections.begin(); it != connections.end(); ++it)
@@ -239,9 +245,10 @@ void MetricsServer::Impl::Serve() {
   std::vector<pollfd> fds;
   std::vector<Connection*> polled;
   for (;;) {
-    fds.assign({{wake_fd, POLLIN, 0}, {listen_fd, POLLIN, 0}});
+    const bool paused = Clock::now() < accept_paused_until;
+    fds.assign({{wake_fd, POLLIN, 0}, {paused ? -1 : listen_fd, POLLIN, 0}});
     polled.clear();
-    Clock::time_point next = Clock::time_point::max();
+    Clock::time_point next = paused ? accept_paused_until : Clock::time_point::max();
     for (Connection& c : connections) {
       fds.push_back({c.fd, static_cast<short>(c.out.empty() ? POLLIN : POLLOUT), 0});
       polled.push_back(&c);
