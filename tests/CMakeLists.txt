@@ -24,12 +24,23 @@ dronerl_test_binary(wire dronerl_wire)
 dronerl_test_binary(net dronerl_net)
 dronerl_test_binary(app dronerl_app)
 dronerl_test_binary(learner learner)
+# The metrics tests scrape with Debian's cpp-httplib client, a second HTTP implementation.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(dronerl_learner_tests PRIVATE PkgConfig::HTTPLIB)
 dronerl_test_binary(tools tools)
 dronerl_test_binary(system tools)
 # Tests that run the programs need them built first.
 foreach(t net learner tools system)
   add_dependencies(dronerl_${t}_tests dronerl dronerl-learner dronerl-worker dronerl-relay)
 endforeach()
+
+# A real dronerl-learner's /metrics against an endless request line (its RSS read from /proc)
+# and 300 idle connections, over raw sockets.
+add_test(NAME MetricsFloodTest
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/metrics_flood_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(MetricsFloodTest PROPERTIES TIMEOUT 120)
 
 add_subdirectory(cluster)
 if(DRONERL_PYTHON)
