@@ -265,7 +265,7 @@ def scaling_label(result):
     if result.get("straggler_factor", 1) != 1:
         label += f", straggler x{result['straggler_factor']:g}"
     extra = [s for s in result.get("sets", []) if "jitter" in s or "sync_fraction" in s]
-    return label + "".join(f", {s.split('.')[-1]}" for s in extra)
+    return label + "".join(f", {s.split('.', 1)[-1]}" for s in extra)
 
 
 def draw_scaling(png_path, json_paths):
