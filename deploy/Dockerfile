@@ -24,7 +24,7 @@ FROM debian:12-slim
 # /var/lib/dronerl/run, the run directory's mount point, belongs to the user, so that a fresh
 # named volume mounted there does too (podman copies the owner up; Kubernetes uses fsGroup).
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libzmq5 libprotobuf32 libbullet3.24 libspdlog1.10 libfmt9 libyaml-cpp0.7 libcpp-httplib0.11 \
+      libzmq5 libprotobuf32 libbullet3.24 libspdlog1.10 libfmt9 libyaml-cpp0.7 \
       tini \
     && rm -rf /var/lib/apt/lists/* \
     && groupadd --gid 10001 dronerl \
