@@ -24,7 +24,9 @@ void RemoveStaleNamespaces(const std::string& ip) {
     if (name.rfind("drlc", 0) != 0) continue;
     const std::string pid = name.substr(4, name.find_first_not_of("0123456789", 4) - 4);
     if (pid.empty() || std::filesystem::exists("/proc/" + pid)) continue;
-    (void)std::system((ip + " netns del " + name + " > /dev/null 2>&1").c_str());
+    std::string command = ip;
+    command.append(" netns del ").append(name).append(" > /dev/null 2>&1");
+    (void)std::system(command.c_str());
   }
 }
 

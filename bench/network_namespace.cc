@@ -10,7 +10,7 @@ namespace dronerl {
 
 std::string FindSystemProgram(const std::string& name) {
   for (const char* dir : {"/usr/sbin/", "/sbin/", "/usr/bin/", "/bin/"}) {
-    const std::string path = dir + name;
+    std::string path = dir + name;
     if (::access(path.c_str(), X_OK) == 0) return path;
   }
   return "";

@@ -71,14 +71,21 @@ for f in "${lint_files[@]}"; do
   fi
 done
 echo "format-and-lint: ${#format_files[@]} files format-checked; clang-tidy on ${#in_db[@]} + ${#outside_db[@]} files (base ${LINT_BASE:0:12})" >&2
-report=$(mktemp)
-trap 'rm -f "$report"' EXIT
+reports=$(mktemp -d)
+trap 'rm -rf "$reports"' EXIT
+# One clang-tidy per core, four files each, each writing a report of its own (so no two
+# processes interleave their lines in one file).
 if [ ${#in_db[@]} -gt 0 ]; then
-  clang-tidy --config-file=.clang-tidy -p build --quiet "${in_db[@]}" >"$report" 2>/dev/null || true
+  printf '%s\0' "${in_db[@]}" | xargs -0 -n 4 -P "$(nproc)" sh -c \
+    'clang-tidy --config-file=.clang-tidy -p build --quiet "$@" > "$(mktemp -p "$0")" 2>/dev/null || true' \
+    "$reports"
 fi
 if [ ${#outside_db[@]} -gt 0 ]; then
-  clang-tidy --config-file=.clang-tidy --quiet "${outside_db[@]}" -- -std=c++20 -I. -Ibuild/proto >>"$report" 2>/dev/null || true
+  clang-tidy --config-file=.clang-tidy --quiet "${outside_db[@]}" -- -std=c++20 -I. -Ibuild/proto >"$reports/outside" 2>/dev/null || true
 fi
+report="$reports/all"
+cat "$reports"/* > "$report.tmp" 2>/dev/null || true
+mv "$report.tmp" "$report"
 if grep -qE "(warning|error):" "$report"; then
   grep -E -A3 "(warning|error):" "$report" >&2
   echo "format-and-lint: clang-tidy found $(grep -cE "(warning|error):" "$report") problem(s)" >&2

@@ -8,7 +8,9 @@
 #include "common/config/config_fields.h"
 #include "tools/commands.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"dronerl: train and compare drone navigation agents"};
   app.set_version_flag("--version", std::string(dronerl::BuildLine()),
                        "print the commit and build flags of this program, then exit");
@@ -38,4 +40,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   return exit_code;
+}
+
+}  // namespace
+
+// The set-up above (CLI11's option tables) may throw too: no exception leaves main.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+  } catch (...) {
+    spdlog::error("unknown error");
+  }
+  return 1;
 }

@@ -73,6 +73,7 @@ double Number(const YAML::Node& report, const char* key) {
 
 std::string RenderReportTable(const std::vector<std::string>& paths) {
   std::vector<YAML::Node> reports;
+  reports.reserve(paths.size());
   for (const auto& p : paths) reports.push_back(ReadReport(p));
   std::ostringstream md;
   md << "| metric |";

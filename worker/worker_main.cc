@@ -11,7 +11,9 @@
 #include "common/net/zmq_sockets.h"
 #include "worker/worker_client.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"dronerl-worker: steps environments for a dronerl learner"};
   app.set_version_flag("--version", std::string(dronerl::BuildLine()),
                        "print the commit and build flags of this program, then exit");
@@ -54,4 +56,18 @@ int main(int argc, char** argv) {
     spdlog::error("worker failed: {}", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+// The set-up above (CLI11's option tables) may throw too: no exception leaves main.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    spdlog::error("worker failed: {}", e.what());
+  } catch (...) {
+    spdlog::error("worker failed: unknown error");
+  }
+  return 1;
 }

@@ -157,6 +157,7 @@ TEST(DistMerge, MergedWorkersEqualOneProcess) {
                                    {"env.cartpole.max_episode_steps=7"});
   auto envs = [&](int n) {
     std::vector<std::unique_ptr<Env>> v;
+    v.reserve(n);
     for (int i = 0; i < n; ++i) v.push_back(MakeEnv(config.env));
     return v;
   };

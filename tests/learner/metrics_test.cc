@@ -56,8 +56,8 @@ TEST(PrometheusText, HasEveryFamilyWithTypes) {
            "dronerl_iteration_seconds{phase=\"update\"} 0.00025\n",
            "dronerl_iteration_seconds{phase=\"publish\"} 0\n",
            "dronerl_bad_messages_total 2\n",
-           "# TYPE dronerl_stragglers_preempted_total counter\ndronerl_stragglers_preempted_total "
-           "5\n",
+           "# TYPE dronerl_stragglers_preempted_total counter\n",
+           "\ndronerl_stragglers_preempted_total 5\n",
            "dronerl_rows_per_iteration 96\n",
            "dronerl_rollout_spread_seconds{quantile=\"0.5\"} 0.0025\n",
            "dronerl_rollout_spread_seconds{quantile=\"0.99\"} 0.04\n",

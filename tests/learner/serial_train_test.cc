@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
+  fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
   fs::remove_all(dir);
   return dir;
 }
@@ -47,12 +47,12 @@ TEST(SerialTrainTest, ASkippedUpdateKeepsTheWeightsVersionButAdvancesTheRound) {
   r.num_envs = 2;
   r.n_steps = 3;
   r.obs_size = session.obs_size();
-  r.obs.assign(static_cast<size_t>(6 * r.obs_size), 0.5f);
+  r.obs.assign(6 * static_cast<size_t>(r.obs_size), 0.5f);
   r.actions.assign(6, 1);
   r.rewards.assign(6, 1.0f);
   r.terminated.assign(6, 0);
   r.truncated.assign(6, 0);
-  r.last_obs.assign(static_cast<size_t>(2 * r.obs_size), 0.25f);
+  r.last_obs.assign(2 * static_cast<size_t>(r.obs_size), 0.25f);
   session.Update(r);
   ASSERT_EQ(session.learner().version(), 1u);
   ASSERT_EQ(session.version(), 1u);

@@ -217,6 +217,7 @@ TEST(A2CLearnerTest, AlignedBlocksOfTheChunkTreeSumAlone) {
     for (float& v : c) v = static_cast<float>(UniformUnit(rng) * 2 - 1) * 1e3f;
   auto whole = chunks;
   std::vector<float*> heads;
+  heads.reserve(whole.size());
   for (auto& c : whole) heads.push_back(c.data());
   TreeSumInPlace(heads, 0, kSize);
   // Shards of 4 aligned chunks: [0,4), [4,8), [8,11). Each sums alone; the partials are then

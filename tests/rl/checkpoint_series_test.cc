@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
+  fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
+  fs::path dir = fs::path(::testing::TempDir()) / ("dronerl_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -33,7 +33,7 @@ proto::Checkpoint SampleCheckpoint(const A2CLearner& learner, int64_t iterations
 
 A2CLearner MakeLearner(std::vector<int> hidden = {64, 64}) {
   NetworkOptions net;
-  net.hidden = hidden;
+  net.hidden = std::move(hidden);
   return A2CLearner(net, A2COptions{}, ShapeFor(net, 12, 6), 1, 1000);
 }
 

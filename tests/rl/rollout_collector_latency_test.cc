@@ -22,6 +22,7 @@ double ThreadCpuSeconds() {
 
 std::vector<std::unique_ptr<Env>> CartPoles(const EnvOptions& env, int n) {
   std::vector<std::unique_ptr<Env>> envs;
+  envs.reserve(n);
   for (int i = 0; i < n; ++i) envs.push_back(MakeEnv(env));
   return envs;
 }

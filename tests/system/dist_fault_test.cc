@@ -19,7 +19,6 @@ namespace {
 
 using testing::ConfigPath;
 using testing::EndlessSets;
-using testing::FastClusterSets;
 using testing::LocalCluster;
 using testing::RawPeer;
 using testing::SmallRollout;
@@ -36,7 +35,7 @@ TEST(DistFault, BadMessagesAreCountedAndDroppedWhileTrainingGoesOn) {
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().iteration() > 5; }, 20000));
 
   RawPeer peer(cluster.control());
-  ASSERT_TRUE(peer.Send(std::string("\xff\x01garbage that is no protobuf\x00\x13", 32)));
+  ASSERT_TRUE(peer.Send(std::string("\xff\x01garbage that is no protobuf\x00\x13", 31)));
   {
     wire::Envelope wrong_version;
     wrong_version.mutable_heartbeat()->set_policy_version(1);

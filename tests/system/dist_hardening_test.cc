@@ -26,7 +26,6 @@ namespace {
 using testing::BinPath;
 using testing::ConfigPath;
 using testing::EndlessSets;
-using testing::FastClusterSets;
 using testing::LocalCluster;
 using testing::ReadFile;
 using testing::TempDir;

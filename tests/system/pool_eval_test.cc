@@ -87,8 +87,11 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
     // EvalJobProgress messages for the pool, from the flying threads locally.
     const std::string pool_out = ReadFile(dir / "pool.out"),
                       local_out = ReadFile(dir / "local.out");
-    const std::string all = count + "/" + count + " routes";
-    EXPECT_NE(pool_out.find("eval " + agent + " (pool): " + all), std::string::npos) << pool_out;
+    std::string all = count, pool_line = "eval ", local_line = "eval ";
+    all.append("/").append(count).append(" routes");
+    pool_line.append(agent).append(" (pool): ").append(all);
+    local_line.append(agent).append(": ").append(all);
+    EXPECT_NE(pool_out.find(pool_line), std::string::npos) << pool_out;
     // Tasks of 10 routes on 2 workers: the third task is assigned only after a first result
     // came in, so at least one partial count (10, or 20 when two results share a poll)
     // reaches the client before the job ends.
@@ -97,7 +100,7 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
                   pool_out.find("eval policy (pool): 20/24 routes") != std::string::npos)
           << pool_out;
     }
-    EXPECT_NE(local_out.find("eval " + agent + ": " + all), std::string::npos) << local_out;
+    EXPECT_NE(local_out.find(local_line), std::string::npos) << local_out;
     const std::string pool_csv = ReadFile(dir / (agent + "_pool.csv"));
     EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), std::stoi(count)) << agent;
     EXPECT_EQ(pool_csv, ReadFile(dir / (agent + "_local.csv"))) << agent;
