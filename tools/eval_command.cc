@@ -30,6 +30,7 @@
 #include "common/rl/training_state.h"
 #include "common/sim/env_factory.h"
 #include "tools/commands.h"
+#include "tools/flight_setup.h"
 #include "tools/pool_eval_client.h"
 #include "tools/progress_line.h"
 #include "tools/route_traces.h"
@@ -74,31 +75,11 @@ EvalRequest ParseEvalRequest(const EvalFlags& f) {
   r.astar = f.agent == "astar";
   if (f.checkpoint.empty() && !r.astar && f.learner.empty())
     throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
-  if (!f.checkpoint.empty()) {
-    if (const Status s = ReadCheckpointFile(f.checkpoint, &r.checkpoint); !s.ok())
-      throw std::runtime_error("checkpoint " + f.checkpoint + " refused: " + s.message());
-  }
-  if (!f.config.empty()) {
-    r.config = LoadConfig(f.config, f.sets);
-  } else if (!f.checkpoint.empty()) {
-    r.config = ParseConfig(r.checkpoint.config_yaml(), f.checkpoint, f.sets);
-  } else {
-    r.config = ParseConfig("", "defaults", f.sets);
-  }
-  if (r.config.env.kind != "drone")
-    throw std::runtime_error("eval flies drone routes; this checkpoint's env is " +
-                             r.config.env.kind);
+  FlightSetup setup = LoadFlightSetup("eval", f.checkpoint, f.config, f.sets, !r.astar);
+  r.checkpoint = std::move(setup.checkpoint);
+  r.config = std::move(setup.config);
+  r.policy = std::move(setup.policy);
   r.sample = r.config.eval.sample_actions && !r.astar;
-  if (!r.astar && !f.checkpoint.empty() && !f.config.empty()) {
-    // The policy must read the observation this config's sensors give.
-    if (const Status s = CheckCheckpointObservation(r.checkpoint, r.config.env); !s.ok())
-      throw std::runtime_error("checkpoint " + f.checkpoint + " does not fit " + f.config + ": " +
-                               s.message());
-  }
-  if (!r.astar && !f.checkpoint.empty()) {
-    if (const Status s = FromProto(r.checkpoint.weights(), r.policy.get()); !s.ok())
-      throw std::runtime_error("checkpoint " + f.checkpoint + ": " + s.message());
-  }
   const int available =
       f.routes == "eval" ? r.config.env.routes.eval_routes : r.config.env.routes.train_routes;
   const int count = f.count == 0 ? available : f.count;

@@ -28,6 +28,7 @@
 #include "common/rl/training_state.h"
 #include "common/sim/env_factory.h"
 #include "tools/commands.h"
+#include "tools/flight_setup.h"
 #include "tools/route_traces.h"
 #include "tools/town_json.h"
 
@@ -117,27 +118,10 @@ void RunReplay(const ReplayFlags& f) {
     throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
 
   // The world: --config, else the checkpoint's own, else the defaults (as `dronerl eval`).
-  proto::Checkpoint checkpoint;
-  if (!f.checkpoint.empty()) {
-    if (const Status s = ReadCheckpointFile(f.checkpoint, &checkpoint); !s.ok())
-      throw std::runtime_error("checkpoint " + f.checkpoint + " refused: " + s.message());
-  }
-  const Config config = !f.config.empty() ? LoadConfig(f.config, f.sets)
-                        : !f.checkpoint.empty()
-                            ? ParseConfig(checkpoint.config_yaml(), f.checkpoint, f.sets)
-                            : ParseConfig("", "defaults", f.sets);
-  if (config.env.kind != "drone")
-    throw std::runtime_error("replay flies drone routes; this world's env is " + config.env.kind);
-  auto policy = std::make_shared<PolicySnapshot>();
-  if (!astar_only) {
-    if (!f.config.empty()) {
-      if (const Status s = CheckCheckpointObservation(checkpoint, config.env); !s.ok())
-        throw std::runtime_error("checkpoint " + f.checkpoint + " does not fit " + f.config + ": " +
-                                 s.message());
-    }
-    if (const Status s = FromProto(checkpoint.weights(), policy.get()); !s.ok())
-      throw std::runtime_error("checkpoint " + f.checkpoint + ": " + s.message());
-  }
+  const FlightSetup setup =
+      LoadFlightSetup("replay", f.checkpoint, f.config, f.sets, /*flies_policy=*/!astar_only);
+  const Config& config = setup.config;
+  const std::shared_ptr<PolicySnapshot>& policy = setup.policy;
   const auto world = SharedWorld(config.env);
   const auto& routes = world->routes(f.routes);
   if (f.route < 0 || f.route >= static_cast<int>(routes.size()))
