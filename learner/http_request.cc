@@ -64,7 +64,9 @@ HttpRequestHead ParseRequestHead(std::string_view head) {
   if (!IsToken(method) || target.empty() || target.front() != '/') return r;
   if (version != "HTTP/1.1" && version != "HTTP/1.0") return r;
   r.method = std::string(method);
-  r.path = std::string(target.substr(0, target.find('?')));
+  const size_t question = target.find('?');
+  r.path = std::string(target.substr(0, question));
+  if (question != std::string_view::npos) r.query = std::string(target.substr(question + 1));
   r.keep_alive = version == "HTTP/1.1";
   std::string_view rest = line_end == std::string_view::npos ? "" : head.substr(line_end + 2);
   while (!rest.empty()) {

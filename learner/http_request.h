@@ -12,6 +12,7 @@ struct HttpRequestHead {
   bool ok = false;          // a request line and headers that parse
   std::string method;       // "GET", ...
   std::string path;         // the target without its query ("/metrics")
+  std::string query;        // what follows '?' in the target, "" when none ("from=0")
   bool keep_alive = false;  // HTTP/1.1 without "Connection: close", or 1.0 with keep-alive
   bool has_body = false;    // a Content-Length above 0 or any Transfer-Encoding
 };

@@ -65,7 +65,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
                                                           : c.bind_host;
     if (host != "127.0.0.1" && host != "localhost")
       spdlog::warn("metrics on {}: plain HTTP, readable by anyone who reaches that address", host);
-    metrics_ = std::make_unique<MetricsServer>(host, c.metrics_port);
+    metrics_ = std::make_unique<MetricsServer>(host, c.metrics_port, session_.run_dir().string());
     endpoints_.metrics = metrics_->url();
   }
 

@@ -1,5 +1,6 @@
-// MetricsServer: a small poll(2) HTTP/1.1 server of its own that serves only GET /metrics,
-// with every limit a peer from outside could push on.
+// MetricsServer: a small poll(2) HTTP/1.1 server of its own that serves GET /metrics and the
+// dashboard's routes (the table in Route()), with every limit a peer from outside could push
+// on.
 //
 // Why not Debian 12's cpp-httplib (0.11.4), which served it until 2026-12: it is a shared
 // library, so its CPPHTTPLIB_* limits are compiled in and a macro set here changes nothing;
@@ -21,7 +22,9 @@
 //     between requests on a keep-alive connection, kWriteTimeout to take a response;
 //   - kMaxConnections open at once: a new one past it drops the connection idle longest, and
 //     is refused with 503 when none is idle.
-// Memory is bounded by kMaxConnections x (kMaxRequestBytes + one response).
+// Memory is bounded by kMaxConnections x (kMaxRequestBytes + one response); the largest
+// response is a kMaxRunFileChunk piece of metrics.csv (the page fetches a long run's file in
+// pieces, `?from=BYTE`, and then only its new rows).
 #include "learner/metrics_server.h"
 
 #include <fcntl.h>
@@ -40,8 +43,11 @@
 #include <thread>
 #include <vector>
 
+#include "learner/dashboard_assets.h"
 #include "learner/http_request.h"
 #include "learner/prometheus_text.h"
+#include "learner/run_file_chunk.h"
+#include "learner/status_builder.h"
 
 namespace dronerl {
 namespace {
@@ -53,6 +59,27 @@ constexpr auto kIdleTimeout = std::chrono::seconds(5);
 constexpr auto kWriteTimeout = std::chrono::seconds(2);
 constexpr size_t kMaxConnections = 64;
 constexpr const char* kPrometheusType = "text/plain; version=0.0.4; charset=utf-8";
+constexpr size_t kMaxRunFileChunk = 1024 * 1024;  // one /metrics.csv or /config.yaml answer
+// The page's scripts come only from this server and nothing it shows is parsed as HTML; the
+// policy makes a planted <script> inert even if a renderer slipped.
+constexpr const char* kPageHeaders =
+    "Content-Security-Policy: default-src 'self'; script-src 'self'; style-src 'self'; "
+    "img-src 'self' data:; object-src 'none'; base-uri 'none'; frame-ancestors 'none'\r\n"
+    "X-Content-Type-Options: nosniff\r\n";
+constexpr const char* kLiveHeaders =
+    "Cache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\n";
+
+// "from=123" -> 123; -1 when the query names no valid offset ("" is 0).
+int64_t OffsetFromQuery(const std::string& query) {
+  if (query.empty()) return 0;
+  if (query.rfind("from=", 0) != 0 || query.size() == 5 || query.size() > 5 + 18) return -1;
+  int64_t offset = 0;
+  for (size_t i = 5; i < query.size(); ++i) {
+    if (query[i] < '0' || query[i] > '9') return -1;
+    offset = offset * 10 + (query[i] - '0');
+  }
+  return offset;
+}
 
 struct Connection {
   int fd = -1;
@@ -105,6 +132,7 @@ struct MetricsServer::Impl {
   wire::StatusReport snapshot;
   std::string url;
   int port = 0;
+  std::string run_dir;
   std::list<Connection> connections;
   // After accept() fails for want of descriptors (EMFILE), the listening socket stays
   // readable: it is left out of poll() a while instead of spinning.
@@ -117,7 +145,10 @@ struct MetricsServer::Impl {
   bool AnswerOne(Connection& c, Clock::time_point now);
   void Send(Connection& c, Clock::time_point now);
   void Respond(Connection& c, const std::string& response, bool keep_alive, Clock::time_point now);
+  std::string Route(const HttpRequestHead& head);
+  std::string RunFile(const std::string& name, const HttpRequestHead& head);
   std::string Render();
+  std::string StatusJson();
 };
 
 std::string MetricsServer::Impl::Render() {
@@ -127,6 +158,55 @@ std::string MetricsServer::Impl::Render() {
     report = snapshot;
   }
   return PrometheusText(report, ReadProcessFigures());
+}
+
+std::string MetricsServer::Impl::StatusJson() {
+  wire::StatusReport report;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    report = snapshot;
+  }
+  return StatusReportJson(report);
+}
+
+// A piece of RUN_DIR/name: whole lines from `?from=BYTE`, at most kMaxRunFileChunk, with
+// X-Next-Offset (where the next piece starts) and X-File-Size; 404 before the file exists.
+std::string MetricsServer::Impl::RunFile(const std::string& name, const HttpRequestHead& head) {
+  if (run_dir.empty())
+    return HttpResponse(404, "text/plain", "no run directory\n", head.keep_alive);
+  const int64_t from = OffsetFromQuery(head.query);
+  if (from < 0) return HttpResponse(400, "text/plain", "query: from=BYTE\n", head.keep_alive);
+  RunFileChunk chunk;
+  const Status read = ReadRunFileChunk(run_dir + "/" + name, from, kMaxRunFileChunk, &chunk);
+  if (!read.ok())
+    return HttpResponse(read.code() == Status::Code::kNotFound ? 404 : 503, "text/plain",
+                        read.message() + "\n", head.keep_alive, kLiveHeaders);
+  return HttpResponse(
+      200, name == "metrics.csv" ? "text/csv; charset=utf-8" : "text/plain; charset=utf-8",
+      chunk.text, head.keep_alive,
+      std::string(kLiveHeaders) + "X-Next-Offset: " + std::to_string(chunk.next_offset) +
+          "\r\nX-File-Size: " + std::to_string(chunk.file_size) + "\r\n");
+}
+
+// The route table: the path picks the answer. Only GET; an unknown path is 404 whatever the
+// method.
+std::string MetricsServer::Impl::Route(const HttpRequestHead& head) {
+  const DashboardAsset* asset = FindDashboardAsset(head.path);
+  const bool known = asset != nullptr || head.path == "/metrics" || head.path == "/status.json" ||
+                     head.path == "/metrics.csv" || head.path == "/config.yaml";
+  if (!known)
+    return HttpResponse(404, "text/plain",
+                        "not here: /metrics, /, /status.json, /metrics.csv, /config.yaml\n",
+                        head.keep_alive);
+  if (head.method != "GET")
+    return HttpResponse(405, "text/plain", "only GET\n", head.keep_alive, "Allow: GET\r\n");
+  if (head.path == "/metrics") return HttpResponse(200, kPrometheusType, Render(), head.keep_alive);
+  if (head.path == "/status.json")
+    return HttpResponse(200, "application/json", StatusJson(), head.keep_alive, kLiveHeaders);
+  if (head.path == "/metrics.csv") return RunFile("metrics.csv", head);
+  if (head.path == "/config.yaml") return RunFile("config.yaml", head);
+  return HttpResponse(200, DashboardContentType(asset->path), std::string(asset->body),
+                      head.keep_alive, kPageHeaders);
 }
 
 void MetricsServer::Impl::Respond(Connection& c, const std::string& response, bool keep_alive,
@@ -159,14 +239,8 @@ bool MetricsServer::Impl::AnswerOne(Connection& c, Clock::time_point now) {
     Respond(c, HttpResponse(400, "text/plain", "bad request\n", false), false, now);
   } else if (head.has_body) {  // the body would follow unread: the connection cannot go on
     Respond(c, HttpResponse(413, "text/plain", "no request bodies\n", false), false, now);
-  } else if (head.path != "/metrics") {
-    Respond(c, HttpResponse(404, "text/plain", "only /metrics\n", head.keep_alive), head.keep_alive,
-            now);
-  } else if (head.method != "GET") {
-    Respond(c, HttpResponse(405, "text/plain", "only GET\n", head.keep_alive, "Allow: GET\r\n"),
-            head.keep_alive, now);
   } else {
-    Respond(c, HttpResponse(200, kPrometheusType, Render(), head.keep_alive), head.keep_alive, now);
+    Respond(c, Route(head), head.keep_alive, now);
   }
   return true;
 }
@@ -289,7 +363,9 @@ void MetricsServer::Impl::Serve() {
   connections.clear();
 }
 
-MetricsServer::MetricsServer(const std::string& host, int port) : impl_(std::make_unique<Impl>()) {
+MetricsServer::MetricsServer(const std::string& host, int port, std::string run_dir)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->run_dir = std::move(run_dir);
   impl_->listen_fd = Listen(host, port, &impl_->port);
   if (impl_->listen_fd < 0)
     throw std::runtime_error("metrics: cannot bind http://" + host + ":" + std::to_string(port));
