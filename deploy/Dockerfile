@@ -9,7 +9,7 @@ FROM debian:12 AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libbullet-dev libzmq3-dev cppzmq-dev \
       libprotobuf-dev protobuf-compiler libspdlog-dev libgtest-dev libyaml-cpp-dev libcli11-dev \
-      libcpp-httplib-dev nlohmann-json3-dev \
+      libcpp-httplib-dev nlohmann-json3-dev libjs-d3 \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .

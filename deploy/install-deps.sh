@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package dronerl needs to build, test and draw its pictures (ffmpeg:
-# the .mp4 flight replays of `dronerl replay`).
+# the .mp4 flight replays of `dronerl replay`). libjs-d3: the dashboard's charting library,
+# embedded in dronerl-learner at build time; chromium: the dashboard's browser test
+# (tests/system/dashboard_browser_test.py, headless).
 # Idempotent: installs only what is missing. Run as root (or with sudo).
 #   deploy/install-deps.sh [--main-job | --containers | --fuzz | --lint]
 # --main-job: only what configuring, building and running the main job needs
 # (deploy/run-main-job.sh): the test-only daemons and clients (Slurm, munge, Prometheus, pytest,
-# python3-zmq, python3-yaml) are left for the test command, which installs the whole list.
+# python3-zmq, python3-yaml, chromium) are left for the test command, which installs the whole
+# list.
 # --containers adds what the container tests need (tests/cluster/containers_test.sh,
 # kube_play_test.sh): podman with runc, netavark, aardvark-dns (names on a podman network) and
 # iptables, catatonit (the pause binary of `podman kube play`'s pod), and debootstrap for the
@@ -33,10 +36,10 @@ packages=(
   python3 python3-matplotlib python3-zmq ffmpeg
   slurmctld slurmd slurm-client munge iproute2 python3-yaml
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
-  libcpp-httplib-dev nlohmann-json3-dev prometheus
+  libcpp-httplib-dev nlohmann-json3-dev prometheus libjs-d3 chromium
 )
 if [ "${1:-}" = "--main-job" ]; then
-  test_only=" slurmctld slurmd slurm-client munge prometheus python3-pytest python3-zmq python3-yaml "
+  test_only=" slurmctld slurmd slurm-client munge prometheus python3-pytest python3-zmq python3-yaml chromium "
   kept=()
   for p in "${packages[@]}"; do [[ "$test_only" == *" $p "* ]] || kept+=("$p"); done
   packages=("${kept[@]}")

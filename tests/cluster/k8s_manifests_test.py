@@ -199,13 +199,14 @@ for program in ("dronerl-learner", "dronerl-worker", "dronerl-relay"):
           f"no container runs {program}")
 for port in list(ports.values()) + [metrics_port, int(relay_port or 0)]:
     check(re.search(rf"^EXPOSE .*\b{port}\b", dockerfile, re.M) is not None, f"image does not EXPOSE {port}")
-# The image's build stage has every C++ library package the build needs (install-deps.sh's),
+# The image's build stage has every C++ library package the build needs (install-deps.sh's;
+# and libjs-d3, which the learner embeds),
 # and its runtime stage the runtime package of each shared library the programs link.
 install_deps = open(os.path.join(SOURCE, "deploy", "install-deps.sh")).read()
 packages = re.search(r"^packages=\((.*?)^\)", install_deps, re.M | re.S).group(1).split()
 build_stage, runtime_stage = dockerfile.split("\nFROM debian:12-slim", 1)
 for package in packages:
-    if re.fullmatch(r"(lib\S+-dev|cppzmq-dev|protobuf-compiler)", package):
+    if re.fullmatch(r"(lib\S+-dev|cppzmq-dev|protobuf-compiler|libjs-\S+)", package):
         check(re.search(rf"\b{re.escape(package)}\b", build_stage) is not None,
               f"the Dockerfile's build stage lacks {package} (deploy/install-deps.sh has it)")
 programs = [os.path.join(BIN, p) for p in ("dronerl", "dronerl-learner", "dronerl-worker", "dronerl-relay")]
