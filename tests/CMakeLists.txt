@@ -42,6 +42,22 @@ add_test(NAME MetricsFloodTest
                  ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(MetricsFloodTest PROPERTIES TIMEOUT 120)
 
+# The dashboard (GET / on the metrics port) in Debian's headless chromium, driven over the
+# DevTools protocol: the steps figure rises, a planted <script> host name stays text, a killed
+# worker shows dead; its screenshot is kept as build/test-artefacts/dashboard.png. Debian's
+# python3 (its python3-zmq sends the fake worker's hello). Skips (77) only where chromium
+# cannot run.
+if(EXISTS /usr/bin/python3)
+  set(dronerl_debian_python /usr/bin/python3)
+else()
+  set(dronerl_debian_python python3)
+endif()
+add_test(NAME DashboardBrowserTest
+         COMMAND ${dronerl_debian_python} ${CMAKE_CURRENT_SOURCE_DIR}/system/dashboard_browser_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${CMAKE_BINARY_DIR}/test-artefacts/dashboard.png)
+set_tests_properties(DashboardBrowserTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 add_subdirectory(cluster)
 if(DRONERL_PYTHON)
   add_subdirectory(python)
