@@ -1,6 +1,6 @@
-// `dronerl status --learner tcp://HOST:PORT | --run-dir DIR [--json] [--watch]`: asks a
-// learner for its status (Lazy Pirate time-outs) and prints a summary with a table of
-// workers, or the raw JSON.
+// `dronerl status --learner tcp://HOST:PORT | --run-dir DIR [--json] [--watch] [--open]`: asks
+// a learner for its status (Lazy Pirate time-outs) and prints a summary with a table of
+// workers, or the raw JSON; --open prints the address of the learner's dashboard instead.
 #include <unistd.h>
 
 #include <atomic>
@@ -74,6 +74,23 @@ int ShowOnce(const std::string& endpoint, bool json, int timeout_ms) {
   return 0;
 }
 
+// The dashboard's address from the run directory's metrics endpoint
+// (http://HOST:PORT/metrics -> http://HOST:PORT/); a wildcard host becomes 127.0.0.1.
+int PrintDashboardAddress(const std::string& run_dir) {
+  std::string error;
+  std::string metrics = EndpointFromRunDir(run_dir, "metrics", &error);
+  if (metrics.empty()) {
+    std::cerr << "dronerl status: " << error << " (cluster.metrics_port -1 turns the page off)\n";
+    return 1;
+  }
+  const std::string wildcard = "http://0.0.0.0:";
+  if (metrics.rfind(wildcard, 0) == 0)
+    metrics = "http://127.0.0.1:" + metrics.substr(wildcard.size());
+  const size_t path = metrics.find('/', std::string("http://").size());
+  std::cout << metrics.substr(0, path) << "/" << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 void AddStatusCommand(CLI::App& app, int* exit_code) {
@@ -89,6 +106,10 @@ void AddStatusCommand(CLI::App& app, int* exit_code) {
   by_address->excludes(by_dir);
   cmd->add_flag("--json", *json, "print the raw JSON the learner answers");
   cmd->add_flag("--watch", *watch, "refresh every second until Ctrl-C");
+  auto open = std::make_shared<bool>(false);
+  cmd->add_flag("--open", *open,
+                "print the address of the learner's dashboard (a web page on its metrics port; "
+                "needs --run-dir)");
   cmd->add_option("--timeout-ms", *timeout_ms, "wait per try (3 tries)")
       ->check(CLI::Range(1, 60000));
   auto keys = std::make_shared<CurveClientOptions>();
@@ -98,6 +119,16 @@ void AddStatusCommand(CLI::App& app, int* exit_code) {
                   "your CURVE secret key file; its public key must be on the allow-list");
   cmd->callback([=] {
     UseClientKeys(*keys);
+    if (*open) {
+      if (run_dir->empty()) {
+        std::cerr << "dronerl status: --open reads the page's address from --run-dir DIR's "
+                     "endpoints.json\n";
+        *exit_code = 2;
+        return;
+      }
+      *exit_code = PrintDashboardAddress(*run_dir);
+      return;
+    }
     std::string endpoint = *learner;
     if (endpoint.empty()) {
       if (run_dir->empty()) {

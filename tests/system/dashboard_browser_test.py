@@ -5,8 +5,8 @@ DevTools protocol (devtools_client.py). Checks, through the DOM:
   - the page's env-steps figure rises (the page polls /status.json);
   - the charts drew metrics.csv's rows;
   - the planted host name shows as text, and neither planted script ran;
-  - a worker killed mid-run (SIGKILL) shows as dead;
-and saves a screenshot (the artefact: SHOT_PATH). Exits 77 only where chromium is missing or
+  - a worker killed mid-run (SIGKILL) shows as dead.
+The browser opens the address `dronerl status --open` prints. The test saves a screenshot (the artefact: SHOT_PATH). Exits 77 only where chromium is missing or
 cannot start here, saying why.
 
 usage: dashboard_browser_test.py SOURCE_DIR BIN_DIR SHOT_PATH"""
@@ -125,8 +125,14 @@ def main():
         procs += workers
         fake = fake_hello(endpoints["control"])
         base = endpoints["metrics"].rsplit("/", 1)[0]
+        # The browser opens what `dronerl status --open` prints.
+        opened = subprocess.run([os.path.join(bin_dir, "dronerl"), "status", "--run-dir", run_dir,
+                                 "--open"], capture_output=True, text=True, timeout=30)
+        if opened.returncode != 0 or opened.stdout.strip() != base + "/":
+            raise AssertionError(f"dronerl status --open printed {opened.stdout!r} "
+                                 f"{opened.stderr!r}, not {base}/")
 
-        browser, page = start_chromium(base + "/", profile)
+        browser, page = start_chromium(opened.stdout.strip(), profile)
         procs.append(browser)
 
         def steps():
