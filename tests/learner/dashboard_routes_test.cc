@@ -18,8 +18,8 @@ namespace dronerl {
 namespace {
 
 std::filesystem::path ScratchDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("dronerl-dashboard-" + name + "-" + std::to_string(::getpid()));
+  auto dir = std::filesystem::temp_directory_path() /
+             ("dronerl-dashboard-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
