@@ -40,6 +40,7 @@
 #include <list>
 #include <mutex>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -146,6 +147,10 @@ struct MetricsServer::Impl {
   void Send(Connection& c, Clock::time_point now);
   void Respond(Connection& c, const std::string& response, bool keep_alive, Clock::time_point now);
   std::string Route(const HttpRequestHead& head);
+  std::string PrometheusAnswer(const HttpRequestHead& head);
+  std::string StatusAnswer(const HttpRequestHead& head);
+  std::string MetricsCsvAnswer(const HttpRequestHead& head);
+  std::string ConfigAnswer(const HttpRequestHead& head);
   std::string RunFile(const std::string& name, const HttpRequestHead& head);
   std::string Render();
   std::string StatusJson();
@@ -188,25 +193,48 @@ std::string MetricsServer::Impl::RunFile(const std::string& name, const HttpRequ
           "\r\nX-File-Size: " + std::to_string(chunk.file_size) + "\r\n");
 }
 
-// The route table: the path picks the answer. Only GET; an unknown path is 404 whatever the
-// method.
+// The route table: the path picks the answer, and a path that is neither here nor one of the
+// page's files is 404 whatever the method. Only GET.
 std::string MetricsServer::Impl::Route(const HttpRequestHead& head) {
-  const DashboardAsset* asset = FindDashboardAsset(head.path);
-  const bool known = asset != nullptr || head.path == "/metrics" || head.path == "/status.json" ||
-                     head.path == "/metrics.csv" || head.path == "/config.yaml";
-  if (!known)
+  struct Entry {
+    std::string_view path;
+    std::string (Impl::*answer)(const HttpRequestHead& head);
+  };
+  static constexpr Entry kRoutes[] = {
+      {"/metrics", &Impl::PrometheusAnswer},
+      {"/status.json", &Impl::StatusAnswer},
+      {"/metrics.csv", &Impl::MetricsCsvAnswer},
+      {"/config.yaml", &Impl::ConfigAnswer},
+  };
+  const Entry* route = nullptr;
+  for (const Entry& entry : kRoutes)
+    if (entry.path == head.path) route = &entry;
+  const DashboardAsset* asset = route != nullptr ? nullptr : FindDashboardAsset(head.path);
+  if (route == nullptr && asset == nullptr)
     return HttpResponse(404, "text/plain",
                         "not here: /metrics, /, /status.json, /metrics.csv, /config.yaml\n",
                         head.keep_alive);
   if (head.method != "GET")
     return HttpResponse(405, "text/plain", "only GET\n", head.keep_alive, "Allow: GET\r\n");
-  if (head.path == "/metrics") return HttpResponse(200, kPrometheusType, Render(), head.keep_alive);
-  if (head.path == "/status.json")
-    return HttpResponse(200, "application/json", StatusJson(), head.keep_alive, kLiveHeaders);
-  if (head.path == "/metrics.csv") return RunFile("metrics.csv", head);
-  if (head.path == "/config.yaml") return RunFile("config.yaml", head);
+  if (route != nullptr) return (this->*route->answer)(head);
   return HttpResponse(200, DashboardContentType(asset->path), std::string(asset->body),
                       head.keep_alive, kPageHeaders);
+}
+
+std::string MetricsServer::Impl::PrometheusAnswer(const HttpRequestHead& head) {
+  return HttpResponse(200, kPrometheusType, Render(), head.keep_alive);
+}
+
+std::string MetricsServer::Impl::StatusAnswer(const HttpRequestHead& head) {
+  return HttpResponse(200, "application/json", StatusJson(), head.keep_alive, kLiveHeaders);
+}
+
+std::string MetricsServer::Impl::MetricsCsvAnswer(const HttpRequestHead& head) {
+  return RunFile("metrics.csv", head);
+}
+
+std::string MetricsServer::Impl::ConfigAnswer(const HttpRequestHead& head) {
+  return RunFile("config.yaml", head);
 }
 
 void MetricsServer::Impl::Respond(Connection& c, const std::string& response, bool keep_alive,
