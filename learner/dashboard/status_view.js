@@ -71,6 +71,12 @@ function renderIteration(t) {
     key.appendChild(document.createTextNode(label + ": " + formatNumber(us[phase]) + " us"));
     keys.push(key);
   }
+  const summary = document.createElement("span");
+  summary.id = "iteration-summary";
+  summary.textContent = "waiting for rollouts " + formatNumber(t.waiting) + " us (of which " +
+    "workers stepping " + formatNumber(t.collect) + " us), update " + formatNumber(t.update) +
+    " us, publish " + formatNumber(t.publish) + " us";
+  keys.push(document.createElement("br"), summary);
   bar.replaceChildren(...parts);
   legend.replaceChildren(...keys);
 }
