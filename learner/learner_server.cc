@@ -9,6 +9,7 @@
 
 #include "common/base/json.h"
 #include "common/net/zmq_sockets.h"
+#include "common/net/zmtp_frame_guard.h"
 #include "common/rl/checkpoint.h"
 
 namespace dronerl {
@@ -45,20 +46,36 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   settings.kernel_buffer_bytes = 4 << 20;  // a weights broadcast in one go (zmq_sockets.h)
   control_ = MakeSocket(context_, zmq::socket_type::router, SocketSide::kServer, settings);
   weights_ = MakeSocket(context_, zmq::socket_type::pub, SocketSide::kServer, settings);
+  const int64_t control_frame_bytes = settings.max_message_bytes;
   settings.max_message_bytes = 4096;  // status requests are one word
   settings.kernel_buffer_bytes = 0;
   status_ = MakeSocket(context_, zmq::socket_type::rep, SocketSide::kServer, settings);
-  security_.Secure(control_, LearnerSocket::kControl);
-  security_.Secure(weights_, LearnerSocket::kWeights);
-  security_.Secure(status_, LearnerSocket::kStatus);
   // Status on I/O thread 2, the peers' traffic on thread 1: while thread 1 reads a 60 MB
   // message from a peer, status still answers within milliseconds.
   control_.set(zmq::sockopt::affinity, uint64_t{1});
   weights_.set(zmq::sockopt::affinity, uint64_t{1});
   status_.set(zmq::sockopt::affinity, uint64_t{2});
-  endpoints_.control = BindTcp(control_, c.bind_host, c.control_port);
-  endpoints_.weights = BindTcp(weights_, c.bind_host, c.weights_port);
-  endpoints_.status = BindTcp(status_, security_.StatusBindHost(c.bind_host), c.status_port);
+  // A key-less socket takes frames from anyone who connects, and libzmq keeps every frame of
+  // an unfinished message: those bind behind a guard that bounds it (zmtp_frame_guard.h).
+  // From workers the weights socket hears subscriptions only.
+  const auto bind = [&](zmq::socket_t& socket, LearnerSocket role, const char* name,
+                        const std::string& host, int port, int64_t max_frame_bytes) {
+    if (!security_.Keyless(role)) {
+      security_.Secure(socket, role);
+      return BindTcp(socket, host, port);
+    }
+    ZmtpFrameLimits frame_limits;
+    frame_limits.max_frame_bytes = max_frame_bytes;
+    std::string endpoint;
+    guards_.push_back(BindBehindGuard(socket, name, host, port, frame_limits, &endpoint));
+    return endpoint;
+  };
+  endpoints_.control = bind(control_, LearnerSocket::kControl, "control", c.bind_host,
+                            c.control_port, control_frame_bytes);
+  endpoints_.weights =
+      bind(weights_, LearnerSocket::kWeights, "weights", c.bind_host, c.weights_port, 4096);
+  endpoints_.status = bind(status_, LearnerSocket::kStatus, "status",
+                           security_.StatusBindHost(c.bind_host), c.status_port, 4096);
   if (c.metrics_port >= 0) {
     const std::string host = !c.metrics_bind_host.empty() ? c.metrics_bind_host
                              : config_.security.enabled   ? "127.0.0.1"

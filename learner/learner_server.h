@@ -10,10 +10,12 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <zmq.hpp>
 
 #include "common/app/config.h"
 #include "common/net/socket_security.h"
+#include "common/net/zmtp_frame_guard.h"
 #include "common/wire/wire.h"
 #include "learner/control_dispatcher.h"
 #include "learner/learner_clock.h"
@@ -86,6 +88,8 @@ class LearnerServer : private ControlHandlers {
 
   zmq::context_t context_;
   LearnerSecurity security_;  // before the sockets: its ZAP handler must outlive them
+  // Before the sockets, so torn down after them: the key-less sockets' TCP fronts.
+  std::vector<std::unique_ptr<ZmtpFrameGuard>> guards_;
   zmq::socket_t control_;
   zmq::socket_t weights_;
   zmq::socket_t status_;

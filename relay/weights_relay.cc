@@ -34,8 +34,16 @@ WeightsRelay::WeightsRelay(WeightsRelayOptions options) : options_(std::move(opt
   // Every subscription and unsubscription reaches the relay, so it counts its workers.
   downstream_.set(zmq::sockopt::xpub_verbose, 1);
   downstream_.set(zmq::sockopt::xpub_verboser, 1);
-  if (security_) security_->Secure(downstream_, LearnerSocket::kWeights);
-  endpoint_ = BindTcp(downstream_, options_.bind_host, options_.port);
+  if (security_) {
+    security_->Secure(downstream_, LearnerSocket::kWeights);
+    endpoint_ = BindTcp(downstream_, options_.bind_host, options_.port);
+  } else {
+    // Key-less: a peer's frames marked MORE and never the last would stay in the XPUB.
+    ZmtpFrameLimits frame_limits;
+    frame_limits.max_frame_bytes = settings.max_message_bytes;
+    guard_ = BindBehindGuard(downstream_, "relay", options_.bind_host, options_.port, frame_limits,
+                             &endpoint_);
+  }
   upstream_.connect(options_.upstream);
 }
 

@@ -30,6 +30,7 @@
 
 #include "common/net/security_options.h"
 #include "common/net/socket_security.h"
+#include "common/net/zmtp_frame_guard.h"
 
 namespace dronerl {
 
@@ -70,6 +71,9 @@ class WeightsRelay {
   WeightsRelayOptions options_;
   zmq::context_t context_{1};
   std::unique_ptr<LearnerSecurity> security_;  // declared before the sockets it secures
+  // Without downstream keys, the TCP front that bounds what a worker's connection can make the
+  // XPUB hold (zmtp_frame_guard.h); declared before the sockets, so torn down after them.
+  std::unique_ptr<ZmtpFrameGuard> guard_;
   zmq::socket_t upstream_;
   zmq::socket_t downstream_;
   std::string endpoint_;

@@ -42,6 +42,13 @@ add_test(NAME MetricsFloodTest
                  ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(MetricsFloodTest PROPERTIES TIMEOUT 120)
 
+# A raw ZMTP 3.0 peer floods the learner's key-less sockets with frames marked MORE and never
+# the last; the learner's RSS and its status latency are read throughout.
+add_test(NAME ZmtpFloodTest
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/zmtp_flood_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ZmtpFloodTest PROPERTIES TIMEOUT 120)
+
 add_subdirectory(cluster)
 if(DRONERL_PYTHON)
   add_subdirectory(python)

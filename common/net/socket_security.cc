@@ -98,6 +98,10 @@ void LearnerSecurity::Secure(zmq::socket_t& socket, LearnerSocket role) {
   authenticator_->WatchHandshakes(socket, NameOf(role));
 }
 
+bool LearnerSecurity::Keyless(LearnerSocket role) const {
+  return !options_.enabled || (role == LearnerSocket::kStatus && options_.allow_loopback_status);
+}
+
 std::string LearnerSecurity::StatusBindHost(const std::string& bind_host) const {
   return options_.enabled && options_.allow_loopback_status ? "127.0.0.1" : bind_host;
 }

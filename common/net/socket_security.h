@@ -43,6 +43,12 @@ class LearnerSecurity {
   // loopback-only socket (status with allow_loopback_status). Call before bind().
   void Secure(zmq::socket_t& socket, LearnerSocket role);
 
+  // Whether `role`'s socket speaks the NULL mechanism: every socket without security, and the
+  // status socket with allow_loopback_status. Any peer that connects to such a socket can send
+  // it frames, so it binds behind a ZmtpFrameGuard (zmtp_frame_guard.h), which alone enforces
+  // the loopback-only rule there (it listens on StatusBindHost); Secure() is for the others.
+  bool Keyless(LearnerSocket role) const;
+
   // Where the status socket binds: 127.0.0.1 when status is served key-less on loopback.
   std::string StatusBindHost(const std::string& bind_host) const;
 
