@@ -197,10 +197,12 @@ void BindPolicy(py::module_& m) {
              const int rows = single ? 1 : static_cast<int>(obs.shape(0));
              py::array_t<int64_t> actions(rows);
              int64_t* out = actions.mutable_data();
+             Status acted;
              {
                py::gil_scoped_release release;
-               p.Act(obs.data(), rows, out);
+               acted = p.Act(obs.data(), rows, out);
              }
+             if (!acted.ok()) throw std::invalid_argument("act: " + acted.message());
              if (single) return py::int_(out[0]);
              return actions;
            })
@@ -213,10 +215,12 @@ void BindPolicy(py::module_& m) {
                    : py::array_t<float>({static_cast<py::ssize_t>(rows),
                                          static_cast<py::ssize_t>(p.action_count())});
         float* out = logits.mutable_data();
+        Status computed;
         {
           py::gil_scoped_release release;
-          p.Logits(obs.data(), rows, out);
+          computed = p.Logits(obs.data(), rows, out);
         }
+        if (!computed.ok()) throw std::invalid_argument("logits: " + computed.message());
         return logits;
       });
 }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/nn/finite_observation.h"
 #include "common/rl/checkpoint.h"
 
 namespace dronerl {
@@ -22,18 +23,21 @@ PolicyModel PolicyModel::Load(const std::string& checkpoint_path) {
   return model;
 }
 
-void PolicyModel::Logits(const float* obs, int rows, float* logits) const {
+Status PolicyModel::Logits(const float* obs, int rows, float* logits) const {
   const size_t width = observation_size();
   std::vector<float> normalised(static_cast<size_t>(rows) * width);
+  if (Status s = CheckFiniteObservations({obs, normalised.size()}, width); !s.ok()) return s;
   policy_->norm.Normalize({obs, normalised.size()}, normalised);
   policy_->net.actor().InferRows(policy_->net.params(), normalised.data(), width, rows, logits);
+  return Status::Ok();
 }
 
-void PolicyModel::Act(const float* obs, int rows, int64_t* actions) const {
+Status PolicyModel::Act(const float* obs, int rows, int64_t* actions) const {
   const size_t count = action_count();
   std::vector<float> logits(static_cast<size_t>(rows) * count);
-  Logits(obs, rows, logits.data());
+  if (Status s = Logits(obs, rows, logits.data()); !s.ok()) return s;
   for (int r = 0; r < rows; ++r) actions[r] = GreedyAction({logits.data() + r * count, count});
+  return Status::Ok();
 }
 
 }  // namespace dronerl

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "common/base/status.h"
 #include "common/rl/policy_weights.h"
 
 namespace dronerl {
@@ -23,9 +24,10 @@ class PolicyModel {
   const PolicySnapshot& snapshot() const { return *policy_; }
 
   // obs [rows][observation_size()] raw; logits [rows][action_count()], actions [rows].
-  // Thread-safe (no shared scratch).
-  void Logits(const float* obs, int rows, float* logits) const;
-  void Act(const float* obs, int rows, int64_t* actions) const;
+  // InvalidArgument, naming the row and the float, when an observation float is NaN or
+  // infinite; then nothing is written. Thread-safe (no shared scratch).
+  Status Logits(const float* obs, int rows, float* logits) const;
+  Status Act(const float* obs, int rows, int64_t* actions) const;
 
  private:
   std::shared_ptr<const PolicySnapshot> policy_;

@@ -113,10 +113,12 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
     << "\n#define DRONERL_POLICY_CONST_BYTES " << e.const_bytes << "\n#define DRONERL_POLICY_FLOPS "
     << e.flops_per_decision << "\n\n"
     << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
-    << "/* The greedy action (0 .. DRONERL_ACTION_COUNT-1) for a raw observation. */\n"
+    << "/* The greedy action (0 .. DRONERL_ACTION_COUNT-1) for a raw observation, or -1 when\n"
+    << " * an observation float is NaN or infinite (no action is chosen for it). */\n"
     << "int dronerl_policy_act(const float obs[DRONERL_OBS_SIZE]);\n\n"
-    << "/* The actor's logits[DRONERL_ACTION_COUNT] for a raw obs[DRONERL_OBS_SIZE]. */\n"
-    << "void dronerl_policy_logits(const float *obs, float *logits);\n\n"
+    << "/* The actor's logits[DRONERL_ACTION_COUNT] for a raw obs[DRONERL_OBS_SIZE]: returns 0,\n"
+    << " * or -1 with logits untouched when an observation float is NaN or infinite. */\n"
+    << "int dronerl_policy_logits(const float *obs, float *logits);\n\n"
     << "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DRONERL_POLICY_H */\n";
 
   std::ostringstream c;
@@ -147,8 +149,13 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
   }
   c << kAffine << "\n";
   if (tanh) c << kTanh << "\n";
-  c << "void dronerl_policy_logits(const float *obs, float *logits) {\n"
-    << "  float a[" << widest << "], b[" << widest << "];\n  int i;\n";
+  c << "/* 0 when every observation float is finite, else -1. */\n"
+    << "static int dronerl_obs_finite(const float *obs) {\n  int i;\n"
+    << "  for (i = 0; i < DRONERL_OBS_SIZE; ++i)\n    if (!isfinite(obs[i])) return -1;\n"
+    << "  return 0;\n}\n\n"
+    << "int dronerl_policy_logits(const float *obs, float *logits) {\n"
+    << "  float a[" << widest << "], b[" << widest << "];\n  int i;\n"
+    << "  if (dronerl_obs_finite(obs) != 0) return -1;\n";
   if (norm) {
     c << "  for (i = 0; i < DRONERL_OBS_SIZE; ++i) {\n"
       << "    const float v = (obs[i] - kNormOffset[i]) * kNormScale[i];\n"
@@ -169,10 +176,10 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
                  : std::string(out) + "[i] > 0.0f ? " + out + "[i] : 0.0f")
         << ";\n";
   }
-  c << "}\n\n"
+  c << "  return 0;\n}\n\n"
     << "int dronerl_policy_act(const float obs[DRONERL_OBS_SIZE]) {\n"
     << "  float logits[DRONERL_ACTION_COUNT];\n  int best = 0, i;\n"
-    << "  dronerl_policy_logits(obs, logits);\n"
+    << "  if (dronerl_policy_logits(obs, logits) != 0) return -1;\n"
     << "  for (i = 1; i < DRONERL_ACTION_COUNT; ++i)\n"
     << "    if (logits[i] > logits[best]) best = i; /* the first largest, as the C++ */\n"
     << "  return best;\n}\n";

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/base/uniform_unit.h"
+#include "common/nn/finite_observation.h"
 
 namespace dronerl {
 
@@ -36,19 +37,31 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
   // Its own stream, apart from the sensor noise's (which noise_seed also seeds).
   std::mt19937_64 actions(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
   do {
-    policy_->norm.Normalize(obs_, norm_obs_);
-    policy_->net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), 1,
-                                                   static_cast<Eigen::Index>(norm_obs_.size())),
-                        &logits_);
-    const std::span<const float> logits{logits_.data(), static_cast<size_t>(logits_.cols())};
-    step =
-        env.Step(sample_ ? SampleAction(logits, UniformUnit(actions)) : GreedyAction(logits), obs_);
+    int action = 0;
+    if (const Status s = Act(obs_, actions, &action); !s.ok())
+      throw std::runtime_error("the policy agent got a bad observation from the drone env: " +
+                               s.message());
+    step = env.Step(action, obs_);
     if (record_) {
       trajectory_.push_back(env.position());
       readings_.push_back(ReadFlight(env, obs_));
     }
   } while (!step.done());
   return RouteResultFromEpisode(env.summary());
+}
+
+Status PolicyAgent::Act(std::span<const float> obs, std::mt19937_64& rng, int* action) {
+  if (obs.size() != obs_.size())
+    return Status::InvalidArgument("the policy takes " + std::to_string(obs_.size()) +
+                                   " observation floats, not " + std::to_string(obs.size()));
+  if (Status s = CheckFiniteObservations(obs, obs.size()); !s.ok()) return s;
+  policy_->norm.Normalize(obs, norm_obs_);
+  policy_->net.Logits(
+      Eigen::Map<const MatrixRM>(norm_obs_.data(), 1, static_cast<Eigen::Index>(norm_obs_.size())),
+      &logits_);
+  const std::span<const float> logits{logits_.data(), static_cast<size_t>(logits_.cols())};
+  *action = sample_ ? SampleAction(logits, UniformUnit(rng)) : GreedyAction(logits);
+  return Status::Ok();
 }
 
 }  // namespace dronerl

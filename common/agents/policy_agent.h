@@ -4,9 +4,12 @@
 #pragma once
 
 #include <memory>
+#include <random>
+#include <span>
 
 #include "common/agents/flight_readings.h"
 #include "common/agents/route_eval.h"
+#include "common/base/status.h"
 #include "common/rl/policy_weights.h"
 
 namespace dronerl {
@@ -18,7 +21,14 @@ class PolicyAgent : public RouteAgent {
   // `sample`: draw each action from softmax(logits) with an RNG seeded by the route's
   // noise_seed, so a route flies the same way every time (eval.sample_actions).
   explicit PolicyAgent(std::shared_ptr<const PolicySnapshot> policy, bool sample = false);
+  // Throws std::runtime_error when the env gives an observation that is not finite (Act's
+  // error; FlyRoutes passes it on, and a worker answers the task with it).
   RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
+
+  // The action for one raw observation (the policy's obs_size floats): the greedy one, or one
+  // drawn with `rng` when sampling. InvalidArgument, and no action, when a float is NaN or
+  // infinite, or the size is wrong. Not thread-safe (the agent's scratch).
+  Status Act(std::span<const float> obs, std::mt19937_64& rng, int* action);
 
   // Records the drone's position after every control step of the next flights (for traces),
   // and its readings: readings()[0] at the start, readings()[i + 1] after step i.

@@ -79,3 +79,18 @@ def test_bad_input(checkpoint, tmp_path):
         dronerl.Policy.load(torn)
     with pytest.raises(ValueError, match="path"):
         dronerl.Policy.load(3)
+
+
+def test_a_non_finite_observation_raises(checkpoint):
+    """A NaN or an infinity in any row has no action: ValueError naming the row and the float
+    (before, a NaN observation gave action 0 silently)."""
+    policy = dronerl.Policy.load(checkpoint)
+    for bad in (np.nan, np.inf, -np.inf):
+        obs = np.zeros((3, 12), dtype=np.float32)
+        obs[2, 5] = bad
+        with pytest.raises(ValueError, match="row 2, float 5 is"):
+            policy.act(obs)
+        with pytest.raises(ValueError, match="row 2, float 5 is"):
+            policy.logits(obs)
+        with pytest.raises(ValueError, match="row 0, float 5 is"):
+            policy.act(obs[2])

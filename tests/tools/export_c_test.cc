@@ -30,7 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ActFn = int (*)(const float*);
-using LogitsFn = void (*)(const float*, float*);
+using LogitsFn = int (*)(const float*, float*);
 
 struct ExportedPolicy {
   void* library = nullptr;
@@ -92,6 +92,40 @@ class ExportCTest : public ::testing::Test {
 };
 fs::path ExportCTest::dir_;
 std::string ExportCTest::checkpoint_;
+
+// A NaN or an infinity in the observation has no action: both entry points return -1, and
+// the logits are left as they were (before, a NaN observation gave action 0 silently).
+TEST_F(ExportCTest, ANonFiniteObservationIsAnErrorAtEveryEntryPoint) {
+  const fs::path out = dir_ / "c-nan";
+  ASSERT_EQ(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
+                       checkpoint_ + " --format c --out " + out.string()),
+            0);
+  ASSERT_EQ(
+      RunQuietly("gcc -std=c99 -Wall -Wextra -Werror -O2 -fPIC -shared " +
+                 (out / "policy.c").string() + " -o " + (out / "libpolicy.so").string() + " -lm"),
+      0);
+  void* library = dlopen((out / "libpolicy.so").c_str(), RTLD_NOW | RTLD_LOCAL);
+  ASSERT_NE(library, nullptr) << dlerror();
+  auto c_act = reinterpret_cast<ActFn>(dlsym(library, "dronerl_policy_act"));
+  auto c_logits = reinterpret_cast<LogitsFn>(dlsym(library, "dronerl_policy_logits"));
+  ASSERT_TRUE(c_act && c_logits);
+  std::vector<float> obs(kDroneObservationSize, 0.5f), logits(kDroneActionCount, 7.0f);
+  const int action = c_act(obs.data());
+  EXPECT_GE(action, 0);
+  EXPECT_LT(action, kDroneActionCount);
+  EXPECT_EQ(c_logits(obs.data(), logits.data()), 0);
+  for (float bad : {std::nanf(""), INFINITY, -INFINITY}) {
+    for (int at : {0, kDroneObservationSize - 1}) {
+      std::vector<float> broken = obs;
+      broken[at] = bad;
+      std::vector<float> untouched(kDroneActionCount, 7.0f);
+      EXPECT_EQ(c_act(broken.data()), -1) << bad << " at " << at;
+      EXPECT_EQ(c_logits(broken.data(), untouched.data()), -1) << bad << " at " << at;
+      EXPECT_EQ(untouched, std::vector<float>(kDroneActionCount, 7.0f));
+    }
+  }
+  dlclose(library);
+}
 
 TEST_F(ExportCTest, CompiledCPolicyMatchesTheCppPolicy) {
   const fs::path out = dir_ / "c";
