@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "common/base/json.h"
+#include "common/base/log_text.h"
 #include "common/net/zmq_sockets.h"
 #include "common/net/zmtp_frame_guard.h"
 #include "common/rl/checkpoint.h"
@@ -34,6 +35,7 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   limits_.max_policy_params =
       static_cast<int64_t>(ActorCritic::ParamCount(session_.learner().net().shape()));
   limits_.max_abs_observation = config_.a2c.max_abs_observation;
+  limits_.max_abs_reward = config_.a2c.max_abs_reward;
   limits_.allow_learner_bodies = false;
   SocketSettings settings;
   settings.linger_ms = 0;
@@ -222,9 +224,10 @@ void LearnerServer::OnHello(const std::string& identity, const wire::Hello& hell
   welcome->set_heartbeat_interval_ms(config_.cluster.heartbeat_interval_ms);
   welcome->set_heartbeat_liveness(config_.cluster.heartbeat_liveness);
   dispatcher_->SendTo(identity, EncodeEnvelope(envelope));
+  // The host is the peer's own text: escaped, so a newline in it cannot forge a log line.
   spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} at version {}{}{}", w.id,
-               w.host, w.pid, RoleName(w.role), envs, w.env_offset, session_.version(),
-               key.empty() ? "" : " key ", key);
+               EscapeForLog(w.host), w.pid, RoleName(w.role), envs, w.env_offset,
+               session_.version(), key.empty() ? "" : " key ", key);
 }
 
 void LearnerServer::OnEvalJob(const std::string& identity, const wire::EvalJob& job) {

@@ -8,6 +8,7 @@
 
 #include "common/agents/policy_agent.h"
 #include "common/agents/route_eval.h"
+#include "common/base/log_text.h"
 #include "common/rl/policy_weights.h"
 #include "common/sim/env_factory.h"
 
@@ -63,7 +64,7 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
     wire::Envelope reply;
     reply.mutable_eval_job_result()->set_error(error);
     send_(client, reply);
-    spdlog::warn("evaluation job refused: {}", error);
+    spdlog::warn("evaluation job refused: {}", EscapeForLog(error));
     return;
   }
   EvalJobSpec spec;
@@ -76,7 +77,8 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
   spec.client = client;
   const size_t routes = spec.route_ids.size();
   const uint64_t id = scheduler_.Submit(std::move(spec), now_s);
-  spdlog::info("evaluation job {}: {} on {} {} routes", id, job.agent(), routes, job.route_set());
+  spdlog::info("evaluation job {}: {} on {} {} routes", id, EscapeForLog(job.agent()), routes,
+               EscapeForLog(job.route_set()));
 }
 
 Status PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
@@ -135,7 +137,7 @@ int PoolEvaluation::PeriodicRouteCount() const {
 bool PoolEvaluation::StartLocal(const wire::Weights& weights) {
   auto policy = std::make_shared<PolicySnapshot>();
   if (const Status s = FromProto(weights.policy(), policy.get()); !s.ok()) {
-    spdlog::warn("periodic evaluation skipped: {}", s.message());
+    spdlog::warn("periodic evaluation skipped: {}", EscapeForLog(s.message()));
     return false;
   }
   local_done_ = false;
@@ -201,7 +203,7 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
           "workers, {}",
           checks_started_, job.results.size(), now_s - job.started_s, job.workers_used.size(),
           job.error.empty() ? fmt::format("success {:.1f}%", 100.0 * *periodic)
-                            : "failed: " + job.error);
+                            : "failed: " + EscapeForLog(job.error));
     }
   }
   for (const auto& p : scheduler_.TakeProgress()) {
@@ -221,7 +223,7 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
       spdlog::info("periodic evaluation (pool job {}): {} routes in {:.1f} s on {} workers, {}",
                    job.job_id, job.results.size(), wall, job.workers_used.size(),
                    job.error.empty() ? fmt::format("success {:.1f}%", 100.0 * *periodic)
-                                     : "failed: " + job.error);
+                                     : "failed: " + EscapeForLog(job.error));
       continue;
     }
     wire::Envelope reply;
@@ -239,7 +241,7 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
         "evaluation job {} done: {} routes in {:.1f} s on {} workers ({} tasks reassigned, {} "
         "duplicate results ignored){}",
         job.job_id, job.results.size(), wall, job.workers_used.size(), job.tasks_reassigned,
-        job.duplicates_ignored, job.error.empty() ? "" : "; failed: " + job.error);
+        job.duplicates_ignored, job.error.empty() ? "" : "; failed: " + EscapeForLog(job.error));
   }
   return periodic;
 }

@@ -30,6 +30,11 @@ struct A2COptions {
   // drone's largest observations are ~100 m (Dx across the town) and 40 m (range sensors),
   // CartPole's a few units, so 1e4 is far above anything real.
   double max_abs_observation = 1e4;
+  // A rollout holding a reward beyond +-this, or an episode whose return is beyond
+  // +-this x max(1, its steps), is a bad message at the learner: a finite but huge reward
+  // (1e30) would reach the update and wreck the critic. The drone's rewards are a few units a
+  // step (progress, bonus and penalty: env.reward), CartPole's 1, so 1e4 is far above them.
+  double max_abs_reward = 1e4;
 
   template <class V>
   void Visit(V& v) {
@@ -49,6 +54,7 @@ struct A2COptions {
     v.Field("adam_eps", adam_eps, Positive());
     v.Field("normalize_advantage", normalize_advantage);
     v.Field("max_abs_observation", max_abs_observation, Positive());
+    v.Field("max_abs_reward", max_abs_reward, Positive());
   }
 };
 

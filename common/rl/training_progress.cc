@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace dronerl {
 
@@ -72,22 +73,36 @@ Status MetricsCsv::WriteLine(const std::string& text) {
   return Status::Ok();
 }
 
+namespace {
+
+// One number as one CSV field, whatever its value: `decimals` fixed decimals for ordinary
+// magnitudes, %.6g beyond 1e15 (a return of 1e300 in %.4f is 306 characters, and once cut
+// by a row buffer it took the row's end with it), "nan" / "inf" / "-inf" as printf writes them.
+std::string CsvNumber(double v, int decimals) {
+  char text[64];
+  if (std::isfinite(v) && std::fabs(v) < 1e15)
+    std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  else
+    std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+std::string CsvGeneral(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+}  // namespace
+
 Status MetricsCsv::Append(const MetricsRow& r) {
-  char line[512];
-  std::snprintf(line, sizeof line, "%lld,%.3f,%.1f,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-                static_cast<long long>(r.env_steps), r.wall_s, r.steps_per_sec, r.mean_return,
-                r.success_rate, r.stats.policy_loss, r.stats.value_loss, r.stats.entropy,
-                r.stats.grad_norm, r.stats.learning_rate);
-  std::string text(line);
-  text.pop_back();  // the newline
-  if (r.eval_success_rate >= 0) {
-    char eval[32];
-    std::snprintf(eval, sizeof eval, "%.4f", r.eval_success_rate);
-    text += "," + std::string(eval) + "\n";
-  } else {
-    text += ",\n";
-  }
-  return WriteLine(text);
+  std::string text = std::to_string(r.env_steps) + "," + CsvNumber(r.wall_s, 3) + "," +
+                     CsvNumber(r.steps_per_sec, 1) + "," + CsvNumber(r.mean_return, 4) + "," +
+                     CsvNumber(r.success_rate, 4) + "," + CsvGeneral(r.stats.policy_loss) + "," +
+                     CsvGeneral(r.stats.value_loss) + "," + CsvGeneral(r.stats.entropy) + "," +
+                     CsvGeneral(r.stats.grad_norm) + "," + CsvGeneral(r.stats.learning_rate) + ",";
+  if (r.eval_success_rate >= 0) text += CsvNumber(r.eval_success_rate, 4);
+  return WriteLine(text + "\n");
 }
 
 std::string FormatDuration(double seconds) {

@@ -1,6 +1,7 @@
 // Checked decoding of the wire protocol: every bound before any use.
 #include "common/wire/wire.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -158,8 +159,12 @@ Status CheckRollout(const wire::Rollout& r, const WireLimits& limits,
       !AllWithin(r.truncated_obs(), bound))
     return Status::InvalidArgument("rollout holds an observation beyond +-" +
                                    std::to_string(bound) + " (a2c.max_abs_observation)");
-  if (!Finite(r.collect_seconds()) || r.collect_seconds() < 0)
-    return Status::InvalidArgument("rollout.collect_seconds must be finite and >= 0");
+  if (!AllWithin(r.rewards(), limits.max_abs_reward))
+    return Status::InvalidArgument("rollout holds a reward beyond +-" +
+                                   std::to_string(limits.max_abs_reward) + " (a2c.max_abs_reward)");
+  if (!(r.collect_seconds() >= 0 && r.collect_seconds() <= limits.max_collect_seconds))
+    return Status::InvalidArgument("rollout.collect_seconds must be within 0 and " +
+                                   std::to_string(limits.max_collect_seconds));
   if (r.episodes().size() > steps)
     return Status::InvalidArgument("rollout has more episodes than steps");
   for (const auto& e : r.episodes()) {
@@ -169,6 +174,11 @@ Status CheckRollout(const wire::Rollout& r, const WireLimits& limits,
       return Status::InvalidArgument("rollout episode with an invalid env index or step count");
     if (!Finite(e.episode_return()) || !Finite(e.flight_time_s()) || !Finite(e.path_length_m()))
       return Status::InvalidArgument("rollout episode holds a non-finite number");
+    const double return_bound = limits.max_abs_reward * std::max<double>(1.0, e.steps());
+    if (!(std::fabs(e.episode_return()) <= return_bound))
+      return Status::InvalidArgument(
+          "rollout episode's return " + std::to_string(e.episode_return()) + " is beyond +-" +
+          std::to_string(return_bound) + " (a2c.max_abs_reward x its steps)");
   }
   return Status::Ok();
 }

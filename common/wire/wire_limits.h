@@ -27,6 +27,12 @@ struct WireLimits {
   // Observations (rollout obs, last_obs, truncated_obs) beyond +-this are a bad message: finite
   // but huge values would poison the learner's observation normaliser (a2c.max_abs_observation).
   double max_abs_observation = std::numeric_limits<double>::infinity();
+  // Rewards beyond +-this, and episode returns beyond +-this x max(1, the episode's steps),
+  // are a bad message (a2c.max_abs_reward).
+  double max_abs_reward = std::numeric_limits<double>::infinity();
+  // A rollout's collect_seconds (shown in the status, timed into the iteration's spread) is at
+  // most this: a real rollout is collected in seconds.
+  double max_collect_seconds = 3600.0;
   // Bodies only a learner sends (welcome, weights, task, reject, preempt, eval job result). The
   // learner sets this false, so that one arriving there is refused before it is parsed.
   bool allow_learner_bodies = true;
