@@ -221,5 +221,42 @@ TEST(WireBoundsTest, ObservationsBeyondTheBoundAreBadMessages) {
   ExpectRefused(CheckRollout(w, limits), "a2c.max_abs_observation");
 }
 
+// a2c.max_abs_reward: a reward beyond it, or an episode's return beyond it times the episode's
+// steps, is a bad message; so is a collect_seconds beyond an hour (it is shown in the status).
+TEST(WireBoundsTest, RewardsReturnsAndCollectSecondsBeyondTheirBoundsAreBadMessages) {
+  Rollout r;
+  r.num_envs = 1;
+  r.n_steps = 2;
+  r.obs_size = 1;
+  r.obs = {0.0f, 0.0f};
+  r.actions = {0, 0};
+  r.rewards = {-9000.0f, 100.0f};
+  r.terminated = {0, 1};
+  r.truncated = {0, 0};
+  r.last_obs = {0.0f};
+  EpisodeSummary episode;
+  episode.outcome = Outcome::kSuccess;
+  episode.steps = 2;
+  episode.episode_return = 19000.0;
+  r.episodes.push_back(episode);
+  wire::Rollout w;
+  RolloutToWire(r, &w);
+  WireLimits limits;
+  limits.max_abs_reward = 1e4;
+  EXPECT_TRUE(CheckRollout(w, limits).ok());
+  w.set_rewards(0, 1e30f);  // finite, but it would wreck the critic
+  ExpectRefused(CheckRollout(w, limits), "a2c.max_abs_reward");
+  w.set_rewards(0, 0.0f);
+  w.mutable_episodes(0)->set_episode_return(1e300);
+  ExpectRefused(CheckRollout(w, limits), "return");
+  w.mutable_episodes(0)->set_episode_return(-20001.0);  // 2 steps: +-2e4 at most
+  ExpectRefused(CheckRollout(w, limits), "return");
+  w.mutable_episodes(0)->set_episode_return(0.0);
+  w.set_collect_seconds(1e300);
+  ExpectRefused(CheckRollout(w, limits), "collect_seconds");
+  w.set_collect_seconds(3.5);
+  EXPECT_TRUE(CheckRollout(w, limits).ok());
+}
+
 }  // namespace
 }  // namespace dronerl
