@@ -127,6 +127,10 @@ int LearnerServer::Run(const std::atomic<bool>& stop) {
     Poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
     if (items[0].revents & ZMQ_POLLIN) dispatcher_->HandleTurn();
     if (items[1].revents & ZMQ_POLLIN) HandleStatus();
+    // libzmq finishes a closed peer's pipe only once the socket's own thread has read the I/O
+    // thread's commands, which a PUB does when it sends: while no broadcast goes out (waiting
+    // for workers, serving), the connections that came and went would pile up.
+    (void)weights_.get(zmq::sockopt::events);
     if (clock_.NowMs() >= next_heartbeat_ms_) {
       SendHeartbeats();
       DropSilentWorkers();

@@ -20,7 +20,6 @@ using testing::ConfigPath;
 using testing::LocalCluster;
 using testing::RawPeer;
 using testing::TempDir;
-using testing::WaitFor;
 
 wire::Envelope RolloutWithRewards(float reward, uint64_t version) {
   Rollout r;
