@@ -5,6 +5,8 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
@@ -225,6 +227,10 @@ void ZmtpFrameGuard::Run() {
           continue;
         }
         SetNonBlocking(inner);
+        // As libzmq does on its TCP sockets: a reply of a few small writes must not wait
+        // for the peer's delayed ACK (Nagle's algorithm: 40 ms on Linux).
+        const int one = 1;
+        (void)setsockopt(peer, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
         connections.emplace_back(limits_);
         connections.back().peer = peer;
         connections.back().inner = inner;

@@ -1,9 +1,10 @@
 """A real dronerl-learner's ZeroMQ sockets, and a dronerl-relay's, against a raw ZMTP 3.0 peer
 (NULL mechanism, plain TCP, written from the ZMTP spec): on the learner's status, control and
 weights sockets and on the relay's in turn it sends frames marked MORE and never the last one,
-connecting again when cut off (up to 1 GiB or 5 s each). The RSS of the process flooded
-(VmRSS of /proc/PID/status) may grow by at most 64 MiB, and a status query (a ZMTP REQ written
-here too) must be answered throughout, in <= 20 ms (the median: the machine is shared).
+connecting again when cut off, for 3.5 s each (several GiB handed to the kernel; each
+connection is cut after 64 KiB). The RSS of the process flooded (VmRSS of /proc/PID/status)
+may grow by at most 64 MiB, and a status query (a ZMTP REQ written here too) must be answered
+throughout, in <= 20 ms (the 90th percentile: the machine is shared).
 libzmq alone keeps every frame of an unfinished message (issue 25, probe 3: RSS 20 -> 2,045 MiB
 for 1 GiB). Prints one JSON line per socket.
 
@@ -36,6 +37,7 @@ def frame(body, more=False, command=False):
 def zmtp_connect(host, port, socket_type, timeout=5.0):
     """A ZMTP 3.0 NULL-mechanism handshake as `socket_type`; returns the connected socket."""
     s = socket.create_connection((host, port), timeout=timeout)
+    s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)  # as libzmq's own peers do
     greeting = b"\xff" + b"\0" * 8 + b"\x7f" + b"\x03\x00" + b"NULL".ljust(20, b"\0") + b"\0" * 32
     s.sendall(greeting)
     name = b"Socket-Type"
@@ -159,8 +161,8 @@ def main():
             # The flood runs in a process of its own, so the queries never wait for its GIL.
             results = multiprocessing.Queue()
             flooder = multiprocessing.Process(
-                target=lambda: results.put(flood(host, port, socket_type, frame_bytes, 1 << 30,
-                                                 5.0)))
+                target=lambda: results.put(flood(host, port, socket_type, frame_bytes, 1 << 40,
+                                                 3.5)))
             peak = before
             status_s, unanswered = [], 0
             flooder.start()
@@ -189,13 +191,12 @@ def main():
                               "load": os.getloadavg()[0]}))
             if peak - before > 64 * 1024:
                 failures.append(f"{name}: RSS grew {(peak - before) // 1024} MiB")
-            # The bar is every query within 20 ms. On this shared 2-core machine a query alone
+            # The bar is every query within 20 ms. On a shared 2-core machine a query alone
             # passes that now and then (at load 7: median 1.2 ms, max 44 ms without any flood),
-            # so the test holds the median to it and prints the 90th percentile and the worst.
-            median_ms = status_s[len(status_s) // 2] * 1000 if status_s else 0.0
-            if median_ms > 20 or unanswered or len(status_s) < 5:
-                failures.append(f"{name}: status median {median_ms:.1f} ms over "
-                                f"{len(status_s)} queries, {unanswered} unanswered")
+            # so the test holds the 90th percentile to it and prints the worst.
+            if p90_ms > 20 or unanswered or len(status_s) < 10:
+                failures.append(f"{name}: status p90 {p90_ms:.1f} ms over {len(status_s)} "
+                                f"queries, {unanswered} unanswered")
         status = subprocess.run([os.path.join(bin_dir, "dronerl"), "status", "--run-dir", run],
                                 capture_output=True, text=True, timeout=30)
         if status.returncode != 0:
