@@ -10,6 +10,7 @@
 #include <poll.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -17,6 +18,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <filesystem>
 #include <list>
 #include <stdexcept>
 #include <vector>
@@ -81,6 +84,34 @@ bool Fill(int fd, std::string& chunk) {
   return n > 0;
 }
 
+// Removes what a guard of `name` killed before its destructor ran (SIGKILL, a crash) left in
+// /tmp: a directory of this user, older than a minute (a guard starting now may not have bound
+// yet), whose socket nobody listens on any more.
+void RemoveStaleEndpoints(const std::string& name) {
+  namespace fs = std::filesystem;
+  const std::string prefix = "dronerl-" + name + "-";
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/tmp", error)) {
+    const std::string dir = entry.path().string();
+    if (entry.path().filename().string().rfind(prefix, 0) != 0) continue;
+    struct stat info {};
+    if (lstat(dir.c_str(), &info) != 0 || !S_ISDIR(info.st_mode) || info.st_uid != getuid() ||
+        info.st_mtime > time(nullptr) - 60)
+      continue;
+    const std::string path = dir + "/socket";
+    const int probe = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::strncpy(address.sun_path, path.c_str(), sizeof(address.sun_path) - 1);
+    const bool listening =
+        probe >= 0 && connect(probe, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
+    if (probe >= 0) close(probe);
+    if (listening) continue;
+    (void)unlink(path.c_str());
+    (void)rmdir(dir.c_str());
+  }
+}
+
 }  // namespace
 
 ZmtpFrameGuard::ZmtpFrameGuard(std::string name, const std::string& host, int port,
@@ -113,6 +144,7 @@ ZmtpFrameGuard::ZmtpFrameGuard(std::string name, const std::string& host, int po
   SetNonBlocking(listen_fd_);
   endpoint_ = EndpointOf(listen_fd_);
 
+  RemoveStaleEndpoints(name_);
   std::string dir_template = "/tmp/dronerl-" + name_ + "-XXXXXX";
   if (mkdtemp(dir_template.data()) == nullptr) {
     close(listen_fd_);

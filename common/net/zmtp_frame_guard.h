@@ -13,8 +13,10 @@
 // What it bounds: per connection, the meter's limits plus two 256 KiB buffers; connections
 // beyond max_connections are refused on accept. The inner endpoint lives in a directory of
 // mode 0700 that only this process's user can enter, so no peer reaches the socket around
-// the guard. Under CURVE a message's MORE flag is encrypted: CURVE sockets bind directly
-// (their handshake admits no frame before ZAP does).
+// the guard; a directory that a guard killed before its destructor left behind is removed by
+// the next guard of the same name, once a minute old and with nobody listening. Under CURVE a
+// message's MORE flag is encrypted: CURVE sockets bind directly (their handshake admits no frame
+// before ZAP does).
 //
 // Thread safety: one thread of its own moves the bytes; the public methods may be called from
 // any thread. The destructor stops and joins it, closes every connection and removes the
