@@ -57,6 +57,12 @@ add_test(NAME DashboardBrowserTest
                  ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_BINARY_DIR}/test-artefacts/dashboard.png)
 set_tests_properties(DashboardBrowserTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# A raw ZMTP 3.0 peer floods the learner's key-less sockets with frames marked MORE and never
+# the last; the learner's RSS and its status latency are read throughout.
+add_test(NAME ZmtpFloodTest
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/zmtp_flood_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(ZmtpFloodTest PROPERTIES TIMEOUT 120)
 
 add_subdirectory(cluster)
 if(DRONERL_PYTHON)
