@@ -1,6 +1,6 @@
-// MergeRollouts: [t][worker][e] -> [t][global e], truncations re-indexed in the same order; a
-// part shorter than the longest (a preempted worker's) drops out of the rows after its last
-// step (common/rl/rollout.h's uneven layout).
+// MergeRollouts: [t][worker][e] -> [t][global e], truncations re-indexed in the same order, the
+// recurrent states concatenated in worker order; a part shorter than the longest (a preempted
+// worker's) drops out of the rows after its last step (common/rl/rollout.h's uneven layout).
 #include "learner/rollout_merge.h"
 
 #include <algorithm>
@@ -18,7 +18,9 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   bool uneven = false;
   size_t rows = 0;
   for (const wire::Rollout* p : parts) {
-    if (p->obs_size() != first.obs_size() || p->policy_version() != first.policy_version())
+    if (p->obs_size() != first.obs_size() || p->policy_version() != first.policy_version() ||
+        int64_t{p->initial_state_size()} * first.num_envs() !=
+            int64_t{first.initial_state_size()} * p->num_envs())
       throw std::invalid_argument("MergeRollouts: rollouts of different shapes or versions");
     total_envs += p->num_envs();
     n_steps = std::max(n_steps, p->n_steps());
@@ -49,6 +51,8 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   out->last_obs.clear();
   out->last_obs.reserve(static_cast<size_t>(total_envs) * obs);
   out->episodes.clear();
+  out->state_size = first.initial_state_size() / first.num_envs();
+  out->initial_state.clear();
 
   std::vector<size_t> next_cut(parts.size(), 0);  // per part: first truncation not yet copied
   for (int t = 0; t < n_steps; ++t) {
@@ -81,6 +85,8 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   }
   for (const wire::Rollout* p : parts) {
     out->last_obs.insert(out->last_obs.end(), p->last_obs().begin(), p->last_obs().end());
+    out->initial_state.insert(out->initial_state.end(), p->initial_state().begin(),
+                              p->initial_state().end());
     for (const wire::Episode& e : p->episodes()) out->episodes.push_back(EpisodeFromWire(e));
   }
 }

@@ -33,6 +33,7 @@ RolloutShape TrainingLoop::ExpectedRollout(const WorkerRecord& worker) const {
     shape.min_n_steps = config_.cluster.MinRolloutSteps(config_.a2c.n_steps);
   shape.obs_size = session_.obs_size();
   shape.action_count = session_.action_count();
+  shape.state_size = session_.learner().net().shape().state_size();
   return shape;
 }
 

@@ -86,8 +86,10 @@ double TrainingSession::wall_s() const {
 void TrainingSession::RefreshWeights() {
   wire::Weights* weights = weights_envelope_.mutable_weights();
   weights->set_version(version());
-  ToProto(learner_->net(), learner_->normalizer(), version(), /*actor_only=*/true,
-          weights->mutable_policy());
+  // The actor is all that acting needs, unless the policy is recurrent: a worker then also
+  // moves each env's critic state on, which the rollout carries to the update.
+  ToProto(learner_->net(), learner_->normalizer(), version(),
+          /*actor_only=*/!learner_->net().shape().recurrent(), weights->mutable_policy());
 }
 
 void TrainingSession::Update(const Rollout& block) {

@@ -51,6 +51,38 @@ FloatArray ObservationRows(const py::array& obs, int width, const char* what, bo
   return a;
 }
 
+// A recurrent policy's state for `rows` rows, as a fresh array the step may move on: a copy of
+// `state` ((state_size,) for one observation, (rows, state_size) for a batch), or zeros when
+// it is None (an episode's start). Empty for a feed-forward policy, which takes no state.
+py::array_t<float> StateRows(const PolicyModel& p, const py::object& state, int rows, bool single,
+                             const char* what) {
+  const int width = p.state_size();
+  py::array_t<float> out =
+      single
+          ? py::array_t<float>(width)
+          : py::array_t<float>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(width)});
+  float* data = out.mutable_data();
+  const size_t n = static_cast<size_t>(rows) * width;
+  if (state.is_none()) {
+    std::fill(data, data + n, 0.0f);
+    return out;
+  }
+  if (width == 0)
+    throw std::invalid_argument(std::string(what) +
+                                ": this policy is feed-forward; it takes no state");
+  FloatArray a = FloatArray::ensure(state);
+  const bool fits = a && (single ? a.ndim() == 1 && a.shape(0) == width
+                                 : a.ndim() == 2 && a.shape(0) == rows && a.shape(1) == width);
+  if (!fits)
+    throw std::invalid_argument(
+        std::string(what) + ": state must have shape " +
+        (single ? "(" + std::to_string(width) + ",)"
+                : "(" + std::to_string(rows) + ", " + std::to_string(width) + ")") +
+        ", as initial_state() gives");
+  std::copy(a.data(), a.data() + n, data);
+  return out;
+}
+
 py::dict SummaryDict(const EpisodeSummary& s) {
   py::dict d;
   d["return"] = s.episode_return;
@@ -190,24 +222,27 @@ void BindPolicy(py::module_& m) {
       .def_property_readonly("action_count", &PolicyModel::action_count)
       .def_property_readonly("version", &PolicyModel::version)
       .def_property_readonly("config_yaml", &PolicyModel::config_yaml)
+      .def_property_readonly("state_size", &PolicyModel::state_size)
       .def("act",
-           [](const PolicyModel& p, const py::array& obs_in) -> py::object {
+           [](const PolicyModel& p, const py::array& obs_in, const py::object& state_in) {
              bool single = false;
              FloatArray obs = ObservationRows(obs_in, p.observation_size(), "act", &single);
              const int rows = single ? 1 : static_cast<int>(obs.shape(0));
+             py::array_t<float> state = StateRows(p, state_in, rows, single, "act");
              py::array_t<int64_t> actions(rows);
              int64_t* out = actions.mutable_data();
              {
                py::gil_scoped_release release;
-               p.Act(obs.data(), rows, out);
+               p.Act(obs.data(), rows, state.mutable_data(), out);
              }
-             if (single) return py::int_(out[0]);
-             return actions;
+             py::object acted = single ? py::object(py::int_(out[0])) : py::object(actions);
+             return py::make_tuple(acted, state);
            })
-      .def("logits", [](const PolicyModel& p, const py::array& obs_in) {
+      .def("logits", [](const PolicyModel& p, const py::array& obs_in, const py::object& state_in) {
         bool single = false;
         FloatArray obs = ObservationRows(obs_in, p.observation_size(), "logits", &single);
         const int rows = single ? 1 : static_cast<int>(obs.shape(0));
+        py::array_t<float> state = StateRows(p, state_in, rows, single, "logits");
         py::array_t<float> logits =
             single ? py::array_t<float>(p.action_count())
                    : py::array_t<float>({static_cast<py::ssize_t>(rows),
@@ -215,9 +250,9 @@ void BindPolicy(py::module_& m) {
         float* out = logits.mutable_data();
         {
           py::gil_scoped_release release;
-          p.Logits(obs.data(), rows, out);
+          p.Logits(obs.data(), rows, state.mutable_data(), out);
         }
-        return logits;
+        return py::make_tuple(logits, state);
       });
 }
 

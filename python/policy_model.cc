@@ -1,5 +1,5 @@
-// PolicyModel: RunningNorm::Normalize then ActorCritic::Logits (Mlp::InferRows), as
-// PolicyAgent does, a batch at a time.
+// PolicyModel: RunningNorm::Normalize then ActorCritic::ActorStep (row-exact), as PolicyAgent
+// does, a batch at a time.
 #include "python/policy_model.h"
 
 #include <stdexcept>
@@ -22,17 +22,17 @@ PolicyModel PolicyModel::Load(const std::string& checkpoint_path) {
   return model;
 }
 
-void PolicyModel::Logits(const float* obs, int rows, float* logits) const {
+void PolicyModel::Logits(const float* obs, int rows, float* state, float* logits) const {
   const size_t width = observation_size();
   std::vector<float> normalised(static_cast<size_t>(rows) * width);
   policy_->norm.Normalize({obs, normalised.size()}, normalised);
-  policy_->net.actor().InferRows(policy_->net.params(), normalised.data(), width, rows, logits);
+  policy_->net.ActorStep(normalised.data(), width, rows, state, state_size(), logits);
 }
 
-void PolicyModel::Act(const float* obs, int rows, int64_t* actions) const {
+void PolicyModel::Act(const float* obs, int rows, float* state, int64_t* actions) const {
   const size_t count = action_count();
   std::vector<float> logits(static_cast<size_t>(rows) * count);
-  Logits(obs, rows, logits.data());
+  Logits(obs, rows, state, logits.data());
   for (int r = 0; r < rows; ++r) actions[r] = GreedyAction({logits.data() + r * count, count});
 }
 

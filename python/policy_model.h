@@ -1,6 +1,7 @@
 // A checkpoint's greedy policy for Python (dronerl.Policy): raw observations -> the
 // checkpoint's normaliser -> the actor's row-exact logits -> the most probable action, the
 // same arithmetic as the C++ PolicyAgent, so the actions are the ones `dronerl eval` flies.
+// A recurrent actor also takes and returns each row's state (zero when an episode starts).
 #pragma once
 
 #include <cstdint>
@@ -22,10 +23,14 @@ class PolicyModel {
   const std::string& config_yaml() const { return config_yaml_; }
   const PolicySnapshot& snapshot() const { return *policy_; }
 
-  // obs [rows][observation_size()] raw; logits [rows][action_count()], actions [rows].
+  // Floats of state per row: the recurrent actor's (0: feed-forward).
+  int state_size() const { return policy_->net.shape().actor_state_size(); }
+
+  // obs [rows][observation_size()] raw; logits [rows][action_count()], actions [rows];
+  // state [rows][state_size()], moved on in place (unused when feed-forward).
   // Thread-safe (no shared scratch).
-  void Logits(const float* obs, int rows, float* logits) const;
-  void Act(const float* obs, int rows, int64_t* actions) const;
+  void Logits(const float* obs, int rows, float* state, float* logits) const;
+  void Act(const float* obs, int rows, float* state, int64_t* actions) const;
 
  private:
   std::shared_ptr<const PolicySnapshot> policy_;

@@ -35,12 +35,14 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
   StepResult step;
   // Its own stream, apart from the sensor noise's (which noise_seed also seeds).
   std::mt19937_64 actions(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
+  const NetworkShape& shape = policy_->net.shape();
+  state_.assign(static_cast<size_t>(shape.actor_state_size()), 0.0f);  // a new episode
+  logits_.resize(shape.action_count);
   do {
     policy_->norm.Normalize(obs_, norm_obs_);
-    policy_->net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), 1,
-                                                   static_cast<Eigen::Index>(norm_obs_.size())),
-                        &logits_);
-    const std::span<const float> logits{logits_.data(), static_cast<size_t>(logits_.cols())};
+    policy_->net.ActorStep(norm_obs_.data(), norm_obs_.size(), 1, state_.data(), state_.size(),
+                           logits_.data());
+    const std::span<const float> logits{logits_};
     step =
         env.Step(sample_ ? SampleAction(logits, UniformUnit(actions)) : GreedyAction(logits), obs_);
     if (record_) {

@@ -1,6 +1,7 @@
 // The trained policy as a RouteAgent: normalise the observation with the snapshot's
 // normaliser, take the greedy (most probable) action, or one drawn from the actor's
-// distribution, step, until the episode ends.
+// distribution, step, until the episode ends. A recurrent actor's state starts at zero with
+// each flight and moves on with every step.
 #pragma once
 
 #include <memory>
@@ -29,7 +30,8 @@ class PolicyAgent : public RouteAgent {
  private:
   std::shared_ptr<const PolicySnapshot> policy_;
   std::vector<float> obs_, norm_obs_;
-  MatrixRM logits_;
+  std::vector<float> state_;  // a recurrent actor's state, zero when a flight starts
+  std::vector<float> logits_;
   bool sample_ = false;
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;

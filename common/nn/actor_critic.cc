@@ -14,29 +14,56 @@ std::string NetworkShape::ToString() const {
   out << ", actions " << action_count << ", hidden [";
   for (size_t i = 0; i < hidden.size(); ++i) out << (i ? ", " : "") << hidden[i];
   out << "], " << ActivationName(activation);
+  if (recurrent()) out << ", gru " << recurrent_size;
   return out.str();
 }
 
-ActorCritic::ActorCritic(const NetworkShape& shape)
-    : shape_(shape),
-      actor_(shape.actor_input(), shape.hidden, shape.action_count, shape.activation, 0),
-      critic_(shape.obs_size, shape.hidden, 1, shape.activation, actor_.param_count()),
-      params_(actor_.param_count() + critic_.param_count(), 0.0f) {
+ActorCritic::ActorCritic(const NetworkShape& shape) : shape_(shape) {
   if (shape.actor_obs_size < 0 || shape.actor_obs_size > shape.obs_size)
     throw std::invalid_argument("ActorCritic: actor_obs_size outside [0, obs_size]");
+  if (shape.recurrent_size < 0)
+    throw std::invalid_argument("ActorCritic: recurrent_size must be >= 0");
+  if (shape.recurrent()) {
+    recurrent_actor_ = RecurrentNet(shape.actor_input(), shape.hidden, shape.recurrent_size,
+                                    shape.action_count, shape.activation, 0);
+    recurrent_critic_ = RecurrentNet(shape.obs_size, shape.hidden, shape.recurrent_size, 1,
+                                     shape.activation, recurrent_actor_.param_count());
+    params_.assign(recurrent_actor_.param_count() + recurrent_critic_.param_count(), 0.0f);
+    return;
+  }
+  actor_ = Mlp(shape.actor_input(), shape.hidden, shape.action_count, shape.activation, 0);
+  critic_ = Mlp(shape.obs_size, shape.hidden, 1, shape.activation, actor_.param_count());
+  params_.assign(actor_.param_count() + critic_.param_count(), 0.0f);
+}
+
+size_t ActorCritic::actor_param_count() const {
+  return shape_.recurrent() ? recurrent_actor_.param_count() : actor_.param_count();
 }
 
 size_t ActorCritic::ActorParamCount(const NetworkShape& shape) {
+  if (shape.recurrent())
+    return RecurrentNet(shape.actor_input(), shape.hidden, shape.recurrent_size, shape.action_count,
+                        shape.activation, 0)
+        .param_count();
   return Mlp(shape.actor_input(), shape.hidden, shape.action_count, shape.activation).param_count();
 }
 
 size_t ActorCritic::ParamCount(const NetworkShape& shape) {
+  if (shape.recurrent())
+    return ActorParamCount(shape) +
+           RecurrentNet(shape.obs_size, shape.hidden, shape.recurrent_size, 1, shape.activation, 0)
+               .param_count();
   return ActorParamCount(shape) +
          Mlp(shape.obs_size, shape.hidden, 1, shape.activation).param_count();
 }
 
 void ActorCritic::Initialize(uint64_t seed) {
   std::mt19937_64 rng(seed);
+  if (shape_.recurrent()) {
+    recurrent_actor_.InitOrthogonal(params_, std::sqrt(2.0), 0.01, rng);
+    recurrent_critic_.InitOrthogonal(params_, std::sqrt(2.0), 1.0, rng);
+    return;
+  }
   actor_.InitOrthogonal(params_, std::sqrt(2.0), 0.01, rng);
   critic_.InitOrthogonal(params_, std::sqrt(2.0), 1.0, rng);
 }
@@ -48,6 +75,8 @@ bool ActorCritic::AllFinite() const {
 }
 
 void ActorCritic::Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits) const {
+  if (shape_.recurrent())
+    throw std::logic_error("ActorCritic::Logits: a recurrent policy steps with its state");
   if (obs.cols() != shape_.obs_size)
     throw std::invalid_argument("ActorCritic::Logits: observation width mismatch");
   logits->resize(obs.rows(), shape_.action_count);
@@ -55,7 +84,27 @@ void ActorCritic::Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits
                    logits->data());
 }
 
+void ActorCritic::ActorStep(const float* obs, size_t ldo, int rows, float* h, size_t ldh,
+                            float* logits) const {
+  if (shape_.recurrent()) {
+    recurrent_actor_.StepRows(params_, obs, ldo, rows, h, ldh, logits);
+  } else {
+    actor_.InferRows(params_, obs, ldo, rows, logits);
+  }
+}
+
+void ActorCritic::CriticStep(const float* obs, size_t ldo, int rows, float* h, size_t ldh,
+                             float* values) const {
+  if (shape_.recurrent()) {
+    recurrent_critic_.StepRows(params_, obs, ldo, rows, h, ldh, values);
+  } else if (values) {
+    critic_.InferRows(params_, obs, ldo, rows, values);
+  }
+}
+
 void ActorCritic::Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf* values) const {
+  if (shape_.recurrent())
+    throw std::logic_error("ActorCritic::Values: a recurrent critic steps with its state");
   MatrixRM v;
   critic_.Forward(params_, obs, &v);
   *values = v.col(0);

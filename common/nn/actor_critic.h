@@ -5,6 +5,10 @@
 // drone cannot sense in flight, since it only shapes the updates). A categorical policy over the
 // logits: sampling, log-probability, entropy and the greedy action, all from a numerically stable
 // log-softmax.
+//
+// With a recurrent core (NetworkShape::recurrent_size > 0) each network is instead an encoder
+// over the hidden sizes, a GRU of that size and a linear head (common/nn/recurrent_net.h), each
+// with its own state: an env's state is [actor N | critic N], zero when an episode starts.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +17,7 @@
 #include <vector>
 
 #include "common/nn/mlp.h"
+#include "common/nn/recurrent_net.h"
 
 namespace dronerl {
 
@@ -22,13 +27,20 @@ struct NetworkShape {
   std::vector<int> hidden = {64, 64};
   Activation activation = Activation::kTanh;
   int actor_obs_size = 0;  // the actor reads floats [0, actor_obs_size); 0: all obs_size
+  int recurrent_size = 0;  // each network's GRU state size; 0: feed-forward
 
   int actor_input() const { return actor_obs_size > 0 ? actor_obs_size : obs_size; }
+  bool recurrent() const { return recurrent_size > 0; }
+  // Floats of recurrent state per env: the actor's, and both networks'.
+  int actor_state_size() const { return recurrent_size; }
+  int state_size() const { return 2 * recurrent_size; }
   bool operator==(const NetworkShape& o) const {
     return obs_size == o.obs_size && actor_input() == o.actor_input() &&
-           action_count == o.action_count && hidden == o.hidden && activation == o.activation;
+           action_count == o.action_count && hidden == o.hidden && activation == o.activation &&
+           recurrent_size == o.recurrent_size;
   }
-  // "obs 12, actions 6, hidden [64, 64], tanh"; "obs 76 (actor 12), ..." for a prefix actor.
+  // "obs 12, actions 6, hidden [64, 64], tanh"; "obs 76 (actor 12), ..." for a prefix actor;
+  // "..., gru 128" for a recurrent one.
   std::string ToString() const;
 };
 
@@ -46,8 +58,12 @@ class ActorCritic {
   static size_t ParamCount(const NetworkShape& shape);
 
   const NetworkShape& shape() const { return shape_; }
+  // The feed-forward networks (empty when recurrent), and the recurrent ones (empty when not).
   const Mlp& actor() const { return actor_; }
   const Mlp& critic() const { return critic_; }
+  const RecurrentNet& recurrent_actor() const { return recurrent_actor_; }
+  const RecurrentNet& recurrent_critic() const { return recurrent_critic_; }
+  size_t actor_param_count() const;
   size_t param_count() const { return params_.size(); }
   std::span<float> params() { return params_; }
   std::span<const float> params() const { return params_; }
@@ -59,10 +75,20 @@ class ActorCritic {
   void Logits(const Eigen::Ref<const MatrixRM>& obs, MatrixRM* logits) const;
   void Values(const Eigen::Ref<const MatrixRM>& obs, Eigen::VectorXf* values) const;
 
+  // One step of either kind, row-exact: obs [rows][obs_size] normalised (row stride ldo). The
+  // actor's step moves its states h [rows][actor_state_size()] (row stride ldh; unused when
+  // feed-forward) on and writes logits [rows][action_count]; the critic's moves the critic's
+  // states on and writes values [rows] when `values` is not null.
+  void ActorStep(const float* obs, size_t ldo, int rows, float* h, size_t ldh, float* logits) const;
+  void CriticStep(const float* obs, size_t ldo, int rows, float* h, size_t ldh,
+                  float* values) const;
+
  private:
   NetworkShape shape_;
   Mlp actor_;
   Mlp critic_;
+  RecurrentNet recurrent_actor_;
+  RecurrentNet recurrent_critic_;
   std::vector<float> params_;
 };
 

@@ -42,8 +42,13 @@ const char* ActivationName(Activation activation) {
   return activation == Activation::kTanh ? "tanh" : "relu";
 }
 
-Mlp::Mlp(int in, const std::vector<int>& hidden, int out, Activation activation, size_t offset)
-    : in_(in), out_(out), activation_(activation), offset_(offset) {
+Mlp::Mlp(int in, const std::vector<int>& hidden, int out, Activation activation, size_t offset,
+         bool activate_output)
+    : in_(in),
+      out_(out),
+      activation_(activation),
+      activate_output_(activate_output),
+      offset_(offset) {
   if (in <= 0 || out <= 0) throw std::invalid_argument("Mlp: sizes must be > 0");
   size_t at = offset;
   int prev = in;
@@ -59,27 +64,32 @@ Mlp::Mlp(int in, const std::vector<int>& hidden, int out, Activation activation,
   param_count_ = at - offset;
 }
 
+void OrthogonalFiller::Fill(float* w, int in, int out, size_t ldw, double gain) {
+  // torch's weight is [out][in]; orthogonalise the taller orientation, then transpose back.
+  const int rows = std::max(out, in);
+  const int cols = std::min(out, in);
+  Eigen::MatrixXd a(rows, cols);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) a(r, c) = normal_(rng_);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+  Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, cols);
+  const Eigen::MatrixXd& r = qr.matrixQR();
+  for (int c = 0; c < cols; ++c)
+    if (r(c, c) < 0) q.col(c) *= -1.0;
+  // w_torch [out][in]: q if out >= in, else q^T. Ours is its transpose, [in][out].
+  const Eigen::MatrixXd t = (out >= in) ? Eigen::MatrixXd(q.transpose()) : q;
+  Eigen::Map<MatrixRM, 0, Eigen::OuterStride<>> weight(w, in, out,
+                                                       Eigen::OuterStride<>(static_cast<int>(ldw)));
+  weight = (t * gain).cast<float>();
+}
+
 void Mlp::InitOrthogonal(std::span<float> params, double hidden_gain, double output_gain,
                          std::mt19937_64& rng) const {
-  std::normal_distribution<double> normal(0.0, 1.0);
+  OrthogonalFiller filler(rng);
   for (size_t l = 0; l < layers_.size(); ++l) {
     const Layer& layer = layers_[l];
     const double gain = (l + 1 == layers_.size()) ? output_gain : hidden_gain;
-    // torch's weight is [out][in]; orthogonalise the taller orientation, then transpose back.
-    const int rows = std::max(layer.out, layer.in);
-    const int cols = std::min(layer.out, layer.in);
-    Eigen::MatrixXd a(rows, cols);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c) a(r, c) = normal(rng);
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
-    Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, cols);
-    const Eigen::MatrixXd& r = qr.matrixQR();
-    for (int c = 0; c < cols; ++c)
-      if (r(c, c) < 0) q.col(c) *= -1.0;
-    // w_torch [out][in]: q if out >= in, else q^T. Ours is its transpose, [in][out].
-    Eigen::MatrixXd w = (layer.out >= layer.in) ? Eigen::MatrixXd(q.transpose()) : q;
-    MatMap weight(params.data() + layer.weight_offset, layer.in, layer.out);
-    weight = (w * gain).cast<float>();
+    filler.Fill(params.data() + layer.weight_offset, layer.in, layer.out, layer.out, gain);
     RowMap(params.data() + layer.bias_offset, layer.out).setZero();
   }
 }
@@ -89,7 +99,7 @@ void Mlp::Forward(std::span<const float> params, const Eigen::Ref<const MatrixRM
   if (x.cols() != in_) throw std::invalid_argument("Mlp::Forward: input width mismatch");
   Cache local;  // inference without a caller cache: activations die here
   Cache& c = cache ? *cache : local;
-  c.hidden.resize(layers_.size() - 1);
+  c.hidden.resize(layers_.size() - (activate_output_ ? 0 : 1));
   for (size_t l = 0; l < layers_.size(); ++l) {
     const Layer& layer = layers_[l];
     ConstMatMap w(params.data() + layer.weight_offset, layer.in, layer.out);
@@ -103,6 +113,10 @@ void Mlp::Forward(std::span<const float> params, const Eigen::Ref<const MatrixRM
     }
     target.rowwise() += b;
     if (!last) Activate(activation_, target);
+  }
+  if (activate_output_) {
+    Activate(activation_, *y);
+    c.hidden.back() = *y;
   }
 }
 
@@ -119,22 +133,25 @@ void Mlp::InferRows(std::span<const float> params, const float* x, size_t ldx, i
     float* target = last ? y : hidden.data();
     AffineRows(input, input_stride, rows, layer.in, params.data() + layer.weight_offset,
                params.data() + layer.bias_offset, layer.out, target, layer.out);
-    if (last) break;
+    if (last && !activate_output_) break;
     const size_t n = static_cast<size_t>(rows) * layer.out;
     if (activation_ == Activation::kTanh) {
       TanhInPlace(target, n);
     } else {
       ReluInPlace(target, n);
     }
+    if (last) break;
     input = target;
     input_stride = layer.out;
   }
 }
 
 void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, Cache& cache,
-                   const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad) const {
+                   const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad,
+                   MatrixRM* dx) const {
   cache.delta.resize(layers_.size());
   cache.delta.back() = dy;
+  if (activate_output_) ActivationBackward(activation_, cache.hidden.back(), cache.delta.back());
   for (size_t l = layers_.size(); l-- > 0;) {
     const Layer& layer = layers_[l];
     const MatrixRM& d = cache.delta[l];
@@ -145,6 +162,11 @@ void Mlp::Backward(std::span<const float> params, const Eigen::Ref<const MatrixR
     for (Eigen::Index r = 0; r < d.rows(); ++r) gb += d.row(r);
     if (l == 0) {
       gw.noalias() += x.transpose() * d;
+      if (dx) {
+        ConstMatMap w(params.data() + layer.weight_offset, layer.in, layer.out);
+        dx->resize(d.rows(), layer.in);
+        dx->noalias() = d * w.transpose();
+      }
       break;
     }
     const MatrixRM& input = cache.hidden[l - 1];

@@ -19,6 +19,21 @@ enum class Activation { kTanh, kRelu };
 Activation ParseActivation(const std::string& name);  // "tanh" | "relu", else invalid_argument
 const char* ActivationName(Activation activation);
 
+// Fills weight matrices as torch.nn.init.orthogonal_ fills a torch weight [out][in]: QR of a
+// Gaussian matrix, sign-fixed, times a gain. One filler draws its Gaussians from one
+// distribution (which keeps a spare draw between calls), so a network's initialisation is one
+// stream of the RNG.
+class OrthogonalFiller {
+ public:
+  explicit OrthogonalFiller(std::mt19937_64& rng) : rng_(rng) {}
+  // w [in][out], row stride ldw.
+  void Fill(float* w, int in, int out, size_t ldw, double gain);
+
+ private:
+  std::mt19937_64& rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
 class Mlp {
  public:
   // One affine layer's place in the flat parameter span: weight [in][out] row-major at
@@ -32,16 +47,19 @@ class Mlp {
 
   // Activations of one forward pass, kept for Backward. Owned by the caller, reusable.
   struct Cache {
-    std::vector<MatrixRM> hidden;  // post-activation of each hidden layer
+    // Post-activation of each hidden layer, and of the output layer when it is activated.
+    std::vector<MatrixRM> hidden;
     // Backward's scratch, kept so that large batches do not allocate (and page-fault) anew
     // on every call.
     std::vector<MatrixRM> delta;  // dL/d(pre-activation) of each layer
   };
 
   Mlp() = default;
-  // Layers in -> hidden[0] -> ... -> out; the activation follows every hidden layer, the output
-  // layer is linear. `offset` is where this network starts in the shared parameter span.
-  Mlp(int in, const std::vector<int>& hidden, int out, Activation activation, size_t offset = 0);
+  // Layers in -> hidden[0] -> ... -> out; the activation follows every hidden layer, and the
+  // output layer is linear unless `activate_output` (an encoder that feeds another layer).
+  // `offset` is where this network starts in the shared parameter span.
+  Mlp(int in, const std::vector<int>& hidden, int out, Activation activation, size_t offset = 0,
+      bool activate_output = false);
 
   int in_size() const { return in_; }
   int out_size() const { return out_; }
@@ -64,14 +82,16 @@ class Mlp {
                  float* y) const;
 
   // Given dL/dy for the forward pass that filled `cache` from `x`, ADDS dL/dparams into this
-  // network's part of `grad` (same layout as params). Does not compute dL/dx.
+  // network's part of `grad` (same layout as params), and writes dL/dx when `dx` is given.
   void Backward(std::span<const float> params, const Eigen::Ref<const MatrixRM>& x, Cache& cache,
-                const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad) const;
+                const Eigen::Ref<const MatrixRM>& dy, std::span<float> grad,
+                MatrixRM* dx = nullptr) const;
 
  private:
   int in_ = 0;
   int out_ = 0;
   Activation activation_ = Activation::kTanh;
+  bool activate_output_ = false;
   size_t offset_ = 0;
   size_t param_count_ = 0;
   std::vector<Layer> layers_;

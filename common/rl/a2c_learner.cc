@@ -10,6 +10,7 @@
 
 #include "common/rl/advantages.h"
 #include "common/rl/chunk_sum.h"
+#include "common/rl/sequence_loss.h"
 
 namespace dronerl {
 namespace {
@@ -77,6 +78,7 @@ NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_co
   shape.action_count = action_count;
   shape.hidden = network.hidden;
   shape.activation = ParseActivation(network.activation);
+  shape.recurrent_size = network.recurrent.kind == "gru" ? network.recurrent.size : 0;
   return shape;
 }
 
@@ -121,12 +123,13 @@ A2CStats A2CLearner::Update(const Rollout& r) {
   next_norm_.Normalize(r.truncated_obs,
                        {bootstrap_obs_.data() + r.num_envs * obs_size, r.truncated_obs.size()});
 
-  // 2. The critic's values of every batch and bootstrap chunk, one chunk per task; the batch
-  //    chunks keep their forward pass for the backward one.
-  const size_t chunks = (rows + kChunkRows - 1) / kChunkRows;
-  const size_t boot_chunks = (boot_rows + kChunkRows - 1) / kChunkRows;
-  if (workspaces_.size() < chunks) workspaces_.resize(chunks);
-  if (boot_workspaces_.size() < boot_chunks) boot_workspaces_.resize(boot_chunks);
+  // 2. The critic's values of every row and bootstrap, one chunk per task; the chunks keep
+  //    their forward pass for the backward one.
+  values_.resize(rows);
+  bootstrap_values_.resize(boot_rows);
+  const bool recurrent = shape.recurrent();
+  const size_t chunks = recurrent ? PrepareSequenceChunks(r) : (rows + kChunkRows - 1) / kChunkRows;
+  const size_t boot_chunks = recurrent ? 0 : (boot_rows + kChunkRows - 1) / kChunkRows;
   auto rows_of = [](size_t c, size_t total) {
     return std::min(kChunkRows, total - c * kChunkRows);
   };
@@ -134,25 +137,35 @@ A2CStats A2CLearner::Update(const Rollout& r) {
     return obs_.middleRows(static_cast<Eigen::Index>(c * kChunkRows),
                            static_cast<Eigen::Index>(rows_of(c, rows)));
   };
-  values_.resize(rows);
-  bootstrap_values_.resize(boot_rows);
-  team_->ForEach(static_cast<int>(chunks + boot_chunks), [&](int task) {
-    const size_t c = static_cast<size_t>(task);
-    if (c < chunks) {
-      CriticForward(net_, chunk_obs(c), &workspaces_[c]);
-      const MatrixRM& v = workspaces_[c].values;
-      std::copy(v.data(), v.data() + v.rows(), values_.begin() + c * kChunkRows);
-      return;
-    }
-    const size_t b = c - chunks;
-    A2CLossWorkspace& ws = boot_workspaces_[b];
-    CriticForward(net_,
-                  bootstrap_obs_.middleRows(static_cast<Eigen::Index>(b * kChunkRows),
-                                            static_cast<Eigen::Index>(rows_of(b, boot_rows))),
-                  &ws);
-    std::copy(ws.values.data(), ws.values.data() + ws.values.rows(),
-              bootstrap_values_.begin() + b * kChunkRows);
-  });
+  if (recurrent) {
+    const std::span<float> last_values(bootstrap_values_.data(), r.num_envs);
+    const std::span<float> cut_values(bootstrap_values_.data() + r.num_envs,
+                                      r.truncated_index.size());
+    team_->ForEach(static_cast<int>(chunks), [&](int task) {
+      SequenceCriticValues(net_, r, obs_, last_obs_, cut_obs_, cut_of_row_, sequence_chunks_[task],
+                           &sequence_workspaces_[task], values_, last_values, cut_values);
+    });
+  } else {
+    if (workspaces_.size() < chunks) workspaces_.resize(chunks);
+    if (boot_workspaces_.size() < boot_chunks) boot_workspaces_.resize(boot_chunks);
+    team_->ForEach(static_cast<int>(chunks + boot_chunks), [&](int task) {
+      const size_t c = static_cast<size_t>(task);
+      if (c < chunks) {
+        CriticForward(net_, chunk_obs(c), &workspaces_[c]);
+        const MatrixRM& v = workspaces_[c].values;
+        std::copy(v.data(), v.data() + v.rows(), values_.begin() + c * kChunkRows);
+        return;
+      }
+      const size_t b = c - chunks;
+      A2CLossWorkspace& ws = boot_workspaces_[b];
+      CriticForward(net_,
+                    bootstrap_obs_.middleRows(static_cast<Eigen::Index>(b * kChunkRows),
+                                              static_cast<Eigen::Index>(rows_of(b, boot_rows))),
+                    &ws);
+      std::copy(ws.values.data(), ws.values.data() + ws.values.rows(),
+                bootstrap_values_.begin() + b * kChunkRows);
+    });
+  }
 
   // 3. Advantages and returns (cheap: on the caller's thread).
   advantages_.resize(rows);
@@ -175,8 +188,15 @@ A2CStats A2CLearner::Update(const Rollout& r) {
   if (chunk_grads_.size() < chunks) chunk_grads_.resize(chunks);
   chunk_sums_.resize(chunks);
   team_->ForEach(static_cast<int>(chunks), [&](int task) {
-    const size_t c = static_cast<size_t>(task), begin = c * kChunkRows, n = rows_of(c, rows);
+    const size_t c = static_cast<size_t>(task);
     chunk_grads_[c].resize(params);
+    if (recurrent) {
+      chunk_sums_[c] = SequenceChunkGradient(net_, sequence_chunks_[c], actions_, advantages_,
+                                             returns_, options_.vf_coef, options_.ent_coef, rows,
+                                             chunk_grads_[c], &sequence_workspaces_[c]);
+      return;
+    }
+    const size_t begin = c * kChunkRows, n = rows_of(c, rows);
     chunk_sums_[c] =
         ChunkGradient(net_, chunk_obs(c), {actions_.data() + begin, n},
                       {advantages_.data() + begin, n}, {returns_.data() + begin, n},
@@ -234,6 +254,30 @@ A2CStats A2CLearner::Update(const Rollout& r) {
   env_steps_ += stats.env_steps;
   ++version_;
   return stats;
+}
+
+size_t A2CLearner::PrepareSequenceChunks(const Rollout& r) {
+  const NetworkShape& shape = net_.shape();
+  if (r.state_size != shape.state_size() ||
+      r.initial_state.size() != static_cast<size_t>(r.num_envs) * shape.state_size())
+    throw std::invalid_argument("A2CLearner::Update: block initial_state does not fit the " +
+                                std::to_string(shape.state_size()) + "-float recurrent state");
+  const std::vector<int32_t> block_rows = BlockRows(r);
+  const size_t chunks = (static_cast<size_t>(r.num_envs) + kChunkEnvs - 1) / kChunkEnvs;
+  if (sequence_chunks_.size() < chunks) sequence_chunks_.resize(chunks);
+  if (sequence_workspaces_.size() < chunks) sequence_workspaces_.resize(chunks);
+  for (size_t c = 0; c < chunks; ++c) {
+    const int first = static_cast<int>(c * kChunkEnvs);
+    BuildSequenceChunk(r, block_rows, first, std::min<int>(kChunkEnvs, r.num_envs - first),
+                       &sequence_chunks_[c]);
+  }
+  // The bootstrap observations as matrices of their own, and each row's truncation, if any.
+  last_obs_ = bootstrap_obs_.topRows(r.num_envs);
+  cut_obs_ = bootstrap_obs_.bottomRows(static_cast<Eigen::Index>(r.truncated_index.size()));
+  cut_of_row_.assign(static_cast<size_t>(r.rows()), -1);
+  for (size_t k = 0; k < r.truncated_index.size(); ++k)
+    cut_of_row_[r.truncated_index[k]] = static_cast<int32_t>(k);
+  return chunks;
 }
 
 bool A2CLearner::Step(double learning_rate, float grad_scale) {

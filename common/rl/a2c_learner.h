@@ -17,6 +17,7 @@
 #include "common/rl/a2c_loss.h"
 #include "common/rl/a2c_options.h"
 #include "common/rl/rollout.h"
+#include "common/rl/sequence_loss.h"
 
 namespace dronerl {
 
@@ -39,11 +40,15 @@ NetworkShape ShapeFor(const NetworkOptions& network, int obs_size, int action_co
 // One caller at a time. The update is data-parallel: the batch is cut into chunks of
 // kChunkRows rows (a constant, so the cut never depends on the threads), each chunk's gradient
 // is computed on its own (ChunkGradient) by whichever thread takes it, and the chunks are
-// summed by a fixed tree (common/rl/chunk_sum.h). Deterministic: the same construction and the
-// same batches give bit-identical weights on any number of threads.
+// summed by a fixed tree (common/rl/chunk_sum.h). A recurrent policy's chunks are instead
+// kChunkEnvs whole env sequences each, replayed through time (common/rl/sequence_loss.h).
+// Deterministic: the same construction and the same batches give bit-identical weights on any
+// number of threads.
 class A2CLearner {
  public:
   static constexpr size_t kChunkRows = 64;
+  // A recurrent policy's chunk: this many whole env sequences (common/rl/sequence_loss.h).
+  static constexpr int kChunkEnvs = 8;
 
   // `total_env_steps` drives the linear learning-rate schedule. The networks are initialised
   // from `seed`. `update_threads`: 1 runs the update on the caller's thread, more spread its
@@ -84,6 +89,8 @@ class A2CLearner {
   // Scales the gradient and steps the optimizer, parameter blocks over the team; false (and
   // every change undone) if the weights went non-finite.
   bool Step(double learning_rate, float grad_scale);
+  // A recurrent update's chunks of whole env sequences and its bootstrap inputs; the count.
+  size_t PrepareSequenceChunks(const Rollout& block);
 
   A2COptions options_;
   int64_t total_env_steps_;
@@ -107,6 +114,11 @@ class A2CLearner {
   std::vector<float> values_, bootstrap_values_, advantages_, returns_;
   std::vector<float> backup_params_, backup_first_, backup_second_;
   std::vector<int32_t> actions_;
+  // The recurrent update's (common/rl/sequence_loss.h).
+  std::vector<SequenceChunk> sequence_chunks_;
+  std::vector<SequenceWorkspace> sequence_workspaces_;
+  MatrixRM last_obs_, cut_obs_;
+  std::vector<int32_t> cut_of_row_;
 };
 
 }  // namespace dronerl

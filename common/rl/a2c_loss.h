@@ -57,6 +57,15 @@ A2CLossSums CriticBackward(const ActorCritic& net, const Eigen::Ref<const Matrix
                            std::span<const float> returns, double vf_coef, size_t batch_rows,
                            std::span<float> grad, A2CLossWorkspace* ws);
 
+// The heads' arithmetic, shared by the feed-forward and the recurrent loss: from the logits
+// (the values) of some rows, these rows' sums and dLoss/dlogits (dLoss/dV), each row weighted
+// 1/batch_rows. `log_probs` and `d_logits` (`d_values`) are outputs, resized here.
+A2CLossSums PolicyHeadGradient(const MatrixRM& logits, std::span<const int32_t> actions,
+                               std::span<const float> advantages, double ent_coef,
+                               size_t batch_rows, MatrixRM* log_probs, MatrixRM* d_logits);
+A2CLossSums ValueHeadGradient(const MatrixRM& values, std::span<const float> returns,
+                              double vf_coef, size_t batch_rows, MatrixRM* d_values);
+
 // One chunk's whole share of the batch gradient, for rows whose critic forward is already in
 // `ws` (CriticForward over the same obs: the values the advantages were computed from). Runs
 // the actor's forward and both backward passes and WRITES (overwrites) into `grad` (layout of

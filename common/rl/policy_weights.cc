@@ -14,14 +14,17 @@ proto::PolicyArchitecture ArchitectureToProto(const NetworkShape& shape) {
   a.set_action_count(shape.action_count);
   for (int h : shape.hidden) a.add_hidden(h);
   a.set_activation(ActivationName(shape.activation));
+  if (shape.recurrent()) {
+    a.set_recurrent_kind("gru");
+    a.set_recurrent_size(shape.recurrent_size);
+  }
   return a;
 }
 
 void ToProto(const ActorCritic& net, const RunningNorm& norm, uint64_t version, bool actor_only,
              proto::PolicyWeights* m) {
   *m->mutable_architecture() = ArchitectureToProto(net.shape());
-  const auto params =
-      net.params().first(actor_only ? net.actor().param_count() : net.param_count());
+  const auto params = net.params().first(actor_only ? net.actor_param_count() : net.param_count());
   auto* out = m->mutable_params();
   out->Resize(static_cast<int>(params.size()), 0.0f);
   std::copy(params.begin(), params.end(), out->mutable_data());
@@ -44,6 +47,7 @@ proto::PolicyWeights ToProto(const ActorCritic& net, const RunningNorm& norm, ui
 
 NetworkShape ShapeFromProto(const proto::PolicyArchitecture& a) {
   constexpr int kMaxWidth = 1 << 14;  // bounds a hostile message's allocation
+  constexpr int kMaxRecurrent = 1 << 12;
   if (a.obs_size() <= 0 || a.obs_size() > kMaxWidth || a.action_count() <= 0 ||
       a.action_count() > kMaxWidth)
     throw std::invalid_argument("architecture: obs_size/action_count out of range");
@@ -61,6 +65,17 @@ NetworkShape ShapeFromProto(const proto::PolicyArchitecture& a) {
     shape.hidden.push_back(h);
   }
   shape.activation = ParseActivation(a.activation());
+  if (a.recurrent_kind().empty()) {
+    if (a.recurrent_size() != 0)
+      throw std::invalid_argument("architecture: recurrent_size without a recurrent_kind");
+  } else if (a.recurrent_kind() == "gru") {
+    if (a.recurrent_size() <= 0 || a.recurrent_size() > kMaxRecurrent)
+      throw std::invalid_argument("architecture: recurrent_size outside [1, " +
+                                  std::to_string(kMaxRecurrent) + "]");
+    shape.recurrent_size = a.recurrent_size();
+  } else {
+    throw std::invalid_argument("architecture: unknown recurrent_kind (gru or none)");
+  }
   return shape;
 }
 

@@ -5,6 +5,8 @@
 // merges envs of different lengths: env e then holds its first L_e = steps_per_env[e] steps,
 // and the rows stay time-major with the absent (t, e) skipped (t ascending, then e ascending
 // among the envs with L_e > t), so with every L_e = n_steps it is exactly the uniform layout.
+// A recurrent policy's rollout also carries each env's state before its first step, from which
+// the update replays the env's sequence (truncated back-propagation through time).
 #pragma once
 
 #include <cstdint>
@@ -36,6 +38,11 @@ struct Rollout {
   std::vector<float> truncated_obs;  // [truncated_index.size()][obs_size]
 
   std::vector<EpisodeSummary> episodes;  // episodes that ended during this rollout
+
+  // The policy's recurrent state size per env (NetworkShape::state_size(); 0: feed-forward)
+  // and each env's state before step 0, [E][state_size].
+  int state_size = 0;
+  std::vector<float> initial_state;
 
   int steps_of(int e) const { return steps_per_env.empty() ? n_steps : steps_per_env[e]; }
   // Rows of the arrays: env steps in the block.

@@ -28,6 +28,7 @@ RolloutCollector::RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n
 }
 
 void RolloutCollector::StartEpisodes() {
+  std::fill(state_.begin(), state_.end(), 0.0f);
   for (size_t e = 0; e < envs_.size(); ++e)
     envs_[e]->Reset(rngs_[e](),
                     {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
@@ -41,8 +42,13 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
     throw std::invalid_argument("RolloutCollector: the policy (" + net.shape().ToString() +
                                 ") does not fit the envs (obs " + std::to_string(obs_size_) +
                                 ", actions " + std::to_string(action_count_) + ")");
-  if (!started_) StartEpisodes();
   const int num_envs = static_cast<int>(envs_.size());
+  const NetworkShape& shape = net.shape();
+  const size_t state = static_cast<size_t>(shape.state_size());
+  if (state_.size() != num_envs * state) {  // another architecture: its states start at zero
+    state_.assign(num_envs * state, 0.0f);
+  }
+  if (!started_) StartEpisodes();
   const size_t n = static_cast<size_t>(num_envs) * n_steps_;
   const size_t obs = static_cast<size_t>(obs_size_);
   out->num_envs = num_envs;
@@ -58,14 +64,20 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
   out->truncated_index.clear();
   out->truncated_obs.clear();
   out->episodes.clear();
+  out->state_size = static_cast<int>(state);
+  out->initial_state = state_;
   norm_obs_.resize(num_envs * obs);
+  logits_.resize(num_envs, action_count_);
 
   bool stop_requested = false;
   for (int t = 0; t < n_steps_; ++t) {
     float* step_obs = out->obs.data() + static_cast<size_t>(t) * num_envs * obs;
     std::copy(current_obs_.begin(), current_obs_.end(), step_obs);
     norm.Normalize(current_obs_, norm_obs_);
-    net.Logits(Eigen::Map<const MatrixRM>(norm_obs_.data(), num_envs, obs_size_), &logits_);
+    net.ActorStep(norm_obs_.data(), obs, num_envs, state_.data(), state, logits_.data());
+    if (shape.recurrent())  // the critic's state moves on beside the actor's
+      net.CriticStep(norm_obs_.data(), obs, num_envs, state_.data() + shape.actor_state_size(),
+                     state, nullptr);
     if (latency_) latency_->Wait();  // the batched simulator's call for this step
     for (int e = 0; e < num_envs; ++e) {
       const size_t i = static_cast<size_t>(t) * num_envs + e;
@@ -85,6 +97,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
       }
       out->episodes.push_back(envs_[e]->summary());
       envs_[e]->Reset(rngs_[e](), env_obs);
+      std::fill_n(state_.begin() + static_cast<long>(e * state), state, 0.0f);
     }
     if (!early_stop || t + 1 == n_steps_) continue;
     stop_requested = stop_requested || early_stop->requested();

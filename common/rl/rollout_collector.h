@@ -65,7 +65,8 @@ class RolloutCollector {
     latency_ = std::move(latency);
   }
 
-  // Forgets the envs' current episodes: the next Collect starts fresh episodes (on resume).
+  // Forgets the envs' current episodes (and a recurrent policy's states): the next Collect
+  // starts fresh episodes (on resume).
   void ResetEpisodes() { started_ = false; }
 
   // The RNGs' state as text (std::mt19937_64's stream form, one per env) for checkpoints.
@@ -83,6 +84,9 @@ class RolloutCollector {
   std::vector<std::mt19937_64> rngs_;  // one per env
   bool started_ = false;
   std::vector<float> current_obs_;  // [E][obs_size], raw
+  // A recurrent policy's state of every env, [E][state_size]: carried across rollouts, zeroed
+  // when an episode starts.
+  std::vector<float> state_;
   std::optional<SimulatorLatency> latency_;
   // Reused buffers.
   std::vector<float> norm_obs_;

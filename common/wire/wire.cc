@@ -1,6 +1,7 @@
 // Checked decoding of the wire protocol: every bound before any use.
 #include "common/wire/wire.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -158,6 +159,15 @@ Status CheckRollout(const wire::Rollout& r, const WireLimits& limits,
       !AllWithin(r.truncated_obs(), bound))
     return Status::InvalidArgument("rollout holds an observation beyond +-" +
                                    std::to_string(bound) + " (a2c.max_abs_observation)");
+  const int64_t state = r.initial_state().size();
+  if (state % r.num_envs() != 0 ||
+      (expected.state_size >= 0 && state != r.num_envs() * int64_t{expected.state_size}))
+    return Status::InvalidArgument(
+        Mismatch("initial_state", r.initial_state().size(),
+                 r.num_envs() * int64_t{std::max(expected.state_size, 0)}) +
+        " (a recurrent policy's state per env)");
+  if (!AllWithin(r.initial_state(), 1.0))  // a GRU's state is a blend of tanh values
+    return Status::InvalidArgument("rollout.initial_state holds a value outside [-1, 1]");
   if (!Finite(r.collect_seconds()) || r.collect_seconds() < 0)
     return Status::InvalidArgument("rollout.collect_seconds must be finite and >= 0");
   if (r.episodes().size() > steps)
@@ -196,6 +206,8 @@ void RolloutFromWire(const wire::Rollout& r, Rollout* out) {
   out->last_obs.assign(r.last_obs().begin(), r.last_obs().end());
   out->truncated_index.assign(r.truncated_index().begin(), r.truncated_index().end());
   out->truncated_obs.assign(r.truncated_obs().begin(), r.truncated_obs().end());
+  out->state_size = r.initial_state().size() / r.num_envs();
+  out->initial_state.assign(r.initial_state().begin(), r.initial_state().end());
   out->episodes.clear();
   out->episodes.reserve(r.episodes().size());
   for (const auto& e : r.episodes()) out->episodes.push_back(EpisodeFromWire(e));
@@ -215,6 +227,7 @@ void RolloutToWire(const Rollout& r, wire::Rollout* out) {
   out->mutable_last_obs()->Add(r.last_obs.begin(), r.last_obs.end());
   out->mutable_truncated_index()->Add(r.truncated_index.begin(), r.truncated_index.end());
   out->mutable_truncated_obs()->Add(r.truncated_obs.begin(), r.truncated_obs.end());
+  out->mutable_initial_state()->Add(r.initial_state.begin(), r.initial_state.end());
   for (const auto& s : r.episodes) {
     auto* e = out->add_episodes();
     e->set_outcome(static_cast<int32_t>(s.outcome));

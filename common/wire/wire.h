@@ -26,6 +26,9 @@ struct RolloutShape {
   // With n_steps: a preempted worker's shorter rollout (cluster.sync_fraction < 1) may hold
   // from this many steps up to n_steps; 0 admits n_steps exactly.
   int min_n_steps = 0;
+  // A recurrent policy's state floats per env (initial_state holds num_envs of them); -1: not
+  // checked beyond fitting num_envs.
+  int state_size = -1;
 };
 
 // Serialises `envelope` after stamping the current protocol version. Never fails.

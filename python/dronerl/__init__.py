@@ -182,13 +182,25 @@ class Policy:
     """A checkpoint's greedy policy: act(obs) -> the most probable action, logits(obs) -> the
     actor's logits, both on raw observations (the checkpoint's normaliser is applied) of shape
     (obs_size,) or (batch, obs_size). The arithmetic is the C++ agents' own, so the actions are
-    the ones `dronerl eval` flies."""
+    the ones `dronerl eval` flies.
+
+    A recurrent policy (network.recurrent.kind: gru; state_size > 0) remembers: pass each row's
+    state and keep the one it returns, act(obs, state) -> (actions, state), starting every
+    episode from initial_state() (zeros); without a state it raises ValueError. A feed-forward
+    policy has no state: act(obs) -> actions."""
 
     def __init__(self, core):
         self._policy = core
         self.observation_size = core.observation_size
         self.action_count = core.action_count
         self.version = core.version
+        #: Floats of recurrent state per observation row (0: feed-forward).
+        self.state_size = core.state_size
+
+    def initial_state(self, batch=None):
+        """The state an episode starts from: zeros of shape (state_size,), or (batch, state_size)."""
+        shape = (self.state_size,) if batch is None else (int(batch), self.state_size)
+        return np.zeros(shape, dtype=np.float32)
 
     @staticmethod
     def load(checkpoint):
@@ -200,12 +212,26 @@ class Policy:
         """The config of the run that trained it (its world, for make_env)."""
         return self._policy.config_yaml
 
-    def act(self, obs):
-        """int for one observation, an int64 array for a batch."""
-        return self._policy.act(np.asarray(obs, dtype=np.float32))
+    def _state_argument(self, state, with_state):
+        if self.state_size > 0 and not with_state:
+            raise ValueError("this policy is recurrent: pass its state, act(obs, state) -> "
+                             "(actions, state), starting from policy.initial_state()")
+        return None if state is None else np.asarray(state, dtype=np.float32)
 
-    def logits(self, obs):
-        return self._policy.logits(np.asarray(obs, dtype=np.float32))
+    def act(self, obs, state=None):
+        """int for one observation, an int64 array for a batch; with a state (recurrent
+        policies), the tuple (actions, next state)."""
+        with_state = state is not None
+        actions, next_state = self._policy.act(np.asarray(obs, dtype=np.float32),
+                                               self._state_argument(state, with_state))
+        return (actions, next_state) if with_state else actions
+
+    def logits(self, obs, state=None):
+        """The actor's logits; with a state, the tuple (logits, next state)."""
+        with_state = state is not None
+        logits, next_state = self._policy.logits(np.asarray(obs, dtype=np.float32),
+                                                 self._state_argument(state, with_state))
+        return (logits, next_state) if with_state else logits
 
 
 def status(endpoint_or_run_dir, timeout_s=1.5):

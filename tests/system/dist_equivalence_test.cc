@@ -169,6 +169,26 @@ TEST(DistEquivalence, ACriticOnlyDepthGridEndsWithSerialModesWeights) {
 
 // best.pb of both runs: the same iteration, chosen by the same rate, with the same weights.
 void ExpectSameBestCheckpoint(const std::filesystem::path& serial_dir,
+                              const std::filesystem::path& dist_dir);
+
+// A recurrent policy (network.recurrent): each worker carries its envs' states across
+// rollouts and sends them with each rollout, the learner replays every env's sequence through
+// time, and the run ends with serial mode's bits; the periodic checks, flown by the workers'
+// recurrent actors beside training, choose the same best.pb.
+TEST(DistEquivalence, ARecurrentPolicyEndsWithSerialModesWeightsAndBestCheckpoint) {
+  TempDir dir;
+  const std::vector<std::string> gru = {"network.hidden=[32]", "network.recurrent.kind=gru",
+                                        "network.recurrent.size=16", "eval.every_iters=10",
+                                        "eval.routes_during_training=10"};
+  RunSerial(dir / "serial", 4, gru);
+  RunDistributed(dir / "dist", 2, 0, gru);
+  const proto::Checkpoint serial = NewestCheckpoint(dir / "serial");
+  EXPECT_EQ(serial.weights().architecture().recurrent_kind(), "gru");
+  ExpectSameTraining(serial, NewestCheckpoint(dir / "dist"), "a GRU policy");
+  ExpectSameBestCheckpoint(dir / "serial", dir / "dist");
+}
+
+void ExpectSameBestCheckpoint(const std::filesystem::path& serial_dir,
                               const std::filesystem::path& dist_dir) {
   proto::Checkpoint serial, dist;
   ASSERT_TRUE(ReadCheckpointFile(serial_dir / "checkpoints/best.pb", &serial).ok());

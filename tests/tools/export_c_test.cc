@@ -244,6 +244,106 @@ TEST_F(ExportCTest, ACriticOnlyDepthGridIsLeftOffTheDrone) {
   dlclose(library);
 }
 
+// A recurrent policy exports dronerl_policy_step(state, obs): its state moves as the C++
+// actor's does, its logits are the C++ ones bit for bit along whole flights, and 200 eval
+// routes flown with it in the loop end as PolicyAgent's do.
+using StepFn = int (*)(float*, const float*);
+using StateLogitsFn = void (*)(float*, const float*, float*);
+using ResetFn = void (*)(float*);
+
+class CRecurrentAgent : public RouteAgent {
+ public:
+  CRecurrentAgent(StepFn step, ResetFn reset, int state_size)
+      : step_(step), reset_(reset), state_(static_cast<size_t>(state_size)) {}
+  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override {
+    std::vector<float> obs(kDroneObservationSize);
+    env.Reset(route, noise_seed, obs);
+    reset_(state_.data());
+    StepResult step;
+    do {
+      step = env.Step(step_(state_.data(), obs.data()), obs);
+    } while (!step.done());
+    return RouteResultFromEpisode(env.summary());
+  }
+
+ private:
+  StepFn step_;
+  ResetFn reset_;
+  std::vector<float> state_;
+};
+
+TEST_F(ExportCTest, ARecurrentPolicyStepsItsStateBitForBit) {
+  const fs::path run = dir_ / "recurrent";
+  const Config config =
+      LoadConfig(std::string(DRONERL_SOURCE_DIR) + "/configs/smoke.yaml",
+                 {"network.hidden=[32]", "network.recurrent.kind=gru", "network.recurrent.size=16",
+                  "train.total_env_steps=12000", "env.routes.eval_routes=200"});
+  const std::string checkpoint =
+      RunSerialTraining(config, {(run / "run").string(), false}).last_checkpoint;
+  const fs::path out = run / "c";
+  ASSERT_EQ(RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " + checkpoint +
+                       " --format c --out " + out.string()),
+            0);
+  std::stringstream header;
+  header << std::ifstream(out / "policy.h").rdbuf();
+  EXPECT_NE(header.str().find("#define DRONERL_STATE_SIZE 16\n"), std::string::npos)
+      << header.str();
+  ASSERT_EQ(
+      RunQuietly("gcc -std=c99 -Wall -Wextra -Werror -O2 -fPIC -shared " +
+                 (out / "policy.c").string() + " -o " + (out / "libpolicy.so").string() + " -lm"),
+      0);
+  void* library = dlopen((out / "libpolicy.so").c_str(), RTLD_NOW | RTLD_LOCAL);
+  ASSERT_NE(library, nullptr) << dlerror();
+  auto c_step = reinterpret_cast<StepFn>(dlsym(library, "dronerl_policy_step"));
+  auto c_logits = reinterpret_cast<StateLogitsFn>(dlsym(library, "dronerl_policy_logits"));
+  auto c_reset = reinterpret_cast<ResetFn>(dlsym(library, "dronerl_policy_reset"));
+  ASSERT_TRUE(c_step && c_logits && c_reset);
+  proto::Checkpoint saved;
+  ASSERT_TRUE(ReadCheckpointFile(checkpoint, &saved).ok());
+  auto policy = std::make_shared<PolicySnapshot>();
+  ASSERT_TRUE(FromProto(saved.weights(), policy.get()).ok());
+  ASSERT_EQ(policy->net.shape().actor_state_size(), 16);
+
+  // Whole flights, one step in four random: the states and logits of both, step by step.
+  DroneEnv env(SharedWorld(config.env));
+  std::mt19937_64 rng(5);
+  std::vector<float> obs(kDroneObservationSize), norm(kDroneObservationSize);
+  std::vector<float> cpp_state(16, 0.0f), c_state(16), cpp_logits(kDroneActionCount),
+      c_out(kDroneActionCount);
+  c_reset(c_state.data());
+  env.Reset(rng(), obs);
+  long long rows = 0, exact = 0;
+  for (int i = 0; i < 20000; ++i) {
+    policy->norm.Normalize(obs, norm);
+    policy->net.ActorStep(norm.data(), norm.size(), 1, cpp_state.data(), 16, cpp_logits.data());
+    c_logits(c_state.data(), obs.data(), c_out.data());
+    ++rows;
+    exact += cpp_logits == c_out && cpp_state == c_state;
+    const int action =
+        rng() % 4 == 0 ? static_cast<int>(rng() % kDroneActionCount) : GreedyAction(cpp_logits);
+    if (env.Step(action, obs).done()) {
+      env.Reset(rng(), obs);
+      std::fill(cpp_state.begin(), cpp_state.end(), 0.0f);
+      c_reset(c_state.data());
+    }
+  }
+  EXPECT_EQ(exact, rows) << "steps whose logits and state are bit-identical";
+  std::vector<int> ids(200);
+  std::iota(ids.begin(), ids.end(), 0);
+  const auto world = SharedWorld(config.env);
+  const auto cpp_results = FlyRoutes(world, "eval", ids, 1, [&]() -> std::unique_ptr<RouteAgent> {
+    return std::make_unique<PolicyAgent>(policy);
+  });
+  const auto c_results = FlyRoutes(world, "eval", ids, 1, [&]() -> std::unique_ptr<RouteAgent> {
+    return std::make_unique<CRecurrentAgent>(c_step, c_reset, 16);
+  });
+  for (size_t i = 0; i < ids.size(); ++i) {
+    EXPECT_EQ(cpp_results[i].outcome, c_results[i].outcome) << "route " << i;
+    EXPECT_EQ(cpp_results[i].steps, c_results[i].steps) << "route " << i;
+  }
+  dlclose(library);
+}
+
 TEST_F(ExportCTest, RefusesAMissingCheckpoint) {
   EXPECT_NE(
       RunQuietly(std::string(DRONERL_BIN_DIR) + "/dronerl export --checkpoint " +
