@@ -17,9 +17,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-Rollout SyntheticRollout(int num_envs, int n_steps, int obs_size, int actions, uint64_t seed) {
+Rollout SyntheticRollout(int num_envs, int n_steps, int obs_size, int actions, int state_size,
+                         uint64_t seed) {
   std::mt19937_64 rng(seed);
   Rollout r;
+  r.state_size = state_size;
+  r.initial_state.resize(static_cast<size_t>(num_envs) * state_size);
+  for (float& x : r.initial_state) x = static_cast<float>(UniformUnit(rng) - 0.5);
   r.num_envs = num_envs;
   r.n_steps = n_steps;
   r.obs_size = obs_size;
@@ -49,9 +53,10 @@ std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double second
   std::vector<LearnerBenchRow> rows;
   for (auto [num_envs, n_steps] : shapes)
     for (int threads : thread_counts) {
-      A2CLearner learner(config.network, config.a2c, ShapeFor(config.network, obs_size, actions), 1,
-                         1'000'000'000, threads);
-      const Rollout rollout = SyntheticRollout(num_envs, n_steps, obs_size, actions, 3);
+      const NetworkShape shape = ShapeFor(config.network, obs_size, actions);
+      A2CLearner learner(config.network, config.a2c, shape, 1, 1'000'000'000, threads);
+      const Rollout rollout =
+          SyntheticRollout(num_envs, n_steps, obs_size, actions, shape.state_size(), 3);
       std::vector<double> times;
       const auto end = Clock::now() + std::chrono::duration<double>(seconds_per_shape);
       while (Clock::now() < end || times.size() < 5) {
@@ -66,12 +71,20 @@ std::vector<LearnerBenchRow> RunLearnerBench(const Config& config, double second
       row.threads = threads;
       row.update_us = times[times.size() / 2];
       row.update_env_steps_per_s = static_cast<double>(num_envs) * n_steps / (row.update_us * 1e-6);
-      // Collector-style inference: one actor forward over the E current observations.
-      MatrixRM obs = Eigen::Map<const MatrixRM>(rollout.obs.data(), num_envs, obs_size);
-      MatrixRM logits;
+      // Collector-style inference: the actor's step over the E current observations (and a
+      // recurrent critic's, whose state the collector moves on too).
+      const ActorCritic& net = learner.net();
+      const size_t state = static_cast<size_t>(shape.state_size());
+      std::vector<float> states(rollout.initial_state),
+          logits(static_cast<size_t>(num_envs) * actions);
       const int reps = 2000;
       const auto t0 = Clock::now();
-      for (int i = 0; i < reps; ++i) learner.net().Logits(obs, &logits);
+      for (int i = 0; i < reps; ++i) {
+        net.ActorStep(rollout.obs.data(), obs_size, num_envs, states.data(), state, logits.data());
+        if (shape.recurrent())
+          net.CriticStep(rollout.obs.data(), obs_size, num_envs,
+                         states.data() + shape.actor_state_size(), state, nullptr);
+      }
       row.inference_us_per_env_step =
           std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps / num_envs;
       rows.push_back(row);
@@ -92,6 +105,8 @@ std::string LearnerBenchJson(const Config& config, const std::vector<LearnerBenc
                        {"build", std::string(BuildLine())},
                        {"hidden", config.network.hidden},
                        {"activation", config.network.activation},
+                       {"recurrent_kind", config.network.recurrent.kind},
+                       {"recurrent_size", config.network.recurrent.size},
                        {"shapes", std::move(shapes)}});
 }
 

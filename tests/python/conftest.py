@@ -34,3 +34,17 @@ def checkpoint(tmp_path_factory):
     pbs = sorted((run / "checkpoints").glob("checkpoint-*.pb"), key=lambda p: int(p.stem.split("-")[1]))
     assert pbs, "training wrote no checkpoint"
     return str(pbs[-1])
+
+
+@pytest.fixture(scope="session")
+def recurrent_checkpoint(tmp_path_factory):
+    """The newest checkpoint of a short real training run of a GRU policy on the smoke config."""
+    run = tmp_path_factory.mktemp("train-gru")
+    subprocess.run([os.path.join(BIN_DIR, "dronerl"), "train", "--serial", "--config", SMOKE,
+                    "--run-dir", str(run), "--set", "train.total_env_steps=8000",
+                    "--set", "network.hidden=[32]", "--set", "network.recurrent.kind=gru",
+                    "--set", "network.recurrent.size=16"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120)
+    pbs = sorted((run / "checkpoints").glob("checkpoint-*.pb"), key=lambda p: int(p.stem.split("-")[1]))
+    assert pbs, "training wrote no checkpoint"
+    return str(pbs[-1])

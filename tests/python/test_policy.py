@@ -1,5 +1,6 @@
 """Policy: a real checkpoint's greedy actions fly the same flights as `dronerl eval` (the C++
-PolicyAgent); batched and single calls agree; logits and actions agree; bad input is refused."""
+PolicyAgent), a recurrent one's too with its state carried; batched and single calls agree;
+logits and actions agree; bad input is refused."""
 
 import csv
 import os
@@ -39,6 +40,48 @@ def test_policy_flies_as_the_cpp_agent(checkpoint, bin_dir, tmp_path):
         assert f"{info['episode']['flight_time_s']:.3f}" == row["flight_time_s"]
         outcomes.add(info["outcome"])
     assert len(outcomes) >= 1
+
+
+def test_a_recurrent_policy_flies_as_the_cpp_agent_with_its_state(recurrent_checkpoint, bin_dir,
+                                                                 tmp_path):
+    routes = 50
+    table = tmp_path / "routes.csv"
+    subprocess.run([os.path.join(bin_dir, "dronerl"), "eval", "--agent", "policy", "--checkpoint",
+                    recurrent_checkpoint, "--routes", "eval", "--count", str(routes), "--local",
+                    "--csv", str(table)],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120)
+    expected = {int(row["route"]): row for row in csv.DictReader(open(table))}
+    policy = dronerl.Policy.load(recurrent_checkpoint)
+    assert policy.state_size == 16
+    with pytest.raises(ValueError, match="recurrent"):
+        policy.act(np.zeros(policy.observation_size, dtype=np.float32))
+    config = tmp_path / "config.yaml"
+    config.write_text(policy.config_yaml())
+    env = dronerl.make_env(str(config))
+    for route in range(routes):
+        obs, _ = env.reset(options={"route": route, "route_set": "eval"})
+        state = policy.initial_state()
+        steps = 0
+        while True:
+            passed, before = state, state.copy()
+            action, state = policy.act(obs, passed)
+            assert np.array_equal(passed, before), "the state passed in is left as it was"
+            obs, _, terminated, truncated, info = env.step(action)
+            steps += 1
+            if terminated or truncated:
+                break
+        row = expected[route]
+        assert info["outcome"] == row["outcome"], f"route {route}"
+        assert steps == int(row["steps"]), f"route {route}"
+    # A batch of rows steps each row's state as one row alone does.
+    obs = np.stack([env.reset(options={"route": r, "route_set": "eval"})[0] for r in range(4)])
+    states = np.random.default_rng(0).uniform(-0.5, 0.5, (4, 16)).astype(np.float32)
+    actions, next_states = policy.act(obs, states)
+    for i in range(4):
+        a, s = policy.act(obs[i], states[i])
+        assert a == actions[i] and np.array_equal(s, next_states[i])
+    with pytest.raises(ValueError, match="state must have shape"):
+        policy.act(obs, np.zeros((3, 16), dtype=np.float32))
 
 
 def test_batched_equals_single(checkpoint, smoke_config):

@@ -46,8 +46,11 @@ std::vector<std::string> ServingSets() {
 }
 
 // A learner on smoke.yaml that trains briefly, then serves with `workers` train-role workers.
-void StartServingCluster(LocalCluster& cluster, int workers) {
-  cluster.StartLearner(ConfigPath("smoke.yaml"), ServingSets());
+void StartServingCluster(LocalCluster& cluster, int workers,
+                         const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = ServingSets();
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  cluster.StartLearner(ConfigPath("smoke.yaml"), sets);
   for (int i = 0; i < workers; ++i) cluster.StartWorker(2);
   ASSERT_TRUE(WaitFor(
       [&] {
@@ -109,6 +112,30 @@ TEST(PoolEval, PoolEqualsLocalForTheSameRoutesAndCheckpoint) {
         << agent;
   }
   EXPECT_NE(cluster.LearnerLog().find("evaluation job 2 done"), std::string::npos);
+}
+
+// A recurrent policy: each task's routes are flown with the actor's state zeroed per route,
+// on the pool as in this process, so both give the same per-route results.
+TEST(PoolEval, ARecurrentPolicyFliesTheSameOnThePoolAndLocally) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  StartServingCluster(cluster, 2,
+                      {"network.hidden=[32]", "network.recurrent.kind=gru",
+                       "network.recurrent.size=16", "train.total_env_steps=4000"});
+  const std::string checkpoint = cluster.Status().last_checkpoint();
+  ASSERT_FALSE(checkpoint.empty());
+  const std::vector<std::string> common = {
+      "eval", "--agent", "policy", "--checkpoint", checkpoint, "--routes", "eval", "--count", "50"};
+  auto pool = common, local = common;
+  pool.insert(pool.end(),
+              {"--learner", cluster.control(), "--csv", dir / "pool.csv", "--timeout-s", "60"});
+  local.insert(local.end(), {"--local", "--csv", dir / "local.csv"});
+  ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
+  ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadFile(dir / "local.out");
+  const std::string pool_csv = ReadFile(dir / "pool.csv");
+  EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), 50);
+  EXPECT_EQ(pool_csv, ReadFile(dir / "local.csv"));
 }
 
 // eval.sample_actions: the policy draws its actions, seeded per route, so the pool's workers fly
