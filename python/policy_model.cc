@@ -1,5 +1,5 @@
-// PolicyModel: RunningNorm::Normalize then ActorCritic::Logits (Mlp::InferRows), as
-// PolicyAgent does, a batch at a time.
+// PolicyModel: RunningNorm::Normalize then ActorCritic::ActorStep (row-exact), as PolicyAgent
+// does, a batch at a time.
 #include "python/policy_model.h"
 
 #include <stdexcept>
@@ -23,19 +23,19 @@ PolicyModel PolicyModel::Load(const std::string& checkpoint_path) {
   return model;
 }
 
-Status PolicyModel::Logits(const float* obs, int rows, float* logits) const {
+Status PolicyModel::Logits(const float* obs, int rows, float* state, float* logits) const {
   const size_t width = observation_size();
   std::vector<float> normalised(static_cast<size_t>(rows) * width);
   if (Status s = CheckFiniteObservations({obs, normalised.size()}, width); !s.ok()) return s;
   policy_->norm.Normalize({obs, normalised.size()}, normalised);
-  policy_->net.actor().InferRows(policy_->net.params(), normalised.data(), width, rows, logits);
+  policy_->net.ActorStep(normalised.data(), width, rows, state, state_size(), logits);
   return Status::Ok();
 }
 
-Status PolicyModel::Act(const float* obs, int rows, int64_t* actions) const {
+Status PolicyModel::Act(const float* obs, int rows, float* state, int64_t* actions) const {
   const size_t count = action_count();
   std::vector<float> logits(static_cast<size_t>(rows) * count);
-  if (Status s = Logits(obs, rows, logits.data()); !s.ok()) return s;
+  if (Status s = Logits(obs, rows, state, logits.data()); !s.ok()) return s;
   for (int r = 0; r < rows; ++r) actions[r] = GreedyAction({logits.data() + r * count, count});
   return Status::Ok();
 }

@@ -36,6 +36,7 @@ RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_s
   StepResult step;
   // Its own stream, apart from the sensor noise's (which noise_seed also seeds).
   std::mt19937_64 actions(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
+  state_.assign(static_cast<size_t>(policy_->net.shape().actor_state_size()), 0.0f);  // new episode
   do {
     int action = 0;
     if (const Status s = Act(obs_, actions, &action); !s.ok())
@@ -56,10 +57,13 @@ Status PolicyAgent::Act(std::span<const float> obs, std::mt19937_64& rng, int* a
                                    " observation floats, not " + std::to_string(obs.size()));
   if (Status s = CheckFiniteObservations(obs, obs.size()); !s.ok()) return s;
   policy_->norm.Normalize(obs, norm_obs_);
-  policy_->net.Logits(
-      Eigen::Map<const MatrixRM>(norm_obs_.data(), 1, static_cast<Eigen::Index>(norm_obs_.size())),
-      &logits_);
-  const std::span<const float> logits{logits_.data(), static_cast<size_t>(logits_.cols())};
+  const NetworkShape& shape = policy_->net.shape();
+  if (state_.size() != static_cast<size_t>(shape.actor_state_size()))
+    state_.assign(static_cast<size_t>(shape.actor_state_size()), 0.0f);
+  logits_.resize(static_cast<size_t>(shape.action_count));
+  policy_->net.ActorStep(norm_obs_.data(), norm_obs_.size(), 1, state_.data(), state_.size(),
+                         logits_.data());
+  const std::span<const float> logits{logits_};
   *action = sample_ ? SampleAction(logits, UniformUnit(rng)) : GreedyAction(logits);
   return Status::Ok();
 }

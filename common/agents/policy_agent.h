@@ -1,6 +1,7 @@
 // The trained policy as a RouteAgent: normalise the observation with the snapshot's
 // normaliser, take the greedy (most probable) action, or one drawn from the actor's
-// distribution, step, until the episode ends.
+// distribution, step, until the episode ends. A recurrent actor's state starts at zero with
+// each flight and moves on with every step.
 #pragma once
 
 #include <memory>
@@ -27,7 +28,8 @@ class PolicyAgent : public RouteAgent {
 
   // The action for one raw observation (the policy's obs_size floats): the greedy one, or one
   // drawn with `rng` when sampling. InvalidArgument, and no action, when a float is NaN or
-  // infinite, or the size is wrong. Not thread-safe (the agent's scratch).
+  // infinite, or the size is wrong. A recurrent actor's state moves on with each call (Fly
+  // zeroes it when a flight starts). Not thread-safe (the agent's scratch).
   Status Act(std::span<const float> obs, std::mt19937_64& rng, int* action);
 
   // Records the drone's position after every control step of the next flights (for traces),
@@ -39,7 +41,8 @@ class PolicyAgent : public RouteAgent {
  private:
   std::shared_ptr<const PolicySnapshot> policy_;
   std::vector<float> obs_, norm_obs_;
-  MatrixRM logits_;
+  std::vector<float> state_;  // a recurrent actor's state, zero when a flight starts
+  std::vector<float> logits_;
   bool sample_ = false;
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;
