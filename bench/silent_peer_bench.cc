@@ -69,11 +69,19 @@ SilentPeerBenchResult RunSilentPeerBench(const SilentPeerBenchOptions& o) {
                 /*obs_size=*/12, config.cluster.heartbeat_interval_ms / 2);
   const auto lag_deadline =
       joined + std::chrono::milliseconds(3 * r.barrier_timeout_ms * r.max_missed_barriers + 10000);
+  uint32_t seen_at = 0;  // the iteration at which the status first showed the peer
   for (;;) {
     const wire::StatusReport report = StatusOrThrow(learner.status);
-    bool lagging = false;
-    for (const auto& w : report.workers()) lagging |= w.alive() && w.lagging();
+    bool lagging = false, seen = false;
+    for (const auto& w : report.workers()) {
+      lagging |= w.alive() && w.lagging();
+      seen |= w.alive() && w.host() == "wire-peer";
+    }
     if (lagging) break;
+    // A peer that never delivered is no barrier member (learner/barrier_lag.h): once 10
+    // iterations have closed beside it, it costs what it will cost.
+    if (seen && seen_at == 0) seen_at = report.iteration() + 1;
+    if (seen_at != 0 && report.iteration() >= seen_at + 10) break;
     if (Clock::now() > lag_deadline) break;  // reported as peer_lagging false
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

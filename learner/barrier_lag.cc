@@ -5,10 +5,15 @@ namespace dronerl {
 
 std::vector<uint32_t> BarrierMembers(const WorkerRegistry& registry) {
   const std::vector<uint32_t> live = registry.LiveTrainerIds();
-  std::vector<uint32_t> members;
-  for (uint32_t id : live)
-    if (!registry.workers().at(id).lagging) members.push_back(id);
-  return members.empty() ? live : members;
+  std::vector<uint32_t> delivered, not_lagging;
+  for (uint32_t id : live) {
+    const WorkerRecord& w = registry.workers().at(id);
+    if (w.lagging) continue;
+    not_lagging.push_back(id);
+    if (w.delivered) delivered.push_back(id);
+  }
+  if (!delivered.empty()) return delivered;
+  return not_lagging.empty() ? live : not_lagging;  // nobody has delivered yet: the run's start
 }
 
 std::vector<uint32_t> NoteMissedBarrier(WorkerRegistry& registry, const std::set<uint32_t>& missed,
@@ -29,6 +34,7 @@ std::vector<uint32_t> NoteMissedBarrier(WorkerRegistry& registry, const std::set
 
 bool NoteDelivered(WorkerRecord& worker) {
   const bool was_lagging = worker.lagging;
+  worker.delivered = true;
   worker.missed_barriers = 0;
   worker.lagging = false;
   return was_lagging;

@@ -16,8 +16,11 @@
 
 namespace dronerl {
 
-// The ids the next barrier waits for: live, ready trainers that are not lagging. When every
-// live trainer lags, all of them (training goes on at the slow pace rather than not at all).
+// The ids the next barrier waits for: live, ready trainers that are not lagging and have had a
+// rollout accepted (a peer enters the barrier with its first accepted rollout, so one that
+// never delivers never holds it up). Before anyone has delivered (the run's start), every
+// live trainer that is not lagging; when every live trainer lags, all of them (training goes
+// on at the slow pace rather than not at all).
 std::vector<uint32_t> BarrierMembers(const WorkerRegistry& registry);
 
 // A barrier closed with an update: `missed` are the members it waited for in vain. Each of
@@ -26,8 +29,8 @@ std::vector<uint32_t> BarrierMembers(const WorkerRegistry& registry);
 std::vector<uint32_t> NoteMissedBarrier(WorkerRegistry& registry, const std::set<uint32_t>& missed,
                                         int max_missed);
 
-// `worker` delivered a rollout the barrier accepted: its misses are forgiven and it waits in
-// the barrier again. True when it was lagging.
+// `worker` delivered a rollout the barrier accepted: it is a member from now on, its misses
+// are forgiven and it waits in the barrier again. True when it was lagging.
 bool NoteDelivered(WorkerRecord& worker);
 
 }  // namespace dronerl

@@ -9,7 +9,6 @@
 #include "common/net/zmq_sockets.h"
 
 namespace dronerl {
-namespace {
 
 std::string PeerName(const std::string& routing_id) {
   static const char* hex = "0123456789abcdef";
@@ -20,6 +19,8 @@ std::string PeerName(const std::string& routing_id) {
   }
   return name;
 }
+
+namespace {
 
 constexpr size_t kMaxLoggedPeers = 1024;
 constexpr int kMaxMessagesPerPoll = 256;  // status requests get a turn even under a flood
@@ -86,6 +87,9 @@ void ControlDispatcher::Dispatch(const std::string& identity) {
                      member ? handlers_.ExpectedRollout(*sender) : RolloutShape{}, &envelope);
   if (!status.ok()) {
     if (sender) registry_.Heard(*sender, clock_.NowMs());
+    // Another protocol version: say so, naming both, rather than leave the peer guessing.
+    if (auto reject = ProtocolMismatchReject(status, envelope))
+      SendTo(identity, EncodeEnvelope(*reject));
     // A member's rollout refused for its contents still shows that the member speaks after
     // its welcome (its envs are built), as any other message of its does.
     if (member && envelope.has_rollout()) sender->ready = true;
@@ -99,7 +103,8 @@ void ControlDispatcher::Dispatch(const std::string& identity) {
                       "clients may ask for status and send evaluation jobs, never train");
       return;
     }
-    handlers_.OnHello(identity, envelope.hello(), key);
+    if (const Status s = handlers_.OnHello(identity, envelope.hello(), key); !s.ok())
+      CountBadMessage(identity, s.message());
     return;
   }
   if (envelope.has_eval_job()) {  // a client (dronerl eval --learner), not a worker
@@ -143,6 +148,21 @@ void ControlDispatcher::Dispatch(const std::string& identity) {
 
 void ControlDispatcher::CountBadMessage(const std::string& peer, const std::string& problem) {
   ++bad_messages_;
+  auto record = bad_peers_.find(peer);
+  if (record == bad_peers_.end()) {
+    if (bad_peers_.size() >= kMaxBadPeers) {  // forget the peer quiet for the longest
+      auto oldest = std::min_element(bad_peers_.begin(), bad_peers_.end(), [](auto& a, auto& b) {
+        return a.second.last_ms < b.second.last_ms;
+      });
+      bad_peers_.erase(oldest);
+    }
+    record = bad_peers_.emplace(peer, BadPeerRecord{}).first;
+  }
+  const WorkerRecord* member = peer.empty() ? nullptr : registry_.FindLive(peer);
+  record->second.worker_id = member ? member->id : 0;
+  ++record->second.count;
+  record->second.last_reason = problem.substr(0, 512);
+  record->second.last_ms = clock_.NowMs();
   if (logged_peers_.size() >= kMaxLoggedPeers) logged_peers_.clear();
   if (!logged_peers_.insert(peer).second) return;
   spdlog::warn("bad message from peer {} dropped ({} so far; logged once per peer): {}",

@@ -3,11 +3,14 @@
 // (a member's rollout against the shape the learner expects of it, the one check a rollout
 // gets), establishes who sent it (a hello may train only from a worker key; a member speaks with
 // the key it joined with; an unknown peer is told to say hello), and hands each body to its
-// handler. A bad message is counted, logged once per peer and dropped, never fatal. Every
-// ROUTER send goes through SendTo. Single-threaded (the learner server's loop).
+// handler. A bad message is counted (in all, and per peer with its last reason, for the
+// status), logged once per peer and dropped, never fatal; one of another protocol version is
+// answered with a Reject naming both versions. Every ROUTER send goes through SendTo.
+// Single-threaded (the learner server's loop).
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -27,14 +30,26 @@ class ControlHandlers {
  public:
   virtual ~ControlHandlers() = default;
   virtual std::string StatusReply(std::string_view request) const = 0;  // a REQ client's
-  virtual void OnHello(const std::string& identity, const wire::Hello& hello,
-                       const std::string& key) = 0;
+  // Ok, or why the hello was refused (counted as a bad message; no welcome).
+  virtual Status OnHello(const std::string& identity, const wire::Hello& hello,
+                         const std::string& key) = 0;
   virtual void OnEvalJob(const std::string& identity, const wire::EvalJob& job) = 0;
   // The shape `member`'s rollouts must have; a decoded one then goes to OnRollout.
   virtual RolloutShape ExpectedRollout(const WorkerRecord& member) const = 0;
   virtual void OnRollout(WorkerRecord& member, wire::Rollout&& rollout) = 0;
   virtual void OnWeightsRequest(const std::string& identity) = 0;
-  virtual Status OnTaskResult(const WorkerRecord& member, const wire::TaskResult& result) = 0;
+  virtual Status OnTaskResult(WorkerRecord& member, const wire::TaskResult& result) = 0;
+};
+
+// A routing id as the log and the status name a peer: hex.
+std::string PeerName(const std::string& routing_id);
+
+// A peer whose messages were bad: how many, the last reason, and when (status bad_peers).
+struct BadPeerRecord {
+  uint32_t worker_id = 0;  // the member on its connection at the last one; 0: none
+  uint64_t count = 0;
+  std::string last_reason;
+  int64_t last_ms = 0;
 };
 
 class ControlDispatcher {
@@ -55,6 +70,9 @@ class ControlDispatcher {
 
   void CountBadMessage(const std::string& peer, const std::string& problem);
   uint32_t bad_messages() const { return bad_messages_; }
+  // By routing id: the newest kMaxBadPeers peers with a bad message.
+  const std::map<std::string, BadPeerRecord>& bad_peers() const { return bad_peers_; }
+  static constexpr size_t kMaxBadPeers = 64;
 
  private:
   void Dispatch(const std::string& identity);  // frames_ holds [identity][payload]
@@ -68,6 +86,7 @@ class ControlDispatcher {
   std::vector<zmq::message_t> frames_;
   uint32_t bad_messages_ = 0;
   std::set<std::string> logged_peers_;  // peers whose bad message was logged already
+  std::map<std::string, BadPeerRecord> bad_peers_;
 };
 
 }  // namespace dronerl

@@ -10,7 +10,7 @@
 
 namespace dronerl {
 
-uint64_t EvalScheduler::Submit(EvalJobSpec spec, double now_s) {
+uint64_t EvalScheduler::Submit(EvalJobSpec spec, double now_s, bool ahead) {
   const uint64_t id = next_job_id_++;
   Job& job = jobs_[id];
   job.out.job_id = id;
@@ -19,12 +19,14 @@ uint64_t EvalScheduler::Submit(EvalJobSpec spec, double now_s) {
   job.results.resize(n);
   job.missing = n;
   const size_t per = static_cast<size_t>(std::max(1, routes_per_task_));
+  std::vector<TaskRef> refs;
   for (size_t begin = 0; begin < n; begin += per) {
     std::vector<size_t> positions;
     for (size_t p = begin; p < std::min(n, begin + per); ++p) positions.push_back(p);
-    queue_.push_back({id, static_cast<uint32_t>(job.tasks.size())});
+    refs.push_back({id, static_cast<uint32_t>(job.tasks.size())});
     job.tasks.push_back(std::move(positions));
   }
+  queue_.insert(ahead ? queue_.begin() : queue_.end(), refs.begin(), refs.end());
   job.attempts.assign(job.tasks.size(), 0);
   job.tried_by.resize(job.tasks.size());
   job.out.spec = std::move(spec);
@@ -82,34 +84,86 @@ std::vector<std::pair<uint32_t, wire::Task>> EvalScheduler::Assign(
     if (pick == queue_.end()) continue;
     const TaskRef ref = *pick;
     queue_.erase(pick);
-    Job& job = jobs_.at(ref.job_id);
-    wire::Task task;
-    task.set_job_id(ref.job_id);
-    task.set_task_id(ref.task_id);
-    task.set_agent(job.out.spec.agent);
-    task.set_route_set(job.out.spec.route_set);
-    task.set_sample_actions(job.out.spec.sample_actions);
-    if (job.out.spec.town_seed) task.set_town_seed(*job.out.spec.town_seed);
-    for (size_t p : job.tasks[ref.task_id]) task.add_route_ids(job.out.spec.route_ids[p]);
-    if (job.out.spec.agent == "policy") {
-      *task.mutable_weights() = job.out.spec.weights;
-      task.set_weights_version(job.out.spec.weights.version());
-    }
-    ++job.attempts[ref.task_id];
-    job.tried_by[ref.task_id].insert(worker);
-    const double deadline = task_timeout_s_ > 0 ? now_s + task_timeout_s_ : 1e300;
-    in_flight_[worker] = {ref, deadline};
-    job.out.workers_used.insert(worker);
-    out.emplace_back(worker, std::move(task));
+    ++jobs_.at(ref.job_id).attempts[ref.task_id];
+    Hand(worker, ref, now_s);
+    out.emplace_back(worker, MakeTask(ref));
   }
   return out;
 }
 
-void EvalScheduler::Expire(double now_s) {
+wire::Task EvalScheduler::MakeTask(const TaskRef& ref) const {
+  const Job& job = jobs_.at(ref.job_id);
+  wire::Task task;
+  task.set_job_id(ref.job_id);
+  task.set_task_id(ref.task_id);
+  task.set_agent(job.out.spec.agent);
+  task.set_route_set(job.out.spec.route_set);
+  task.set_sample_actions(job.out.spec.sample_actions);
+  if (job.out.spec.town_seed) task.set_town_seed(*job.out.spec.town_seed);
+  for (size_t p : job.tasks[ref.task_id]) task.add_route_ids(job.out.spec.route_ids[p]);
+  if (job.out.spec.agent == "policy") {
+    *task.mutable_weights() = job.out.spec.weights;
+    task.set_weights_version(job.out.spec.weights.version());
+  }
+  return task;
+}
+
+void EvalScheduler::Hand(uint32_t worker, const TaskRef& ref, double now_s) {
+  Job& job = jobs_.at(ref.job_id);
+  job.tried_by[ref.task_id].insert(worker);
+  const double deadline = task_timeout_s_ > 0 ? now_s + task_timeout_s_ : 1e300;
+  in_flight_[worker] = {ref, deadline};
+  job.out.workers_used.insert(worker);
+}
+
+std::vector<std::pair<uint32_t, wire::Task>> EvalScheduler::AssignBackups(
+    const std::vector<uint32_t>& eligible, double now_s) {
+  std::vector<std::pair<uint32_t, wire::Task>> out;
+  if (!queue_.empty()) return out;  // queued tasks come first (Assign)
+  std::set<std::pair<uint64_t, uint32_t>> held_twice;
+  std::map<std::pair<uint64_t, uint32_t>, int> holders;
+  for (const auto& [worker, flight] : in_flight_)
+    ++holders[{flight.ref.job_id, flight.ref.task_id}];
+  for (uint32_t worker : eligible) {
+    if (busy(worker) || overdue_.count(worker)) continue;
+    for (const auto& [key, count] : holders) {
+      if (count > 1 || held_twice.count(key)) continue;
+      auto job = jobs_.find(key.first);
+      if (job == jobs_.end() || !TaskOpen(job->second, key.second) ||
+          job->second.tried_by[key.second].count(worker))
+        continue;
+      const TaskRef ref{key.first, key.second};
+      held_twice.insert(key);
+      Hand(worker, ref, now_s);
+      out.emplace_back(worker, MakeTask(ref));
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<EvalScheduler::HeldTask> EvalScheduler::InFlight() const {
+  std::vector<HeldTask> out;
+  for (const auto& [worker, flight] : in_flight_)
+    out.push_back({{worker, flight.ref.job_id, flight.ref.task_id}, flight.deadline_s});
+  return out;
+}
+
+bool EvalScheduler::Fail(uint64_t job_id, const std::string& error) {
+  auto it = jobs_.find(job_id);
+  if (it == jobs_.end()) return false;
+  it->second.out.error = error;
+  Finish(job_id);
+  return true;
+}
+
+std::vector<EvalScheduler::LateTask> EvalScheduler::Expire(double now_s) {
   std::vector<std::pair<uint32_t, TaskRef>> late;
+  std::vector<LateTask> out;
   for (const auto& [worker, flight] : in_flight_)
     if (now_s >= flight.deadline_s) late.emplace_back(worker, flight.ref);
   for (const auto& [worker, ref] : late) {
+    out.push_back({worker, ref.job_id, ref.task_id});
     in_flight_.erase(worker);
     overdue_[worker] = ref;  // still flying it, or gone quiet: nothing new until it answers
     char reason[128];
@@ -117,6 +171,7 @@ void EvalScheduler::Expire(double now_s) {
                   task_timeout_s_);
     Retry(ref, reason);
   }
+  return out;
 }
 
 void EvalScheduler::Retry(const TaskRef& ref, const std::string& reason) {
@@ -137,18 +192,23 @@ void EvalScheduler::Retry(const TaskRef& ref, const std::string& reason) {
 }
 
 Status EvalScheduler::OnResult(uint32_t worker_id, const wire::TaskResult& result) {
-  bool was_in_flight = false;
   TaskRef ref{result.job_id(), result.task_id()};
   auto flight = in_flight_.find(worker_id);
-  if (flight != in_flight_.end() && flight->second.ref.job_id == result.job_id() &&
-      flight->second.ref.task_id == result.task_id()) {
-    in_flight_.erase(flight);
-    was_in_flight = true;
-  }
+  const bool was_in_flight = flight != in_flight_.end() &&
+                             flight->second.ref.job_id == result.job_id() &&
+                             flight->second.ref.task_id == result.task_id();
   auto late = overdue_.find(worker_id);
-  if (late != overdue_.end() && late->second.job_id == result.job_id() &&
-      late->second.task_id == result.task_id())
-    overdue_.erase(late);  // it answered: it may take tasks again
+  const bool was_late = late != overdue_.end() && late->second.job_id == result.job_id() &&
+                        late->second.task_id == result.task_id();
+  // Only the worker a task was handed to may answer it: anyone else's result (e.g. a forged
+  // 100% for the periodic check behind best.pb) is refused before it touches the job.
+  if (!was_in_flight && !was_late)
+    return Status::InvalidArgument("task result for task " + std::to_string(result.task_id()) +
+                                   " of job " + std::to_string(result.job_id()) +
+                                   ", which worker " + std::to_string(worker_id) +
+                                   " does not hold");
+  if (was_in_flight) in_flight_.erase(flight);
+  if (was_late) overdue_.erase(late);  // it answered: it may take tasks again
   auto it = jobs_.find(result.job_id());
   if (it == jobs_.end()) return Status::Ok();
   Job& job = it->second;

@@ -5,7 +5,9 @@
 // result) and a result that does not fit all put the task back at the front of the queue for
 // another worker; after max_task_attempts tries the job fails with an error naming the
 // task's routes. A worker whose task ran late gets no new task until it answers. A late or
-// duplicate result of a route that already has one is ignored (and counted). Pure
+// duplicate result of a route that already has one is ignored (and counted). A result is taken
+// only from the worker the task was handed to (in flight, or late), and only for that task's
+// routes: a worker cannot file results for a task it does not hold. Pure
 // bookkeeping: no sockets; time comes in from the caller; single-threaded (the learner's
 // loop owns it).
 #pragma once
@@ -55,7 +57,13 @@ class EvalScheduler {
         max_task_attempts_(max_task_attempts) {}
 
   // Queues a job; returns its id (never 0). `now_s` is the caller's clock, for wall times.
-  uint64_t Submit(EvalJobSpec spec, double now_s);
+  // With `ahead`, its tasks go before every queued task (the learner's periodic check never
+  // queues behind outside jobs); otherwise after them.
+  uint64_t Submit(EvalJobSpec spec, double now_s, bool ahead = false);
+
+  // Ends the unfinished job `job_id` at once with `error` (e.g. its deadline passed); false
+  // when there is no such job. Workers flying its tasks stay busy until they answer.
+  bool Fail(uint64_t job_id, const std::string& error);
 
   // Hands queued tasks, one per worker, to the idle ones among `eligible` (a task goes to a
   // worker that has not tried it yet while another eligible worker could), with the deadline
@@ -63,14 +71,38 @@ class EvalScheduler {
   std::vector<std::pair<uint32_t, wire::Task>> Assign(const std::vector<uint32_t>& eligible,
                                                       double now_s);
 
+  // Hands a second copy of tasks in flight, one per worker, to idle workers among `eligible`
+  // that have not tried them (a backup flight: whichever holder answers first fills the
+  // routes, the other's answer is a duplicate). For a job someone waits on (the periodic
+  // check that holds training up), so that one slow or silent holder costs no more than the
+  // fastest worker's flight; the silent one still loses its task at its deadline.
+  std::vector<std::pair<uint32_t, wire::Task>> AssignBackups(const std::vector<uint32_t>& eligible,
+                                                             double now_s);
+
   // Tasks past their deadline at `now_s` go back to the queue (or fail their job); their
-  // workers get nothing new until they answer.
-  void Expire(double now_s);
+  // workers get nothing new until they answer. Returns each late worker with the task it
+  // holds (so the caller can mark it lagging for tasks until it answers that task).
+  struct LateTask {
+    uint32_t worker_id = 0;
+    uint64_t job_id = 0;
+    uint32_t task_id = 0;
+  };
+  std::vector<LateTask> Expire(double now_s);
+
+  // Every task in flight: its worker, job, task and deadline (a scheduler that is replaced
+  // hands these on, so that a silent holder still loses its task at its deadline).
+  struct HeldTask {
+    LateTask task;
+    double deadline_s = 0.0;
+  };
+  std::vector<HeldTask> InFlight() const;
 
   // A task result from `worker_id`. Returns Ok or what was wrong with the message (the caller
   // counts it as a bad message; the task is tried again). An error result (the worker refused
-  // or could not run the task) tries it again too. Results of unknown jobs (finished or never
-  // existed) are ignored silently, since a reassigned task's first worker may still answer.
+  // or could not run the task) tries it again too. A result for a task `worker_id` does not
+  // hold (never handed to it, or handed to another since) is refused and changes nothing.
+  // Results of a held task of a finished job are ignored silently, since a reassigned task's
+  // first worker may still answer.
   Status OnResult(uint32_t worker_id, const wire::TaskResult& result);
 
   // `worker_id` is gone: its task in flight goes back to the front of the queue.
@@ -90,6 +122,7 @@ class EvalScheduler {
   bool idle() const { return jobs_.empty(); }
   bool busy(uint32_t worker_id) const { return in_flight_.count(worker_id) > 0; }
   size_t queued_tasks() const { return queue_.size(); }
+  size_t open_jobs() const { return jobs_.size(); }
 
  private:
   struct TaskRef {
@@ -109,6 +142,9 @@ class EvalScheduler {
     size_t missing = 0;
   };
   void Finish(uint64_t job_id);
+  wire::Task MakeTask(const TaskRef& ref) const;
+  // Records that `worker` flies `ref` until `now_s` + task_timeout_s.
+  void Hand(uint32_t worker, const TaskRef& ref, double now_s);
   // The try of `ref` failed for `reason`: queued again, or its job fails after the last try.
   void Retry(const TaskRef& ref, const std::string& reason);
   bool TaskOpen(const Job& job, uint32_t task_id) const;

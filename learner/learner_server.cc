@@ -188,11 +188,24 @@ void LearnerServer::DropSilentWorkers() {
   }
 }
 
-void LearnerServer::OnHello(const std::string& identity, const wire::Hello& hello,
-                            const std::string& key) {
+Status LearnerServer::OnHello(const std::string& identity, const wire::Hello& hello,
+                              const std::string& key) {
   const int envs = hello.envs() > 0 ? hello.envs() : config_.train.num_envs;
-  WorkerRecord& w = registry_.Join(identity, hello, envs, clock_.NowMs());
-  w.key = key;
+  auto joined = registry_.Hello(identity, hello, envs, key, clock_.NowMs(),
+                                config_.cluster.min_hello_interval_ms);
+  if (!joined.record) return Status::InvalidArgument(joined.refusal);
+  // Barrier and scheduler forget a member this connection held; a peer that says hello
+  // again keeps its record but starts a new session, so its task in flight goes to another.
+  for (uint32_t id : joined.retired) {
+    loop_->OnWorkerLost(id);
+    pool_eval_->OnWorkerLost(id);
+    spdlog::info("worker {} retired: its connection said hello as another peer", id);
+  }
+  WorkerRecord& w = *joined.record;
+  if (joined.rejoined) {
+    loop_->OnWorkerLost(w.id);
+    pool_eval_->OnWorkerLost(w.id);
+  }
   wire::Envelope envelope;
   auto* welcome = envelope.mutable_welcome();
   welcome->set_worker_id(w.id);
@@ -205,9 +218,13 @@ void LearnerServer::OnHello(const std::string& identity, const wire::Hello& hell
   welcome->set_heartbeat_interval_ms(config_.cluster.heartbeat_interval_ms);
   welcome->set_heartbeat_liveness(config_.cluster.heartbeat_liveness);
   dispatcher_->SendTo(identity, EncodeEnvelope(envelope));
-  spdlog::info("worker {} joined: {} pid {} role {} envs {} env offset {} at version {}{}{}", w.id,
+  spdlog::info("worker {} {}: {} pid {} role {} envs {} env offset {} at version {}{}{}", w.id,
+               joined.rejoined ? fmt::format("said hello again ({} in all; record kept{})",
+                                             w.hellos, w.lagging ? ", lagging" : "")
+                               : std::string("joined"),
                w.host, w.pid, RoleName(w.role), envs, w.env_offset, session_.version(),
                key.empty() ? "" : " key ", key);
+  return Status::Ok();
 }
 
 void LearnerServer::OnEvalJob(const std::string& identity, const wire::EvalJob& job) {
@@ -226,8 +243,8 @@ void LearnerServer::OnWeightsRequest(const std::string& identity) {
   dispatcher_->SendTo(identity, SharedMessage(loop_->weights_message()));
 }
 
-Status LearnerServer::OnTaskResult(const WorkerRecord& member, const wire::TaskResult& result) {
-  return pool_eval_->OnTaskResult(member.id, result);
+Status LearnerServer::OnTaskResult(WorkerRecord& member, const wire::TaskResult& result) {
+  return pool_eval_->OnTaskResult(member, result);
 }
 
 void LearnerServer::HandleStatus() {
@@ -255,6 +272,9 @@ wire::StatusReport LearnerServer::StatusMessage() const {
   in.registry = &registry_;
   in.security = &security_;
   in.bad_messages = dispatcher_->bad_messages();
+  in.bad_peers = &dispatcher_->bad_peers();
+  in.eval_jobs_held = static_cast<uint32_t>(pool_eval_->client_jobs());
+  in.eval_jobs_refused = pool_eval_->jobs_refused();
   in.steps_per_sec = loop_->steps_per_sec();
   in.iteration_us = &loop_->iteration_us();
   in.stragglers_preempted = loop_->stragglers_preempted();

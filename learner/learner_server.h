@@ -65,13 +65,13 @@ class LearnerServer : private ControlHandlers {
   void DropSilentWorkers();
 
   // ControlHandlers: what the control dispatcher hands on.
-  void OnHello(const std::string& identity, const wire::Hello& hello,
-               const std::string& key) override;
+  Status OnHello(const std::string& identity, const wire::Hello& hello,
+                 const std::string& key) override;
   void OnEvalJob(const std::string& identity, const wire::EvalJob& job) override;
   RolloutShape ExpectedRollout(const WorkerRecord& member) const override;
   void OnRollout(WorkerRecord& member, wire::Rollout&& rollout) override;
   void OnWeightsRequest(const std::string& identity) override;
-  Status OnTaskResult(const WorkerRecord& member, const wire::TaskResult& result) override;
+  Status OnTaskResult(WorkerRecord& member, const wire::TaskResult& result) override;
 
   Config config_;
   TrainingSession session_;

@@ -59,11 +59,9 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
         break;
       }
   }
+  if (error.empty()) error = BoundRefusal(client, static_cast<size_t>(job.route_ids_size()));
   if (!error.empty()) {
-    wire::Envelope reply;
-    reply.mutable_eval_job_result()->set_error(error);
-    send_(client, reply);
-    spdlog::warn("evaluation job refused: {}", error);
+    Refuse(client, error);
     return;
   }
   EvalJobSpec spec;
@@ -76,15 +74,78 @@ void PoolEvaluation::OnJobRequest(const std::string& client, const wire::EvalJob
   spec.client = client;
   const size_t routes = spec.route_ids.size();
   const uint64_t id = scheduler_.Submit(std::move(spec), now_s);
+  client_jobs_[id] = {client, routes, now_s + config_.eval.job_deadline_s};
+  ++jobs_by_client_[client];
+  client_routes_ += routes;
   spdlog::info("evaluation job {}: {} on {} {} routes", id, job.agent(), routes, job.route_set());
 }
 
-Status PoolEvaluation::OnTaskResult(uint32_t worker_id, const wire::TaskResult& result) {
-  if ((result.job_id() & kBesideTag) == 0) return scheduler_.OnResult(worker_id, result);
+void PoolEvaluation::Refuse(const std::string& client, const std::string& error) {
+  wire::Envelope reply;
+  reply.mutable_eval_job_result()->set_error(error);
+  send_(client, reply);
+  if (jobs_refused_++ == 0 || jobs_refused_ % 1000 == 0)  // a flood logs a line per 1000
+    spdlog::warn("evaluation job refused ({} so far): {}", jobs_refused_, error);
+}
+
+std::string PoolEvaluation::BoundRefusal(const std::string& client, size_t routes) const {
+  const auto& e = config_.eval;
+  auto mine = jobs_by_client_.find(client);
+  if (mine != jobs_by_client_.end() && mine->second >= e.max_jobs_per_client)
+    return "this client has " + std::to_string(mine->second) +
+           " jobs unfinished (eval.max_jobs_per_client " + std::to_string(e.max_jobs_per_client) +
+           "): send the next one when one has ended";
+  if (client_jobs_.size() >= static_cast<size_t>(e.max_queued_jobs))
+    return "the learner holds " + std::to_string(client_jobs_.size()) +
+           " jobs (eval.max_queued_jobs " + std::to_string(e.max_queued_jobs) + "): try later";
+  if (client_routes_ + routes > static_cast<size_t>(e.max_queued_routes))
+    return "the job's " + std::to_string(routes) + " routes and the " +
+           std::to_string(client_routes_) + " queued exceed eval.max_queued_routes " +
+           std::to_string(e.max_queued_routes);
+  return "";
+}
+
+void PoolEvaluation::ForgetClientJob(uint64_t job_id) {
+  auto it = client_jobs_.find(job_id);
+  if (it == client_jobs_.end()) return;
+  client_routes_ -= it->second.routes;
+  auto mine = jobs_by_client_.find(it->second.client);
+  if (mine != jobs_by_client_.end() && --mine->second <= 0) jobs_by_client_.erase(mine);
+  client_jobs_.erase(it);
+}
+
+void PoolEvaluation::NoteLate(WorkerRegistry& registry,
+                              const std::vector<EvalScheduler::LateTask>& late, uint64_t tag) {
+  for (const auto& t : late) {
+    WorkerRecord* w = registry.Find(t.worker_id);
+    if (!w) continue;
+    ++w->tasks_expired;
+    if (w->task_lagging) continue;
+    w->task_lagging = true;
+    w->late_job_id = tag | t.job_id;
+    w->late_task_id = t.task_id;
+    spdlog::warn(
+        "worker {} lagging for tasks: task {} of job {} not answered within its deadline; it "
+        "went to another worker, and this one gets no task until it answers",
+        t.worker_id, t.task_id, t.job_id);
+  }
+}
+
+Status PoolEvaluation::OnTaskResult(WorkerRecord& worker, const wire::TaskResult& result) {
+  if (worker.task_lagging && result.job_id() == worker.late_job_id &&
+      result.task_id() == worker.late_task_id) {
+    worker.task_lagging = false;  // it answered its late task: it may take tasks again
+    spdlog::info("worker {} answered its late task: it takes tasks again", worker.id);
+  }
+  if (auto older = older_beside_.find(worker.id); older != older_beside_.end() &&
+                                                  older->second.task.job_id == result.job_id() &&
+                                                  older->second.task.task_id == result.task_id())
+    older_beside_.erase(older);  // an earlier check's task, answered: no longer busy
+  if ((result.job_id() & kBesideTag) == 0) return scheduler_.OnResult(worker.id, result);
   if ((result.job_id() & ~uint64_t{0xffffffff}) != BesideTag()) return Status::Ok();  // older
   wire::TaskResult untagged = result;
   untagged.set_job_id(result.job_id() & 0xffffffff);
-  return beside_.OnResult(worker_id, untagged);
+  return beside_.OnResult(worker.id, untagged);
 }
 
 void PoolEvaluation::OnIteration(int64_t iteration) {
@@ -117,12 +178,17 @@ bool PoolEvaluation::StartIfDue(const wire::Weights& weights, WorkerRegistry& re
   std::iota(spec.route_ids.begin(), spec.route_ids.end(), 0);
   spec.weights = weights;
   if (eval_workers > 0) {
-    periodic_job_ = scheduler_.Submit(std::move(spec), now_s);
+    periodic_job_ = scheduler_.Submit(std::move(spec), now_s, /*ahead=*/true);
     return true;
   }
   // A few tasks per worker: a worker with more idle time (its envs finish sooner) takes more.
   const int routes = static_cast<int>(spec.route_ids.size());
-  beside_ = EvalScheduler(std::max(kRoutesPerTask, (routes + 4 * trainers - 1) / (4 * trainers)));
+  for (EvalScheduler::HeldTask held : beside_.InFlight()) {  // the last check's silent holders
+    held.task.job_id |= BesideTag();
+    older_beside_[held.task.worker_id] = held;
+  }
+  beside_ = EvalScheduler(std::max(kRoutesPerTask, (routes + 4 * trainers - 1) / (4 * trainers)),
+                          config_.eval.background_task_timeout_s, config_.eval.max_task_attempts);
   beside_generation_ = (beside_generation_ + 1) & 0x7fffffff;
   beside_job_ = beside_.Submit(std::move(spec), now_s);
   return true;
@@ -171,11 +237,27 @@ std::optional<double> PoolEvaluation::TakeLocalResult(bool wait) {
 
 std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool training, double now_s) {
   std::optional<double> periodic = TakeLocalResult(/*wait=*/false);
+  for (auto it = client_jobs_.begin(); it != client_jobs_.end(); ++it)
+    if (now_s >= it->second.deadline_s)  // finished below, with the error as its reply
+      (void)scheduler_.Fail(it->first, "not finished within eval.job_deadline_s (" +
+                                           fmt::format("{:.0f}", config_.eval.job_deadline_s) +
+                                           " s): dropped");
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
-    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL) && !beside_.busy(id))
+    if (w.alive && w.ready && !w.task_lagging && (!training || w.role == wire::ROLE_EVAL) &&
+        !beside_.busy(id))
       eligible.push_back(id);
-  scheduler_.Expire(now_s);
+  NoteLate(registry, scheduler_.Expire(now_s), 0);
+  std::vector<EvalScheduler::LateTask> older_late;
+  for (auto it = older_beside_.begin(); it != older_beside_.end();) {
+    if (now_s < it->second.deadline_s) {
+      ++it;
+      continue;
+    }
+    older_late.push_back(it->second.task);  // job id tagged already
+    it = older_beside_.erase(it);
+  }
+  NoteLate(registry, older_late, 0);
   for (auto& [worker_id, task] : scheduler_.Assign(eligible, now_s)) {
     wire::Envelope envelope;
     *envelope.mutable_task() = std::move(task);
@@ -184,9 +266,15 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
   if (beside_job_ != 0) {  // any live worker, training or not, may fly its tasks
     std::vector<uint32_t> all;
     for (const auto& [id, w] : registry.workers())
-      if (w.alive && w.ready && !scheduler_.busy(id)) all.push_back(id);
-    beside_.Expire(now_s);
-    for (auto& [worker_id, task] : beside_.Assign(all, now_s)) {
+      if (w.alive && w.ready && !w.task_lagging && !scheduler_.busy(id) && !older_beside_.count(id))
+        all.push_back(id);
+    NoteLate(registry, beside_.Expire(now_s), BesideTag());
+    auto tasks = beside_.Assign(all, now_s);
+    if (due_) {  // training waits for this check: fly what is in flight a second time
+      auto backups = beside_.AssignBackups(all, now_s);
+      for (auto& b : backups) tasks.push_back(std::move(b));
+    }
+    for (auto& [worker_id, task] : tasks) {
       wire::Envelope envelope;
       task.set_job_id(BesideTag() | task.job_id());
       task.set_background(true);
@@ -214,6 +302,7 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
     send_(p.client, progress);
   }
   for (FinishedEvalJob& job : scheduler_.TakeFinished()) {
+    ForgetClientJob(job.job_id);
     const double wall = now_s - job.started_s;
     if (job.job_id == periodic_job_) {
       periodic_job_ = 0;

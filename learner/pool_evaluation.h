@@ -10,11 +10,19 @@
 // No check is ever skipped: when the next one is due while the previous still flies,
 // training waits for it (pauses_training()), so every run checks the same iterations with
 // the same weights and chooses the same best.pb.
+// Every task has a deadline (eval.task_timeout_s; eval.background_task_timeout_s beside
+// training): a worker that lets one pass loses it to another and is lagging for tasks (no
+// task until it answers that one). While a check holds training up, its tasks still in flight
+// are flown a second time by an idle worker, so one silent holder costs one real flight.
+// Outside jobs are bounded (eval.max_jobs_per_client, max_queued_jobs, max_queued_routes): one
+// beyond a bound is refused at once with the reason; one not finished by eval.job_deadline_s
+// is dropped; the periodic check goes ahead of them in the queue.
 // Single-threaded apart from that thread (the learner's loop calls everything).
 #pragma once
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,15 +43,17 @@ class PoolEvaluation {
   PoolEvaluation(const Config& config, SendFn send);
   ~PoolEvaluation();  // waits for a local periodic evaluation still flying
 
-  // A client's job. Refused at once (an EvalJobResult with `error`) when malformed; a policy
-  // job without weights flies `current`.
+  // A client's job. Refused at once (an EvalJobResult with `error`) when malformed or beyond a
+  // bound; a policy job without weights flies `current`.
   void OnJobRequest(const std::string& client, const wire::EvalJob& job,
                     const wire::Weights& current, double now_s);
-  // Ok or what was wrong with the message.
-  Status OnTaskResult(uint32_t worker_id, const wire::TaskResult& result);
+  // Ok or what was wrong with the message (a result for a task `worker` does not hold, or
+  // that does not fit). Answering its late task ends `worker`'s lag for tasks.
+  Status OnTaskResult(WorkerRecord& worker, const wire::TaskResult& result);
   void OnWorkerLost(uint32_t worker_id) {
     scheduler_.OnWorkerLost(worker_id);
     beside_.OnWorkerLost(worker_id);
+    older_beside_.erase(worker_id);
   }
 
   // After iteration `iteration`: the periodic evaluation (eval.every_iters) is due when it
@@ -70,7 +80,24 @@ class PoolEvaluation {
   // has finished; with `wait`, waits for it (training is over: its best.pb must not come late).
   std::optional<double> TakeLocalResult(bool wait);
 
+  size_t client_jobs() const { return client_jobs_.size(); }
+  uint32_t jobs_refused() const { return jobs_refused_; }
+
  private:
+  // The deadline and bounds bookkeeping of one outside job (the scheduler holds the job).
+  struct ClientJob {
+    std::string client;
+    size_t routes = 0;
+    double deadline_s = 0.0;
+  };
+  // Why `client` may not queue a job of `routes` routes now, or "".
+  std::string BoundRefusal(const std::string& client, size_t routes) const;
+  void ForgetClientJob(uint64_t job_id);
+  // Marks the workers whose task ran late (tagged: the job id as sent) as lagging for tasks.
+  void NoteLate(WorkerRegistry& registry, const std::vector<EvalScheduler::LateTask>& late,
+                uint64_t tag);
+  void Refuse(const std::string& client, const std::string& error);
+
   bool StartLocal(const wire::Weights& weights);
   int PeriodicRouteCount() const;
 
@@ -88,10 +115,17 @@ class PoolEvaluation {
   uint64_t BesideTag() const { return kBesideTag | (uint64_t{beside_generation_} << 32); }
   EvalScheduler beside_{1};
   uint32_t beside_generation_ = 0;
+  // Tasks of earlier checks still held when the next check began, by worker (job ids tagged
+  // as sent): the worker stays busy until it answers or the deadline makes it lag for tasks.
+  std::map<uint32_t, EvalScheduler::HeldTask> older_beside_;
   uint64_t beside_job_ = 0;
   std::thread local_;  // the local periodic evaluation, when no eval worker
   std::atomic<bool> local_done_{false};
-  double local_success_ = 0.0;  // written by local_ before local_done_
+  double local_success_ = 0.0;                 // written by local_ before local_done_
+  std::map<uint64_t, ClientJob> client_jobs_;  // outside jobs not finished, by job id
+  std::map<std::string, int> jobs_by_client_;
+  size_t client_routes_ = 0;  // routes of client_jobs_ in all
+  uint32_t jobs_refused_ = 0;
 };
 
 }  // namespace dronerl

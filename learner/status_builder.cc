@@ -77,9 +77,23 @@ wire::StatusReport BuildStatusReport(const LearnerStatusInputs& in) {
     s->set_barriers_missed(w.barriers_missed_total);
     s->set_rss_mib(static_cast<double>(w.rss_kb) / 1024.0);
     s->set_preempted(w.preempted);
+    s->set_task_lagging(w.task_lagging);
+    s->set_tasks_expired(w.tasks_expired);
+    s->set_hellos(w.hellos);
     alive += w.alive;
   }
   report.set_workers_alive(alive);
+  if (in.bad_peers)
+    for (const auto& [routing_id, bad] : *in.bad_peers) {
+      auto* p = report.add_bad_peers();
+      p->set_peer(routing_id.empty() ? "(unknown)" : PeerName(routing_id));
+      p->set_worker_id(bad.worker_id);
+      p->set_count(static_cast<double>(bad.count));
+      p->set_last_reason(bad.last_reason);
+      p->set_last_ms_ago(static_cast<double>(in.now_ms - bad.last_ms));
+    }
+  report.set_eval_jobs_held(in.eval_jobs_held);
+  report.set_eval_jobs_refused(in.eval_jobs_refused);
   const LearnerSecurity& security = *in.security;
   const auto counts = security.counts();
   auto* out = report.mutable_security();

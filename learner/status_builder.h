@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/net/socket_security.h"
+#include "learner/control_dispatcher.h"
 #include "learner/training_session.h"
 #include "learner/worker_registry.h"
 #include "wire.pb.h"
@@ -31,6 +32,9 @@ struct LearnerStatusInputs {
   const WorkerRegistry* registry = nullptr;
   const LearnerSecurity* security = nullptr;
   uint32_t bad_messages = 0;
+  const std::map<std::string, BadPeerRecord>* bad_peers = nullptr;  // by routing id
+  uint32_t eval_jobs_held = 0;     // outside evaluation jobs queued or flying
+  uint32_t eval_jobs_refused = 0;  // in all
   double steps_per_sec = 0.0;
   const wire::IterationTimes* iteration_us = nullptr;  // the last window's means
   int64_t stragglers_preempted = 0;                    // Preempts sent, in all

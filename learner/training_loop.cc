@@ -71,7 +71,7 @@ void TrainingLoop::Advance() {
   const uint64_t version = session_.version();
   if (pool_eval_.pauses_training()) {  // a check is due while the previous one still flies:
     if (barrier_.is_open()) {          // hold the rollouts, but start the clock afterwards
-      barrier_.Open(version, registry_.LiveTrainerIds(), now);
+      barrier_.Open(version, BarrierMembers(registry_), now);
       barrier_opened_us_ = clock_.NowUs();
     }
     return;

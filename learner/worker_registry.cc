@@ -3,16 +3,65 @@
 
 namespace dronerl {
 
-WorkerRecord& WorkerRegistry::Join(const std::string& routing_id, const wire::Hello& hello,
-                                   int envs, int64_t now_ms) {
-  if (auto it = live_by_routing_id_.find(routing_id); it != live_by_routing_id_.end()) {
+namespace {
+
+// Who a hello says it is: its CURVE key, else its (host, pid); "" when it names neither.
+std::string IdentityOf(const wire::Hello& hello, const std::string& key) {
+  if (!key.empty()) return "key:" + key;
+  if (hello.pid() <= 0) return "";
+  return "pid:" + hello.host() + "/" + std::to_string(hello.pid());
+}
+
+}  // namespace
+
+WorkerRegistry::HelloResult WorkerRegistry::Hello(const std::string& routing_id,
+                                                  const wire::Hello& hello, int envs,
+                                                  const std::string& key, int64_t now_ms,
+                                                  int64_t min_interval_ms) {
+  HelloResult result;
+  const std::string identity = IdentityOf(hello, key);
+  WorkerRecord* existing = nullptr;
+  if (auto it = by_identity_.find(identity); !identity.empty() && it != by_identity_.end())
+    existing = Find(it->second);
+  if (existing && now_ms - existing->last_hello_ms < min_interval_ms) {
+    result.refusal = "hello " + std::to_string(now_ms - existing->last_hello_ms) +
+                     " ms after the last one of worker " + std::to_string(existing->id) +
+                     " (cluster.min_hello_interval_ms " + std::to_string(min_interval_ms) + ")";
+    return result;
+  }
+  if (auto it = live_by_routing_id_.find(routing_id);
+      it != live_by_routing_id_.end() && (!existing || it->second != existing->id)) {
     workers_[it->second].alive = false;
+    result.retired.push_back(it->second);
     live_by_routing_id_.erase(it);
+  }
+  if (existing) {
+    if (auto it = live_by_routing_id_.find(existing->routing_id);
+        it != live_by_routing_id_.end() && it->second == existing->id)
+      live_by_routing_id_.erase(it);
+    existing->routing_id = routing_id;
+    existing->key = key;
+    existing->role = hello.role();
+    existing->alive = true;
+    existing->ready = false;
+    existing->last_heard_ms = now_ms;
+    existing->last_hello_ms = now_ms;
+    ++existing->hellos;
+    if (existing->envs != envs) {  // other envs: other seeds, from a fresh offset
+      existing->envs = envs;
+      existing->env_offset = next_env_offset_;
+      next_env_offset_ += envs;
+    }
+    live_by_routing_id_[routing_id] = existing->id;
+    result.record = existing;
+    result.rejoined = true;
+    return result;
   }
   if (workers_.size() >= kMaxRecords) ForgetOldestDead();
   WorkerRecord record;
   record.id = next_id_++;
   record.routing_id = routing_id;
+  record.key = key;
   record.host = hello.host();
   record.pid = hello.pid();
   record.role = hello.role();
@@ -20,9 +69,13 @@ WorkerRecord& WorkerRegistry::Join(const std::string& routing_id, const wire::He
   record.env_offset = next_env_offset_;
   record.joined_ms = now_ms;
   record.last_heard_ms = now_ms;
+  record.last_hello_ms = now_ms;
+  record.hellos = 1;
   next_env_offset_ += envs;
   live_by_routing_id_[routing_id] = record.id;
-  return workers_[record.id] = std::move(record);
+  if (!identity.empty()) by_identity_[identity] = record.id;
+  result.record = &(workers_[record.id] = std::move(record));
+  return result;
 }
 
 WorkerRecord* WorkerRegistry::FindLive(const std::string& routing_id) {
@@ -62,6 +115,11 @@ int WorkerRegistry::live_count() const {
 void WorkerRegistry::ForgetOldestDead() {
   for (auto it = workers_.begin(); it != workers_.end(); ++it) {
     if (!it->second.alive) {
+      for (auto id = by_identity_.begin(); id != by_identity_.end(); ++id)
+        if (id->second == it->first) {
+          by_identity_.erase(id);
+          break;
+        }
       workers_.erase(it);
       return;
     }

@@ -80,6 +80,19 @@ struct EvalOptions {
   // routes (learner/eval_scheduler.h).
   double task_timeout_s = 120.0;
   int max_task_attempts = 3;
+  // The periodic check's tasks flown beside training (background tasks, 25 routes each at the
+  // default config) must answer within this, or they go to another worker and the silent one
+  // gets no task until it answers (lagging for tasks): a few times a task's measured flight.
+  double background_task_timeout_s = 10.0;
+  // Outside evaluation jobs the learner holds at once (learner/pool_evaluation.h), while
+  // training as while serving: per client (control-socket connection), in all, and their
+  // routes in all. A job beyond any of them is refused at once, naming the bound.
+  int max_jobs_per_client = 4;
+  int max_queued_jobs = 64;
+  int max_queued_routes = 100'000;
+  // A job not finished this long after it came in is dropped with an error (ROUTER tells no
+  // disconnect, so the deadline decides that its client is gone).
+  double job_deadline_s = 3600.0;
   // The policy agent's actions: false, the most probable one (greedy, as the paper's
   // evaluation); true, drawn from the actor's distribution, seeded per route (the same route
   // flies the same way). Every policy flight follows it: the periodic check behind best.pb,
@@ -94,6 +107,11 @@ struct EvalOptions {
     v.Field("routes_during_training", routes_during_training, Positive());
     v.Field("task_timeout_s", task_timeout_s, Positive());
     v.Field("max_task_attempts", max_task_attempts, InRange(1, 1000));
+    v.Field("background_task_timeout_s", background_task_timeout_s, Positive());
+    v.Field("max_jobs_per_client", max_jobs_per_client, InRange(1, 1'000'000));
+    v.Field("max_queued_jobs", max_queued_jobs, InRange(1, 1'000'000));
+    v.Field("max_queued_routes", max_queued_routes, InRange(1, 1'000'000'000));
+    v.Field("job_deadline_s", job_deadline_s, Positive());
     v.Field("sample_actions", sample_actions);
     v.Section("astar", astar);
   }

@@ -27,6 +27,9 @@ struct ClusterOptions {
   int heartbeat_interval_ms = 500;
   int heartbeat_liveness = 6;           // missed heartbeats before a peer is dropped
   int worker_start_timeout_ms = 60000;  // a welcomed worker's time to build its envs
+  // A peer's hellos (learner/worker_registry.h): one sooner than this after its last is
+  // refused (counted as a bad message), so re-hellos cannot churn its record.
+  int min_hello_interval_ms = 1000;
   int max_message_mb = 64;  // one message; the socket drops a peer sending over twice this
   int min_workers = 1;      // training workers that must have joined before iteration 1
   // After the stop criteria: keep serving evaluation jobs on every worker (state "serving")
@@ -64,6 +67,7 @@ struct ClusterOptions {
     v.Field("heartbeat_interval_ms", heartbeat_interval_ms, Positive());
     v.Field("heartbeat_liveness", heartbeat_liveness, Positive());
     v.Field("worker_start_timeout_ms", worker_start_timeout_ms, Positive());
+    v.Field("min_hello_interval_ms", min_hello_interval_ms, NonNegative());
     v.Field("max_message_mb", max_message_mb, InRange(1, 1024));
     v.Field("min_workers", min_workers, InRange(1, 4096));
     v.Field("serve_after_training", serve_after_training);

@@ -40,6 +40,20 @@ std::string EncodeEnvelope(wire::Envelope& envelope) {
   return envelope.SerializeAsString();
 }
 
+std::optional<wire::Envelope> ProtocolMismatchReject(const Status& decoded,
+                                                     const wire::Envelope& refused) {
+  if (decoded.code() != Status::Code::kMismatch) return std::nullopt;
+  const auto peer = static_cast<uint32_t>(refused.protocol_version());
+  wire::Envelope reject;
+  auto* body = reject.mutable_reject();
+  body->set_learner_protocol_version(wire::PROTOCOL_VERSION_CURRENT);
+  body->set_peer_protocol_version(peer);
+  body->set_reason("protocol version mismatch: this peer speaks " + std::to_string(peer) +
+                   ", this learner speaks " + std::to_string(wire::PROTOCOL_VERSION_CURRENT) +
+                   "; run programs of the same build");
+  return reject;
+}
+
 Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
                       const RolloutShape& expected_rollout, wire::Envelope* out) {
   if (Status bounds = CheckEnvelopeBounds(data, size, limits); !bounds.ok()) {
@@ -52,10 +66,13 @@ Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
   }
   if (out->protocol_version() != wire::PROTOCOL_VERSION_CURRENT) {
     const auto version = out->protocol_version();
+    // A Reject's reason reads the same in every version: pass on what the other side says.
+    const std::string says =
+        out->has_reject() ? "; the other side says: " + out->reject().reason() : "";
     out->Clear();
-    return Status::InvalidArgument("protocol version " + std::to_string(version) +
-                                   ", this build speaks " +
-                                   std::to_string(wire::PROTOCOL_VERSION_CURRENT));
+    out->set_protocol_version(version);  // for the caller's answer (ProtocolMismatchReject)
+    return Status::Mismatch("protocol version " + std::to_string(version) + ", this build speaks " +
+                            std::to_string(wire::PROTOCOL_VERSION_CURRENT) + says);
   }
   switch (out->body_case()) {
     case wire::Envelope::BODY_NOT_SET:

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -37,13 +38,21 @@ std::string EncodeEnvelope(wire::Envelope& envelope);
 // against `limits` and `expected_rollout` (CheckRollout): the learner passes the shape it
 // expects of the sender, so a rollout that decodes is one it can merge and train on as it is.
 // After an error in a body's own checks `out` holds the parsed envelope (body_case() names the
-// body refused); after any earlier error it is empty.
+// body refused); after a protocol mismatch it holds only the peer's protocol_version (see
+// ProtocolMismatchReject; the status's code is then kMismatch, and kInvalidArgument for every
+// other failure); after any earlier error it is empty.
 Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
                       const RolloutShape& expected_rollout, wire::Envelope* out);
 inline Status DecodeEnvelope(const void* data, size_t size, const WireLimits& limits,
                              wire::Envelope* out) {
   return DecodeEnvelope(data, size, limits, RolloutShape{}, out);
 }
+
+// After DecodeEnvelope refused an envelope for its protocol version (`decoded`, and what it
+// left in `refused`): the Reject that answers it, naming both versions; nothing after any other
+// failure.
+std::optional<wire::Envelope> ProtocolMismatchReject(const Status& decoded,
+                                                     const wire::Envelope& refused);
 
 // The structural checks of a wire rollout: dimensions within `limits` and `expected`, every
 // array length equal to what the dimensions declare, flags 0/1, truncation indices valid and

@@ -14,8 +14,12 @@ WorkerRegistry TwoTrainers() {
   WorkerRegistry registry;
   wire::Hello hello;
   hello.set_role(wire::ROLE_TRAIN);
-  registry.Join("real", hello, 2, 0).ready = true;    // id 1
-  registry.Join("silent", hello, 2, 0).ready = true;  // id 2
+  // Both have delivered before (members of the barrier): these tests are about lag.
+  for (const char* name : {"real", "silent"}) {  // ids 1 and 2
+    WorkerRecord& w = registry.Join(name, hello, 2, 0);
+    w.ready = true;
+    w.delivered = true;
+  }
   return registry;
 }
 

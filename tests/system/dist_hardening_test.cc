@@ -43,7 +43,7 @@ int LaggingPeers(const wire::StatusReport& s) {
   return n;
 }
 
-TEST(DistHardening, PeersThatNeverDeliverLeaveTheBarrierAndALaggingOneReenters) {
+TEST(DistHardening, PeersThatNeverDeliverAreNeverWaitedForAndOneEntersWithItsFirstRollout) {
   TempDir dir;
   LocalCluster cluster(dir.str());
   cluster.StartLearner(ConfigPath("smoke.yaml"), EndlessSets());  // barrier time-out 1 s
@@ -52,26 +52,26 @@ TEST(DistHardening, PeersThatNeverDeliverLeaveTheBarrierAndALaggingOneReenters) 
   const int n_steps = LoadConfig(ConfigPath("smoke.yaml")).a2c.n_steps;
   WirePeer silent(cluster.control(), PeerMode::kSilent, 2, n_steps);
   WirePeer rejected(cluster.control(), PeerMode::kRejected, 2, n_steps);
-  // Two barrier time-outs (max_missed_barriers = 2), then the barrier no longer waits.
-  ASSERT_TRUE(WaitFor([&] { return LaggingPeers(cluster.Status()) == 2; }, 10000))
+  ASSERT_TRUE(WaitFor([&] { return cluster.Status().workers_alive() == 3; }, 10000))
       << cluster.LearnerLog();
   const auto before = cluster.Status();
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const auto after = cluster.Status();
-  // Waiting on the peers would allow one iteration per 1 s time-out.
+  // A peer enters the barrier with its first accepted rollout: these never do, so the barrier
+  // never waits for them (waiting would allow one iteration per 1 s time-out).
   EXPECT_GT(after.iteration(), before.iteration() + 40)
       << "training crawls beside peers that never deliver";
   EXPECT_EQ(after.state(), "training");
   EXPECT_EQ(after.workers_alive(), 3u);
   for (const auto& w : after.workers()) {
     if (w.host() != "wire-peer") continue;
-    EXPECT_TRUE(w.lagging());
-    EXPECT_GE(w.missed_barriers(), 2u);
+    EXPECT_FALSE(w.lagging());
+    EXPECT_EQ(w.barriers_missed(), 0u);
   }
   EXPECT_GT(after.bad_messages(), 0u);  // the rejected peer's rollouts, counted and dropped
 
-  // The real worker freezes and is dropped; the silent peer, now the barrier's only member
-  // left, delivers a good rollout for the current version and re-enters the barrier.
+  // The real worker freezes and is dropped; the silent peer delivers a good rollout for the
+  // current version, which is accepted: it is a member from then on and training goes on.
   rejected.Stop();
   cluster.worker(real).Signal(SIGSTOP);
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().workers_alive() == 1; }, 5000));
@@ -82,11 +82,10 @@ TEST(DistHardening, PeersThatNeverDeliverLeaveTheBarrierAndALaggingOneReenters) 
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         const auto s = cluster.Status();
         const auto* peer = WorkerOnHost(s, "wire-peer");
-        return peer && !peer->lagging() && s.iteration() > iteration;
+        return peer && peer->env_steps() > 0 && s.iteration() > iteration;
       },
       15000))
       << cluster.LearnerLog();
-  EXPECT_NE(cluster.LearnerLog().find("re-enters the barrier"), std::string::npos);
   cluster.worker(real).Signal(SIGCONT);
 }
 

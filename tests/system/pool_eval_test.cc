@@ -326,8 +326,9 @@ TEST(EvalScheduler, ReportsProgressOfUnfinishedJobs) {
   EXPECT_EQ(progress[0].client, "client-1");
   EXPECT_EQ(progress[0].routes_done, 2u);
   EXPECT_EQ(progress[0].routes_total, 5u);
-  EXPECT_TRUE(scheduler.TakeProgress().empty());                              // nothing new
-  ASSERT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 1)).ok());  // a duplicate
+  EXPECT_TRUE(scheduler.TakeProgress().empty());  // nothing new
+  // Answered already: worker 1 holds the task no more, so a second answer is refused.
+  EXPECT_FALSE(scheduler.OnResult(1, ResultFor(assigned[0].second, 1)).ok());
   EXPECT_TRUE(scheduler.TakeProgress().empty());
   ASSERT_TRUE(scheduler.OnResult(2, ResultFor(assigned[1].second, 1)).ok());
   ASSERT_TRUE(scheduler.OnResult(3, ResultFor(assigned[2].second, 1)).ok());
@@ -351,14 +352,18 @@ TEST(EvalScheduler, EachRouteOnceThroughLossAndDuplicates) {
   EXPECT_EQ(again[0].second.task_id(), assigned[0].second.task_id());
   EXPECT_TRUE(scheduler.OnResult(2, ResultFor(assigned[1].second, 1)).ok());
   EXPECT_TRUE(scheduler.OnResult(3, ResultFor(again[0].second, 2)).ok());
-  // The lost worker answers late after all: ignored and counted, not double-counted.
-  EXPECT_TRUE(scheduler.OnResult(1, ResultFor(assigned[0].second, 4)).ok());
+  // The lost worker answers after all: it holds the task no more, so it is refused.
+  EXPECT_FALSE(scheduler.OnResult(1, ResultFor(assigned[0].second, 4)).ok());
   auto last = scheduler.Assign({1}, 0.0);
   ASSERT_EQ(last.size(), 1u);
   wire::TaskResult wrong = ResultFor(last[0].second, 1);
   wrong.mutable_results(0)->set_route_id(99);
   EXPECT_FALSE(scheduler.OnResult(1, wrong).ok());  // a route the task does not have
+  last = scheduler.Assign({1}, 0.0);                // tried again
+  ASSERT_EQ(last.size(), 1u);
   EXPECT_TRUE(scheduler.OnResult(1, ResultFor(last[0].second, 1)).ok());
+  // Worker 2 answers again a task it finished: refused, the route counted once.
+  EXPECT_FALSE(scheduler.OnResult(2, ResultFor(assigned[1].second, 4)).ok());
   const auto done = scheduler.TakeFinished();
   ASSERT_EQ(done.size(), 1u);
   EXPECT_EQ(done[0].job_id, job);
@@ -366,7 +371,7 @@ TEST(EvalScheduler, EachRouteOnceThroughLossAndDuplicates) {
   for (size_t i = 0; i < 7; ++i) EXPECT_EQ(done[0].results[i].route_id(), spec.route_ids[i]);
   EXPECT_EQ(done[0].results[0].outcome(), 2);  // from worker 3, not the late worker 1
   EXPECT_EQ(done[0].tasks_reassigned, 1u);
-  EXPECT_EQ(done[0].duplicates_ignored, 3u);
+  EXPECT_EQ(done[0].duplicates_ignored, 0u);  // non-holders are refused before counting
   EXPECT_TRUE(scheduler.idle());
 }
 
