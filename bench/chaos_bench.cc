@@ -27,6 +27,7 @@
 #include "common/base/json.h"
 #include "common/base/resident_memory.h"
 #include "common/rl/checkpoint.h"
+#include "common/wire/wire.h"
 
 namespace dronerl {
 namespace {
@@ -72,6 +73,22 @@ void SendOversized(const std::string& control, size_t bytes) {
   socket.connect(control);
   const std::string big(bytes, 'o');
   for (int i = 0; i < 3; ++i) (void)socket.send(zmq::buffer(big), zmq::send_flags::none);
+}
+
+// `jobs` one-route evaluation jobs on one connection, sent at once and never waited for (the
+// learner refuses those beyond eval.max_jobs_per_client; the rest end at their deadline).
+void SendEvalJobFlood(const std::string& control, int jobs) {
+  zmq::context_t context(1);
+  zmq::socket_t socket(context, zmq::socket_type::dealer);
+  socket.set(zmq::sockopt::linger, 500);
+  socket.set(zmq::sockopt::sndtimeo, 100);
+  socket.connect(control);
+  wire::Envelope job;
+  job.mutable_eval_job()->set_agent("policy");
+  job.mutable_eval_job()->set_route_set("train");
+  job.mutable_eval_job()->add_route_ids(0);
+  const std::string bytes = EncodeEnvelope(job);
+  for (int i = 0; i < jobs; ++i) (void)socket.send(zmq::buffer(bytes), zmq::send_flags::none);
 }
 
 }  // namespace
@@ -244,6 +261,20 @@ ChaosBenchResult RunChaosBench(const ChaosBenchOptions& o) {
             std::make_unique<WirePeer>(control, PeerMode::kRejected, 2, config.a2c.n_steps));
         ++r.rejected_peers;
         break;
+      case 8:
+        peers.push_back(
+            std::make_unique<WirePeer>(control, PeerMode::kTaskHoarder, 2, config.a2c.n_steps));
+        ++r.task_hoarders;
+        break;
+      case 9:
+        peers.push_back(std::make_unique<WirePeer>(control, PeerMode::kRehello, 2,
+                                                   config.a2c.n_steps, 12, 100, 4000, true));
+        ++r.rehello_peers;
+        break;
+      case 10:
+        SendEvalJobFlood(control, 2000);
+        ++r.eval_job_floods;
+        break;
       case 6: {  // kill -9 the learner (at most every 30 s), then --resume at once
         if (SecondsSince(last_learner_kill) < 30.0) continue;
         wire::StatusReport before;
@@ -335,7 +366,10 @@ std::string ToJson(const ChaosBenchResult& r) {
                          {"silent_peer", r.silent_peers},
                          {"rejected_peer", r.rejected_peers},
                          {"learner_kill9_resume", r.learner_kills},
-                         {"cut_link", r.cut_links}}},
+                         {"cut_link", r.cut_links},
+                         {"task_hoarder_peer", r.task_hoarders},
+                         {"rehello_peer", r.rehello_peers},
+                         {"eval_job_flood", r.eval_job_floods}}},
                        {"cut_link_unavailable", r.cut_links_unavailable},
                        {"linked_worker_reconnects", r.linked_worker_reconnects},
                        {"steps_per_sec_before", Fixed(r.steps_per_sec_before, 0)},

@@ -1,6 +1,8 @@
 // The chaos soak: a learner, three training workers and one eval worker with periodic
 // evaluation, and for `minutes` random faults every few seconds: kill -9 and SIGSTOP/SIGCONT
-// of workers; garbage, oversized, silent and always-rejected peers (bench/wire_peers.h);
+// of workers; garbage, oversized, silent and always-rejected peers, task hoarders (role "any",
+// never answering a task), peers that say hello again on a new connection every 4 s, and
+// floods of 2,000 one-route evaluation jobs (bench/wire_peers.h);
 // kill -9 of the learner followed by --resume on the same control port. Then a fault-free
 // recovery window. Cut links, where network namespaces can be made (root, iproute2): one
 // training worker sits behind a veth link (bench/netns_link.h) that is cut for 1.5-4 s, longer
@@ -28,13 +30,15 @@ struct ChaosBenchOptions {
 
 // The fault kinds, as the JSON's "faults" object names them.
 inline const std::vector<std::string> kChaosFaultNames = {
-    "worker_kill9", "worker_sigstop", "garbage_peer",         "oversized_peer",
-    "silent_peer",  "rejected_peer",  "learner_kill9_resume", "cut_link"};
+    "worker_kill9",      "worker_sigstop", "garbage_peer",         "oversized_peer",
+    "silent_peer",       "rejected_peer",  "learner_kill9_resume", "cut_link",
+    "task_hoarder_peer", "rehello_peer",   "eval_job_flood"};
 
 struct ChaosBenchResult {
   int faults_injected = 0;
   int worker_kills = 0, worker_stops = 0, garbage_peers = 0, oversized_peers = 0, silent_peers = 0,
-      rejected_peers = 0, learner_kills = 0, cut_links = 0;
+      rejected_peers = 0, learner_kills = 0, cut_links = 0, task_hoarders = 0, rehello_peers = 0,
+      eval_job_floods = 0;
   std::string cut_links_unavailable;  // why no link was cut; empty when they were
   int linked_worker_reconnects = 0;   // "learner silent" in the linked worker's log
   double steps_per_sec_before = 0;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <zmq.hpp>
 
 #include "common/rl/rollout.h"
@@ -40,13 +41,15 @@ wire::Envelope ValidRollout(int envs, int n_steps, int obs_size, uint64_t versio
 }  // namespace
 
 WirePeer::WirePeer(std::string control, PeerMode mode, int envs, int n_steps, int obs_size,
-                   int heartbeat_interval_ms)
+                   int heartbeat_interval_ms, int rehello_ms, bool reconnect)
     : control_(std::move(control)),
       mode_(mode),
       envs_(envs),
       n_steps_(n_steps),
       obs_size_(obs_size),
-      heartbeat_interval_ms_(heartbeat_interval_ms) {
+      heartbeat_interval_ms_(heartbeat_interval_ms),
+      rehello_ms_(rehello_ms),
+      reconnect_(reconnect) {
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -61,29 +64,44 @@ void WirePeer::Stop() {
 
 void WirePeer::Loop() {
   zmq::context_t context(1);
-  zmq::socket_t socket(context, zmq::socket_type::dealer);
-  socket.set(zmq::sockopt::linger, 0);
-  socket.set(zmq::sockopt::sndtimeo, 200);
-  socket.connect(control_);
+  std::optional<zmq::socket_t> socket;
+  auto connect = [&] {
+    socket.emplace(context, zmq::socket_type::dealer);
+    socket->set(zmq::sockopt::linger, 0);
+    socket->set(zmq::sockopt::sndtimeo, 200);
+    socket->connect(control_);
+  };
+  connect();
   auto send = [&](const std::string& bytes) {
-    if (socket.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) ++sent_;
+    if (socket->send(zmq::buffer(bytes), zmq::send_flags::dontwait)) ++sent_;
   };
   const bool eval = mode_ == PeerMode::kEvalSilent || mode_ == PeerMode::kEvalRefusing;
-  if (mode_ != PeerMode::kGarbage) {
-    wire::Envelope hello;
-    hello.mutable_hello()->set_host("wire-peer");
-    hello.mutable_hello()->set_pid(getpid());
-    hello.mutable_hello()->set_role(eval ? wire::ROLE_EVAL : wire::ROLE_TRAIN);
-    hello.mutable_hello()->set_envs(envs_);
-    send(Encode(hello));
-  }
+  const wire::Role role = eval                              ? wire::ROLE_EVAL
+                          : mode_ == PeerMode::kTaskHoarder ? wire::ROLE_ANY
+                                                            : wire::ROLE_TRAIN;
+  auto hello = [&] {
+    wire::Envelope envelope;
+    envelope.mutable_hello()->set_host("wire-peer");
+    envelope.mutable_hello()->set_pid(getpid());
+    envelope.mutable_hello()->set_role(role);
+    envelope.mutable_hello()->set_envs(envs_);
+    send(Encode(envelope));
+    ++hellos_;
+  };
+  if (mode_ != PeerMode::kGarbage) hello();
+  auto next_hello = Clock::now() + std::chrono::milliseconds(rehello_ms_);
   uint64_t rejected_for = 0;  // the last version a kRejected peer answered
   auto next_beat = Clock::now();
   while (!stop_.load()) {
-    zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
+    if (mode_ == PeerMode::kRehello && Clock::now() >= next_hello) {
+      next_hello = Clock::now() + std::chrono::milliseconds(rehello_ms_);
+      if (reconnect_) connect();
+      hello();
+    }
+    zmq::pollitem_t item{socket->handle(), 0, ZMQ_POLLIN, 0};
     zmq::poll(&item, 1, std::chrono::milliseconds(20));
     zmq::message_t frame;
-    while (socket.recv(frame, zmq::recv_flags::dontwait)) {
+    while (socket->recv(frame, zmq::recv_flags::dontwait)) {
       wire::Envelope message;
       if (!message.ParseFromArray(frame.data(), static_cast<int>(frame.size()))) continue;
       if (message.has_welcome()) {
@@ -92,13 +110,8 @@ void WirePeer::Loop() {
       }
       if (message.has_heartbeat())
         learner_version_ = std::max(learner_version_.load(), message.heartbeat().policy_version());
-      if (message.has_reject() && mode_ != PeerMode::kGarbage) {  // forgotten: hello again
-        wire::Envelope hello;
-        hello.mutable_hello()->set_host("wire-peer");
-        hello.mutable_hello()->set_role(eval ? wire::ROLE_EVAL : wire::ROLE_TRAIN);
-        hello.mutable_hello()->set_envs(envs_);
-        send(Encode(hello));
-      }
+      if (message.has_reject()) ++rejects_;
+      if (message.has_reject() && mode_ != PeerMode::kGarbage) hello();  // forgotten: again
       if (message.has_task()) {
         ++tasks_;
         if (mode_ == PeerMode::kEvalRefusing) {

@@ -1,5 +1,5 @@
-// `dronerl bench scaling|cluster|learner-capacity|silent-peer|chaos`: the distributed system's
-// benchmarks (bench/), as children of `dronerl bench`. Each prints one JSON object.
+// `dronerl bench scaling|cluster|learner-capacity|silent-peer|outside-peers|chaos`: the distributed
+// system's benchmarks (bench/), as children of `dronerl bench`. Each prints one JSON object.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -8,6 +8,7 @@
 #include "bench/chaos_bench.h"
 #include "bench/cluster_bench.h"
 #include "bench/learner_capacity_bench.h"
+#include "bench/outside_peers_bench.h"
 #include "bench/scaling_bench.h"
 #include "bench/silent_peer_bench.h"
 #include "tools/commands.h"
@@ -112,6 +113,28 @@ void AddDistBenchCommands(CLI::App& bench, int* exit_code) {
     cmd->add_flag("--json", *json, "print JSON (the only format)");
     cmd->callback([=] {
       std::cout << ToJson(RunSilentPeerBench(*o)) << std::endl;
+      *exit_code = 0;
+    });
+  }
+  {
+    auto* cmd = bench.add_subcommand(
+        "outside-peers",
+        "a learner + one worker, without and beside one of issue 25's outside probes");
+    auto o = std::make_shared<OutsidePeersBenchOptions>();
+    auto json = std::make_shared<bool>(false);
+    o->config_path = "configs/default.yaml";
+    cmd->add_option("--config", o->config_path, "YAML config file");
+    cmd->add_option("--set", o->sets, "override a field: section.key=value (repeatable)");
+    cmd->add_option("--probe", o->probe, "eval-flood, task-hoarder, rehello or rehello-reconnect");
+    cmd->add_option("--seconds", o->seconds, "measured seconds after the peer joins")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--window", o->window_s, "seconds per measured window")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--envs", o->envs, "the real worker's envs (default train.num_envs)")
+        ->check(CLI::Range(0, 4096));
+    cmd->add_flag("--json", *json, "print JSON (the only format)");
+    cmd->callback([=] {
+      std::cout << ToJson(RunOutsidePeersBench(*o)) << std::endl;
       *exit_code = 0;
     });
   }
