@@ -79,10 +79,14 @@ void WirePeer::Loop() {
   const wire::Role role = eval                              ? wire::ROLE_EVAL
                           : mode_ == PeerMode::kTaskHoarder ? wire::ROLE_ANY
                                                             : wire::ROLE_TRAIN;
+  // A pid of its own per peer (the learner tells peers apart by host and pid): this process's
+  // with the peer's number beside it, the same for every hello of this peer.
+  static std::atomic<int> peers{0};
+  const int pid = (getpid() % 100000) * 1000 + peers.fetch_add(1) % 1000;
   auto hello = [&] {
     wire::Envelope envelope;
     envelope.mutable_hello()->set_host("wire-peer");
-    envelope.mutable_hello()->set_pid(getpid());
+    envelope.mutable_hello()->set_pid(pid);
     envelope.mutable_hello()->set_role(role);
     envelope.mutable_hello()->set_envs(envs_);
     send(Encode(envelope));

@@ -113,14 +113,16 @@ TEST(DistFault, StoppedWorkerIsDroppedThenRejoinsWhenContinued) {
       WaitFor([&] { return cluster.Status().iteration() > stopped.iteration() + 20; }, 10000))
       << "training stalled behind a stopped worker";
   cluster.worker(frozen).Signal(SIGCONT);
-  // The learner forgot it; it is told so, says hello again and trains under a new id.
+  // The learner dropped it; it is told so, says hello again and trains under its own record
+  // (same host and pid: the same id, env offset and counts, live again).
   ASSERT_TRUE(WaitFor([&] { return cluster.Status().workers_alive() == 2; }, 10000));
   const auto rejoined = cluster.Status();
-  ASSERT_EQ(rejoined.workers_size(), 3);
+  ASSERT_EQ(rejoined.workers_size(), 2);
   const int pid = cluster.worker(frozen).pid();
-  int dropped_records = 0;
-  for (const auto& w : rejoined.workers()) dropped_records += w.pid() == pid && !w.alive();
-  EXPECT_EQ(dropped_records, 1);
+  int records = 0;
+  for (const auto& w : rejoined.workers())
+    records += w.pid() == pid && w.alive() && w.hellos() == 2;
+  EXPECT_EQ(records, 1);
   EXPECT_TRUE(WaitFor(
       [&] {
         const auto now = cluster.Status();
