@@ -1,5 +1,5 @@
-// RunOutsidePeersBench: one learner run; a window without the peer, the peer's windows, a
-// window without it again, with the status polled every 50 ms throughout the peer's.
+// RunOutsidePeersBench: one learner run; windows without and with the peer in turn, the status
+// polled every 50 ms throughout.
 #include "bench/outside_peers_bench.h"
 
 #include <algorithm>
@@ -115,41 +115,43 @@ OutsidePeersBenchResult RunOutsidePeersBench(const OutsidePeersBenchOptions& o) 
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   r.load_before = LoadAverage();
-  double rss_before = StatusOrThrow(learner.status).rss_mib();
-  r.iterations_per_s_before = Window(learner.status, o.window_s, nullptr, nullptr);
-  rss_before = std::max(rss_before, StatusOrThrow(learner.status).rss_mib());
-
+  const double rss_before = StatusOrThrow(learner.status).rss_mib();
   std::unique_ptr<WirePeer> peer;
   std::unique_ptr<EvalFlood> flood;
   const int beat = config.cluster.heartbeat_interval_ms;
-  if (o.probe == "eval-flood") flood = std::make_unique<EvalFlood>(learner.control);
-  if (o.probe == "task-hoarder")
-    peer = std::make_unique<WirePeer>(learner.control, PeerMode::kTaskHoarder, 2,
-                                      config.a2c.n_steps, 12, beat);
-  if (o.probe == "rehello" || o.probe == "rehello-reconnect")
-    peer = std::make_unique<WirePeer>(learner.control, PeerMode::kRehello, 2, config.a2c.n_steps,
-                                      12, beat, 4000, o.probe == "rehello-reconnect");
   std::vector<double> latencies;
   double rss_peak = rss_before;
-  for (double done = 0; done < o.seconds - 1e-9; done += o.window_s)
+  for (double with_s = 0; with_s < o.seconds - 1e-9; with_s += o.window_s) {
+    if (peer) peer->Pause(true);
+    r.iterations_per_s_without.push_back(Window(learner.status, o.window_s, nullptr, nullptr));
+    if (o.probe == "eval-flood") flood = std::make_unique<EvalFlood>(learner.control);
+    if (!peer && o.probe == "task-hoarder")
+      peer = std::make_unique<WirePeer>(learner.control, PeerMode::kTaskHoarder, 2,
+                                        config.a2c.n_steps, 12, beat);
+    if (!peer && (o.probe == "rehello" || o.probe == "rehello-reconnect"))
+      peer = std::make_unique<WirePeer>(learner.control, PeerMode::kRehello, 2, config.a2c.n_steps,
+                                        12, beat, 4000, o.probe == "rehello-reconnect");
+    if (peer) peer->Pause(false);
     r.iterations_per_s_with.push_back(
-        Window(learner.status, std::min(o.window_s, o.seconds - done), &latencies, &rss_peak,
+        Window(learner.status, std::min(o.window_s, o.seconds - with_s), &latencies, &rss_peak,
                flood ? std::function<void()>([&] { flood->Step(); }) : std::function<void()>()));
+    flood.reset();
+  }
   const wire::StatusReport last = StatusOrThrow(learner.status);
   r.records = last.workers_size();
   r.jobs_refused = last.eval_jobs_refused();
   for (const auto& w : last.workers())
     if (w.host() == "wire-peer") r.peer_tasks_expired = w.tasks_expired();
   peer.reset();
-  flood.reset();
-  r.iterations_per_s_after = Window(learner.status, o.window_s, nullptr, nullptr);
   r.load_after = LoadAverage();
   worker.Stop(2000);
   learner.process.Stop(5000);
-  double with = 0;
-  for (double w : r.iterations_per_s_with) with += w;
-  with /= std::max<size_t>(1, r.iterations_per_s_with.size());
-  r.ratio = with / (0.5 * (r.iterations_per_s_before + r.iterations_per_s_after));
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
+  r.ratio = mean(r.iterations_per_s_with) / mean(r.iterations_per_s_without);
   std::sort(latencies.begin(), latencies.end());
   if (!latencies.empty()) {
     r.status_ms_max = latencies.back();
@@ -160,14 +162,14 @@ OutsidePeersBenchResult RunOutsidePeersBench(const OutsidePeersBenchOptions& o) 
 }
 
 std::string ToJson(const OutsidePeersBenchResult& r) {
-  Json windows = Json::array();
-  for (double w : r.iterations_per_s_with) windows.push_back(Fixed(w, 1));
+  Json with = Json::array(), without = Json::array();
+  for (double w : r.iterations_per_s_with) with.push_back(Fixed(w, 1));
+  for (double w : r.iterations_per_s_without) without.push_back(Fixed(w, 1));
   return JsonLine(Json{{"bench", "outside-peers"},
                        {"build", std::string(BuildLine())},
                        {"probe", r.probe},
-                       {"iterations_per_s_before", Fixed(r.iterations_per_s_before, 1)},
-                       {"iterations_per_s_with", windows},
-                       {"iterations_per_s_after", Fixed(r.iterations_per_s_after, 1)},
+                       {"iterations_per_s_without", without},
+                       {"iterations_per_s_with", with},
                        {"ratio", Fixed(r.ratio, 3)},
                        {"status_ms_max", Fixed(r.status_ms_max, 1)},
                        {"status_ms_p99", Fixed(r.status_ms_p99, 1)},

@@ -1,8 +1,9 @@
 // The outside-peers benchmark: issue 25's probes 4-6 against a learner and one real training
-// worker, measured inside one run: training's rate in a window without the peer, then over
-// `seconds` (default 40) after the peer joins, in windows, then without it again; the ratio is
-// the peer's windows over the mean of the two windows without it, so the machine's load drift
-// between them is bracketed. Probes (bench/wire_peers.h):
+// worker, measured inside one run in alternating windows, without the peer and with it
+// (`seconds`, default 40, of windows with it after it first joins; between them it is paused,
+// or the flood holds off); the ratio is the mean rate of the windows with it over the mean of
+// those without, so the load of a shared machine falls on both alike. Probes
+// (bench/wire_peers.h):
 //   eval-flood         20,000 one-route EvalJobs on one connection (status answered, RSS kept);
 //   task-hoarder       role "any": takes the periodic check's tasks and never answers;
 //   rehello            a train peer that says hello every 4 s and never sends a rollout;
@@ -27,8 +28,7 @@ struct OutsidePeersBenchOptions {
 
 struct OutsidePeersBenchResult {
   std::string probe;
-  double iterations_per_s_before = 0, iterations_per_s_after = 0;  // without the peer
-  std::vector<double> iterations_per_s_with;                       // per window
+  std::vector<double> iterations_per_s_without, iterations_per_s_with;  // per window
   double ratio = 0;
   double status_ms_max = 0, status_ms_p99 = 0;  // every status query while the peer ran
   double rss_growth_mib = 0;                    // peak while the peer ran minus before

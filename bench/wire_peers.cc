@@ -97,6 +97,10 @@ void WirePeer::Loop() {
   uint64_t rejected_for = 0;  // the last version a kRejected peer answered
   auto next_beat = Clock::now();
   while (!stop_.load()) {
+    if (paused_.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
     if (mode_ == PeerMode::kRehello && Clock::now() >= next_hello) {
       next_hello = Clock::now() + std::chrono::milliseconds(rehello_ms_);
       if (reconnect_) connect();

@@ -44,6 +44,9 @@ class WirePeer {
   WirePeer& operator=(const WirePeer&) = delete;
 
   void Stop();
+  // While paused the peer sends nothing (and reads nothing); resumed, it goes on as before (a
+  // learner that dropped it meanwhile rejects its heartbeat, and it says hello again).
+  void Pause(bool paused) { paused_.store(paused); }
   bool welcomed() const { return worker_id_.load() != 0; }
   uint32_t worker_id() const { return worker_id_.load(); }
   // The newest policy version the learner told it (heartbeats, weights, welcome).
@@ -64,6 +67,7 @@ class WirePeer {
   bool reconnect_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> deliver_{false};
+  std::atomic<bool> paused_{false};
   std::atomic<uint32_t> worker_id_{0};
   std::atomic<uint64_t> learner_version_{0};
   std::atomic<int64_t> sent_{0};

@@ -114,6 +114,18 @@ void PoolEvaluation::ForgetClientJob(uint64_t job_id) {
   client_jobs_.erase(it);
 }
 
+std::vector<uint32_t> PoolEvaluation::WithoutTaskLaggards(const WorkerRegistry& registry,
+                                                          std::vector<uint32_t> ids) {
+  bool anyone_keeps_time = false;  // a live worker that is not lagging, busy or not
+  for (const auto& [id, w] : registry.workers())
+    anyone_keeps_time |= w.alive && w.ready && !w.task_lagging;
+  if (!anyone_keeps_time) return ids;  // every one lags: a slow worker beats no worker
+  std::vector<uint32_t> kept;
+  for (uint32_t id : ids)
+    if (!registry.workers().at(id).task_lagging) kept.push_back(id);
+  return kept;
+}
+
 void PoolEvaluation::NoteLate(WorkerRegistry& registry,
                               const std::vector<EvalScheduler::LateTask>& late, uint64_t tag) {
   for (const auto& t : late) {
@@ -244,9 +256,9 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
                                            " s): dropped");
   std::vector<uint32_t> eligible;
   for (const auto& [id, w] : registry.workers())
-    if (w.alive && w.ready && !w.task_lagging && (!training || w.role == wire::ROLE_EVAL) &&
-        !beside_.busy(id))
+    if (w.alive && w.ready && (!training || w.role == wire::ROLE_EVAL) && !beside_.busy(id))
       eligible.push_back(id);
+  eligible = WithoutTaskLaggards(registry, std::move(eligible));
   NoteLate(registry, scheduler_.Expire(now_s), 0);
   std::vector<EvalScheduler::LateTask> older_late;
   for (auto it = older_beside_.begin(); it != older_beside_.end();) {
@@ -266,8 +278,8 @@ std::optional<double> PoolEvaluation::Tick(WorkerRegistry& registry, bool traini
   if (beside_job_ != 0) {  // any live worker, training or not, may fly its tasks
     std::vector<uint32_t> all;
     for (const auto& [id, w] : registry.workers())
-      if (w.alive && w.ready && !w.task_lagging && !scheduler_.busy(id) && !older_beside_.count(id))
-        all.push_back(id);
+      if (w.alive && w.ready && !scheduler_.busy(id) && !older_beside_.count(id)) all.push_back(id);
+    all = WithoutTaskLaggards(registry, std::move(all));
     NoteLate(registry, beside_.Expire(now_s), BesideTag());
     auto tasks = beside_.Assign(all, now_s);
     if (due_) {  // training waits for this check: fly what is in flight a second time

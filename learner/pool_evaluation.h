@@ -12,11 +12,11 @@
 // the same weights and chooses the same best.pb.
 // Every task has a deadline (eval.task_timeout_s; eval.background_task_timeout_s beside
 // training): a worker that lets one pass loses it to another and is lagging for tasks (no
-// task until it answers that one). While a check holds training up, its tasks still in flight
-// are flown a second time by an idle worker, so one silent holder costs one real flight.
-// Outside jobs are bounded (eval.max_jobs_per_client, max_queued_jobs, max_queued_routes): one
-// beyond a bound is refused at once with the reason; one not finished by eval.job_deadline_s
-// is dropped; the periodic check goes ahead of them in the queue.
+// task until it answers that one, unless every eligible worker lags). While a check holds training
+// up, its tasks still in flight are flown a second time by an idle worker, so one silent holder
+// costs one real flight. Outside jobs are bounded (eval.max_jobs_per_client, max_queued_jobs,
+// max_queued_routes): one beyond a bound is refused at once with the reason; one not finished by
+// eval.job_deadline_s is dropped; the periodic check goes ahead of them in the queue.
 // Single-threaded apart from that thread (the learner's loop calls everything).
 #pragma once
 
@@ -97,6 +97,10 @@ class PoolEvaluation {
   void NoteLate(WorkerRegistry& registry, const std::vector<EvalScheduler::LateTask>& late,
                 uint64_t tag);
   void Refuse(const std::string& client, const std::string& error);
+  // `ids` without the workers lagging for tasks, unless every live worker lags (then all: a
+  // slow worker still flies the check, as the barrier waits for all when all lag).
+  static std::vector<uint32_t> WithoutTaskLaggards(const WorkerRegistry& registry,
+                                                   std::vector<uint32_t> ids);
 
   bool StartLocal(const wire::Weights& weights);
   int PeriodicRouteCount() const;

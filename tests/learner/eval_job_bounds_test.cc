@@ -164,6 +164,22 @@ TEST(EvalJobBounds, ASilentHolderOfABackgroundTaskLosesItAndLagsForTasks) {
   EXPECT_EQ(sent[0].to, "real");
 }
 
+TEST(EvalJobBounds, WhenEveryWorkerLagsForTasksTheyStillGetTheCheck) {
+  std::vector<Sent> sent;
+  PoolEvaluation pool(SmokeConfig({"eval.every_iters=10", "eval.routes_during_training=10",
+                                   "eval.background_task_timeout_s=5"}),
+                      [&](const std::string& to, wire::Envelope& e) {
+                        sent.push_back({to, e});
+                      });
+  WorkerRegistry registry;
+  Ready(registry, "slow", wire::ROLE_TRAIN).task_lagging = true;  // the only worker
+  pool.OnIteration(10);
+  ASSERT_TRUE(pool.StartIfDue(wire::Weights(), registry, 0.0));
+  (void)pool.Tick(registry, true, 0.0);
+  ASSERT_EQ(sent.size(), 1u) << "the check went to nobody";
+  EXPECT_EQ(sent[0].to, "slow");
+}
+
 TEST(EvalJobBounds, WhileTrainingWaitsForACheckItsTaskInFlightFliesASecondTime) {
   std::vector<Sent> sent;
   PoolEvaluation pool(SmokeConfig({"eval.every_iters=10", "eval.routes_during_training=10",
