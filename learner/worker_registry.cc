@@ -5,11 +5,12 @@ namespace dronerl {
 
 namespace {
 
-// Who a hello says it is: its CURVE key, else its (host, pid); "" when it names neither.
+// Who a hello says it is: its (host, pid), and with security its CURVE key as well (workers
+// may share one key, so the key alone names no process; with it, no other key can take the
+// record over); "" when it names no pid.
 std::string IdentityOf(const wire::Hello& hello, const std::string& key) {
-  if (!key.empty()) return "key:" + key;
   if (hello.pid() <= 0) return "";
-  return "pid:" + hello.host() + "/" + std::to_string(hello.pid());
+  return "key:" + key + " pid:" + hello.host() + "/" + std::to_string(hello.pid());
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // The learner's membership table: who is connected, in which role, with which envs, and who
 // has gone silent. Fed by the control socket's messages; read by the barrier and the status.
 // A peer's identity is stable: a repeated hello, on the same connection or a new one, keeps
-// its record (id, env offset, barrier and task lag) when it comes with the same CURVE key
-// (security on) or the same (host, pid) (security off; a hello without a pid is a new peer
-// every time), and is refused when it comes sooner than cluster.min_hello_interval_ms after
-// the last one.
+// its record (id, env offset, barrier and task lag) when it comes with the same (host, pid)
+// and, with security on, the same CURVE key (several workers may share a key, so the key
+// alone does not name a process; a hello without a pid is a new peer every time), and is
+// refused when it comes sooner than cluster.min_hello_interval_ms after the last one.
 // Single-threaded (the learner's loop owns it); time comes in as milliseconds from the caller.
 #pragma once
 
@@ -57,14 +57,14 @@ class WorkerRegistry {
   // What a hello did.
   struct HelloResult {
     WorkerRecord* record = nullptr;  // nullptr: refused (`refusal` says why)
-    bool rejoined = false;           // an existing record was kept (same key or host and pid)
+    bool rejoined = false;           // an existing record was kept (same host, pid and key)
     std::vector<uint32_t> retired;   // another member this connection held, retired now
     std::string refusal;
   };
   // A hello on `routing_id` with the authenticated `key` ("" without security). An earlier
-  // peer of the same identity keeps its record (its connection, role and envs updated; it is
-  // live again and not ready until it speaks; a new env offset only when its env count
-  // changed), unless its last hello was less than `min_interval_ms` ago. Otherwise a new
+  // peer of the same identity (host, pid and key) keeps its record (its connection, role and envs
+  // updated; it is live again and not ready until it speaks; a new env offset only when its env
+  // count changed), unless its last hello was less than `min_interval_ms` ago. Otherwise a new
   // member: ids and env offsets are handed out in join order and never reused, so every env
   // in a run has its own seed. Another live member on the same connection is retired.
   HelloResult Hello(const std::string& routing_id, const wire::Hello& hello, int envs,
@@ -95,7 +95,7 @@ class WorkerRegistry {
 
   std::map<uint32_t, WorkerRecord> workers_;  // by id, dead ones kept for the status
   std::map<std::string, uint32_t> live_by_routing_id_;
-  std::map<std::string, uint32_t> by_identity_;  // "key:K" or "pid:HOST/PID" -> id
+  std::map<std::string, uint32_t> by_identity_;  // "key:K pid:HOST/PID" -> id
   uint32_t next_id_ = 1;
   int64_t next_env_offset_ = 0;
   static constexpr size_t kMaxRecords = 256;  // dead members beyond this are forgotten

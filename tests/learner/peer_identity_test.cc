@@ -56,11 +56,16 @@ TEST(PeerIdentity, AnotherPidOrKeyIsAnotherPeerAndItsConnectionRetiresTheOld) {
   EXPECT_NE(b.record->id, a);
   EXPECT_EQ(b.retired, std::vector<uint32_t>{a});
   EXPECT_FALSE(registry.Find(a)->alive);
-  // With security on the key decides, whatever host and pid the hello claims.
+  // With security on, the key is part of the identity: the same process with its key keeps
+  // its record; another key cannot take it over; workers sharing a key stay apart.
   auto k1 = registry.Hello("c1", HelloFrom("x", 1), 2, "KEY-A", 20, 0);
-  auto k2 = registry.Hello("c2", HelloFrom("y", 2), 2, "KEY-A", 30, 0);
+  auto k2 = registry.Hello("c2", HelloFrom("x", 1), 2, "KEY-A", 30, 0);
   EXPECT_EQ(k1.record->id, k2.record->id);
   EXPECT_TRUE(k2.rejoined);
+  auto other_key = registry.Hello("c3", HelloFrom("x", 1), 2, "KEY-B", 40, 0);
+  EXPECT_NE(other_key.record->id, k1.record->id);
+  auto shared_key = registry.Hello("c4", HelloFrom("x", 2), 2, "KEY-A", 50, 0);
+  EXPECT_NE(shared_key.record->id, k1.record->id);
 }
 
 TEST(PeerIdentity, HellosSoonerThanTheMinimumIntervalAreRefused) {
