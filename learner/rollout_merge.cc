@@ -51,7 +51,7 @@ void MergeRollouts(std::span<const wire::Rollout* const> parts, Rollout* out) {
   out->last_obs.clear();
   out->last_obs.reserve(static_cast<size_t>(total_envs) * obs);
   out->episodes.clear();
-  out->state_size = first.initial_state_size() / first.num_envs();
+  out->state_size = first.num_envs() > 0 ? first.initial_state_size() / first.num_envs() : 0;
   out->initial_state.clear();
 
   std::vector<size_t> next_cut(parts.size(), 0);  // per part: first truncation not yet copied

@@ -232,7 +232,7 @@ void RolloutFromWire(const wire::Rollout& r, Rollout* out) {
   out->last_obs.assign(r.last_obs().begin(), r.last_obs().end());
   out->truncated_index.assign(r.truncated_index().begin(), r.truncated_index().end());
   out->truncated_obs.assign(r.truncated_obs().begin(), r.truncated_obs().end());
-  out->state_size = r.initial_state().size() / r.num_envs();
+  out->state_size = r.num_envs() > 0 ? r.initial_state().size() / r.num_envs() : 0;
   out->initial_state.assign(r.initial_state().begin(), r.initial_state().end());
   out->episodes.clear();
   out->episodes.reserve(r.episodes().size());

@@ -13,6 +13,7 @@ usage: dashboard_browser_test.py SOURCE_DIR BIN_DIR SHOT_PATH"""
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -45,10 +46,16 @@ def read_endpoints(run_dir):
         return None
 
 
-def fake_hello(control_endpoint):
-    """Sends one hello (proto/wire.proto Envelope{protocol_version 2, hello{host, pid, role
-    eval, envs 1}}, encoded by hand) from a DEALER socket; the fake never heartbeats, so the
-    learner drops it after heartbeat_liveness intervals. Returns the socket (keep it open)."""
+def protocol_version(source_dir):
+    """PROTOCOL_VERSION_CURRENT as proto/wire.proto declares it."""
+    text = open(os.path.join(source_dir, "proto", "wire.proto")).read()
+    return int(re.search(r"PROTOCOL_VERSION_CURRENT\s*=\s*(\d+);", text).group(1))
+
+
+def fake_hello(control_endpoint, version):
+    """Sends one hello (proto/wire.proto Envelope{protocol_version, hello{host, pid, role eval,
+    envs 1}}, encoded by hand) from a DEALER socket; the fake never heartbeats, so the learner
+    drops it after heartbeat_liveness intervals. Returns the socket (keep it open)."""
     import zmq  # python3-zmq, from deploy/install-deps.sh
 
     def varint(n):
@@ -62,7 +69,7 @@ def fake_hello(control_endpoint):
 
     host = PLANTED_HOST.encode()
     hello = b"\x0a" + varint(len(host)) + host + b"\x10" + varint(os.getpid()) + b"\x18\x02\x20\x01"
-    envelope = b"\x08\x02" + b"\x12" + varint(len(hello)) + hello
+    envelope = b"\x08" + varint(version) + b"\x12" + varint(len(hello)) + hello
     s = zmq.Context.instance().socket(zmq.DEALER)
     s.setsockopt(zmq.LINGER, 0)
     s.connect(control_endpoint)
@@ -123,7 +130,7 @@ def main():
             stdout=subprocess.DEVNULL, stderr=open(os.path.join(scratch, f"worker{i}.log"), "w"))
             for i in range(2)]
         procs += workers
-        fake = fake_hello(endpoints["control"])
+        fake = fake_hello(endpoints["control"], protocol_version(source_dir))
         base = endpoints["metrics"].rsplit("/", 1)[0]
         # The browser opens what `dronerl status --open` prints.
         opened = subprocess.run([os.path.join(bin_dir, "dronerl"), "status", "--run-dir", run_dir,
