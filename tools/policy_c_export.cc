@@ -91,7 +91,8 @@ void NormaliseInto(bool norm, std::ostringstream& c) {
   }
 }
 
-// The check every entry point makes first: a NaN or infinite observation is an error, not an action.
+// The check every entry point makes first: a NaN or infinite observation is an error, not an
+// action.
 constexpr const char* kObsFinite =
     "/* 0 when every observation float is finite, else -1. */\n"
     "static int dronerl_obs_finite(const float *obs) {\n  int i;\n"
