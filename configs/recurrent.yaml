@@ -5,7 +5,9 @@
 # One seed at the default budget (20M env steps, 2026-12-18, docs/results/recurrent-policy.md):
 # 80.0 % on the default town and 74.5 % pooled, 63.7 % worst, on held-out towns
 # 1000000-1000009, against 78.8 / 72.3 / 61.4 for asymmetric.yaml (three seeds) and
-# 73.5 / 70.4 / 57.8 for default.yaml. Its flights are slower (38 s mean against A*'s 21 s).
+# 73.5 / 70.4 / 57.8 for default.yaml. Its flights are slower (38 s mean against A*'s 21 s);
+# at twice the budget (--set train.total_env_steps=40000000) the last checkpoint reached 80.7 %
+# and 76.2 / 65.3 on held-out towns, flying in 26.5 s.
 # Trains on town 1 only.
 env:
   kind: drone
