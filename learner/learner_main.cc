@@ -10,7 +10,9 @@
 #include "common/base/stop_signal.h"
 #include "learner/learner_server.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"dronerl-learner: the synchronous A2C learner that workers connect to"};
   app.set_version_flag("--version", std::string(dronerl::BuildLine()),
                        "print the commit and build flags of this program, then exit");
@@ -36,4 +38,18 @@ int main(int argc, char** argv) {
     spdlog::error("learner failed: {}", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+// CLI11's set-up can throw before Run's own handlers: nothing escapes main.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    spdlog::error("learner failed: {}", e.what());
+  } catch (...) {
+    spdlog::error("learner failed: unknown error");
+  }
+  return 1;
 }

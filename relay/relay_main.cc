@@ -14,7 +14,9 @@
 #include "common/base/stop_signal.h"
 #include "relay/weights_relay.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"dronerl-relay: republishes a dronerl learner's weights to the workers of a host"};
   app.set_version_flag("--version", std::string(dronerl::BuildLine()),
                        "print the commit and build flags of this program, then exit");
@@ -72,4 +74,18 @@ int main(int argc, char** argv) {
     spdlog::error("relay failed: {}", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+// CLI11's set-up can throw before Run's own handlers: nothing escapes main.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    spdlog::error("relay failed: {}", e.what());
+  } catch (...) {
+    spdlog::error("relay failed: unknown error");
+  }
+  return 1;
 }
