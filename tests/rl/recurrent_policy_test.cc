@@ -273,6 +273,7 @@ std::vector<std::unique_ptr<Env>> CartPoles(int n) {
   env.kind = "cartpole";
   env.cartpole.max_episode_steps = 5;  // episodes end inside rollouts
   std::vector<std::unique_ptr<Env>> envs;
+  envs.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) envs.push_back(MakeEnv(env));
   return envs;
 }
