@@ -26,7 +26,7 @@ TrainingLoop::TrainingLoop(const Config& config, TrainingSession& session, Worke
 
 RolloutShape TrainingLoop::ExpectedRollout(const WorkerRecord& worker) const {
   RolloutShape shape;
-  shape.num_envs = worker.envs;
+  shape.num_envs = worker.envs * config_.env.swarm.drones;  // a swarm world sends a row per drone
   shape.n_steps = config_.a2c.n_steps;
   // A preempted worker's rollout is shorter; at sync_fraction 1 every one is n_steps exactly.
   if (config_.cluster.preempts())

@@ -7,6 +7,7 @@
 
 #include "bench/env_bench.h"
 #include "bench/learner_bench.h"
+#include "bench/swarm_bench.h"
 #include "common/app/config.h"
 #include "tools/commands.h"
 
@@ -15,7 +16,8 @@ namespace {
 
 // `dronerl bench env [--config F] [--set k=v]... [--seconds S] --json`
 void AddEnvBench(CLI::App& bench, int* exit_code) {
-  auto* cmd = bench.add_subcommand("env", "step one drone env with random actions (one thread)");
+  auto* cmd = bench.add_subcommand(
+      "env", "step one drone env (or one swarm: env.swarm.drones) with random actions (one thread)");
   auto path = std::make_shared<std::string>();
   auto sets = std::make_shared<std::vector<std::string>>();
   auto seconds = std::make_shared<double>(4.0);
@@ -28,7 +30,11 @@ void AddEnvBench(CLI::App& bench, int* exit_code) {
   cmd->callback([=] {
     const Config config =
         path->empty() ? ParseConfig("", "defaults", *sets) : LoadConfig(*path, *sets);
-    std::cout << ToJson(RunEnvBench(config.env, *seconds)) << "\n";
+    if (config.env.swarm.drones > 1) {
+      std::cout << ToJson(RunSwarmBench(config.env, *seconds)) << "\n";
+    } else {
+      std::cout << ToJson(RunEnvBench(config.env, *seconds)) << "\n";
+    }
     *exit_code = 0;
   });
 }

@@ -41,6 +41,7 @@ OUTCOMES = [
     ("reached_pct", "reached", "tab:green"),
     ("crash_obstacle_pct", "crash: obstacle", "tab:red"),
     ("crash_floor_pct", "crash: floor", "tab:brown"),
+    ("crash_drone_pct", "crash: drone", "tab:pink"),
     ("timeout_pct", "timeout", "tab:gray"),
     ("out_of_bounds_pct", "out of bounds", "tab:purple"),
 ]

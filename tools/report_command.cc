@@ -30,6 +30,7 @@ constexpr Row kRows[] = {
     {"Reach target", "reached_pct", " %", 98.2, 62.5},
     {"Crash on obstacle", "crash_obstacle_pct", " %", 1.8, 17.0},
     {"Crash on floor", "crash_floor_pct", " %", 0.0, 1.5},
+    {"Crash on another drone (swarm)", "crash_drone_pct", " %", NAN, NAN},
     {"Failed to reach (timeout, out of bounds)", "failed_pct", " %", 0.0, 19.0},
     {"SPL (success weighted by path length)", "spl", "", NAN, NAN},
     {"Path length (mean)", "path_length_mean_m", " m", NAN, NAN},

@@ -18,6 +18,8 @@ const char* ReportOutcomeName(Outcome outcome) {
       return "crash_obstacle";
     case Outcome::kGroundContact:
       return "crash_floor";
+    case Outcome::kDroneContact:
+      return "crash_drone";
     case Outcome::kFailure:
       return "failed";
     default:
@@ -61,6 +63,7 @@ EvalReport Aggregate(const std::string& agent, const std::string& route_set,
   r.crash_floor_pct = pct(Outcome::kGroundContact);
   r.timeout_pct = pct(Outcome::kTimeout);
   r.out_of_bounds_pct = pct(Outcome::kOutOfBounds);
+  r.crash_drone_pct = pct(Outcome::kDroneContact);
   r.failed_pct = r.timeout_pct + r.out_of_bounds_pct + pct(Outcome::kFailure);
   r.mean_return = return_sum / n;
   r.spl = spl_routes > 0 ? spl_sum / spl_routes : 0.0;
@@ -88,6 +91,7 @@ Json ReportJson(const EvalReport& r) {
   json["crash_floor_pct"] = Fixed(r.crash_floor_pct, 4);
   json["timeout_pct"] = Fixed(r.timeout_pct, 4);
   json["out_of_bounds_pct"] = Fixed(r.out_of_bounds_pct, 4);
+  json["crash_drone_pct"] = Fixed(r.crash_drone_pct, 4);
   json["failed_pct"] = Fixed(r.failed_pct, 4);
   json["flight_time_mean_s"] = Fixed(r.flight_time_mean_s, 4);
   json["flight_time_std_s"] = Fixed(r.flight_time_std_s, 4);
@@ -147,6 +151,9 @@ std::string MarkdownTable(std::span<const EvalReport> reports) {
       "crashed on obstacle", [](const EvalReport& r) { return r.crash_obstacle_pct; }, "%.1f %%");
   row(
       "crashed on floor", [](const EvalReport& r) { return r.crash_floor_pct; }, "%.1f %%");
+  row(
+      "crashed on another drone", [](const EvalReport& r) { return r.crash_drone_pct; },
+      "%.1f %%");
   row(
       "failed to reach (timeout, out of bounds)", [](const EvalReport& r) { return r.failed_pct; },
       "%.1f %%");

@@ -36,6 +36,7 @@ struct EvalReport {
   int routes = 0;
   double reached_pct = 0, crash_obstacle_pct = 0, crash_floor_pct = 0, timeout_pct = 0,
          out_of_bounds_pct = 0;
+  double crash_drone_pct = 0;  // touched another drone of the swarm (env.swarm)
   double failed_pct = 0;  // timeout + out of bounds + env failures (the paper's "failed to reach")
   double flight_time_mean_s = 0;  // over reached routes (0 when none)
   double flight_time_std_s = 0;   // sample standard deviation, over reached routes
@@ -51,7 +52,8 @@ struct EvalReport {
 };
 
 // An outcome in the paper's words, as route CSVs write it: "reached", "crash_obstacle",
-// "crash_floor", "timeout", "out_of_bounds" (and "failed" for an env's own failure).
+// "crash_floor", "crash_drone" (a swarm's), "timeout", "out_of_bounds" (and "failed" for an
+// env's own failure).
 const char* ReportOutcomeName(Outcome outcome);
 
 EvalReport Aggregate(const std::string& agent, const std::string& route_set,

@@ -15,23 +15,34 @@ RolloutCollector::RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n
   if (n_steps <= 0) throw std::invalid_argument("RolloutCollector: n_steps must be > 0");
   obs_size_ = envs_[0]->observation_size();
   action_count_ = envs_[0]->action_count();
+  agents_per_env_ = envs_[0]->agent_count();
   for (const auto& env : envs_)
-    if (env->observation_size() != obs_size_ || env->action_count() != action_count_)
+    if (env->observation_size() != obs_size_ || env->action_count() != action_count_ ||
+        env->agent_count() != agents_per_env_)
       throw std::invalid_argument("RolloutCollector: envs of different sizes");
-  current_obs_.resize(envs_.size() * obs_size_);
-  for (size_t e = 0; e < envs_.size(); ++e) {
-    const uint64_t index = static_cast<uint64_t>(first_env_index) + e;
+  const size_t rows = envs_.size() * static_cast<size_t>(agents_per_env_);
+  current_obs_.resize(rows * obs_size_);
+  actions_.resize(rows);
+  results_.resize(rows);
+  for (size_t row = 0; row < rows; ++row) {
+    // Env e's agent k is global row (first_env_index + e) * agents + k.
+    const uint64_t index = static_cast<uint64_t>(first_env_index) * agents_per_env_ + row;
     std::seed_seq words{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
                         static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32)};
     rngs_.emplace_back(words);
   }
 }
 
+std::span<float> RolloutCollector::RowObs(size_t row) {
+  return {current_obs_.data() + row * obs_size_, static_cast<size_t>(obs_size_)};
+}
+
 void RolloutCollector::StartEpisodes() {
   std::fill(state_.begin(), state_.end(), 0.0f);
+  const size_t agents = static_cast<size_t>(agents_per_env_);
   for (size_t e = 0; e < envs_.size(); ++e)
-    envs_[e]->Reset(rngs_[e](),
-                    {current_obs_.data() + e * obs_size_, static_cast<size_t>(obs_size_)});
+    for (size_t k = 0; k < agents; ++k)
+      envs_[e]->ResetAgent(static_cast<int>(k), rngs_[e * agents + k](), RowObs(e * agents + k));
   started_ = true;
 }
 
@@ -42,7 +53,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
     throw std::invalid_argument("RolloutCollector: the policy (" + net.shape().ToString() +
                                 ") does not fit the envs (obs " + std::to_string(obs_size_) +
                                 ", actions " + std::to_string(action_count_) + ")");
-  const int num_envs = static_cast<int>(envs_.size());
+  const int num_envs = this->num_envs();  // rows: every agent of every env
   const NetworkShape& shape = net.shape();
   const size_t state = static_cast<size_t>(shape.state_size());
   if (state_.size() != num_envs * state) {  // another architecture: its states start at zero
@@ -68,6 +79,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
   out->initial_state = state_;
   norm_obs_.resize(num_envs * obs);
   logits_.resize(num_envs, action_count_);
+  const size_t agents = static_cast<size_t>(agents_per_env_);
 
   bool stop_requested = false;
   for (int t = 0; t < n_steps_; ++t) {
@@ -79,25 +91,33 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
       net.CriticStep(norm_obs_.data(), obs, num_envs, state_.data() + shape.actor_state_size(),
                      state, nullptr);
     if (latency_) latency_->Wait();  // the batched simulator's call for this step
-    for (int e = 0; e < num_envs; ++e) {
-      const size_t i = static_cast<size_t>(t) * num_envs + e;
-      const int action =
-          SampleAction({logits_.data() + e * action_count_, static_cast<size_t>(action_count_)},
-                       UniformUnit(rngs_[e]));
-      std::span<float> env_obs(current_obs_.data() + e * obs, obs);
-      const StepResult result = envs_[e]->Step(action, env_obs);
-      out->actions[i] = action;
-      out->rewards[i] = result.reward;
-      out->terminated[i] = result.terminated;
-      out->truncated[i] = result.truncated;
-      if (!result.done()) continue;
-      if (result.truncated && !result.terminated) {
-        out->truncated_index.push_back(static_cast<int32_t>(i));
-        out->truncated_obs.insert(out->truncated_obs.end(), env_obs.begin(), env_obs.end());
+    for (size_t e = 0; e < envs_.size(); ++e) {
+      const size_t first = e * agents;  // the env's first row
+      for (size_t k = 0; k < agents; ++k)
+        actions_[first + k] = SampleAction(
+            {logits_.data() + (first + k) * action_count_, static_cast<size_t>(action_count_)},
+            UniformUnit(rngs_[first + k]));
+      envs_[e]->StepAgents({actions_.data() + first, agents},
+                           {current_obs_.data() + first * obs, agents * obs},
+                           {results_.data() + first, agents});
+      for (size_t row = first; row < first + agents; ++row) {
+        const size_t i = static_cast<size_t>(t) * num_envs + row;
+        const StepResult& result = results_[row];
+        out->actions[i] = actions_[row];
+        out->rewards[i] = result.reward;
+        out->terminated[i] = result.terminated;
+        out->truncated[i] = result.truncated;
+        if (!result.done()) continue;
+        const std::span<float> row_obs = RowObs(row);
+        if (result.truncated && !result.terminated) {
+          out->truncated_index.push_back(static_cast<int32_t>(i));
+          out->truncated_obs.insert(out->truncated_obs.end(), row_obs.begin(), row_obs.end());
+        }
+        const int agent = static_cast<int>(row - first);
+        out->episodes.push_back(envs_[e]->agent_summary(agent));
+        envs_[e]->ResetAgent(agent, rngs_[row](), row_obs);
+        std::fill_n(state_.begin() + static_cast<long>(row * state), state, 0.0f);
       }
-      out->episodes.push_back(envs_[e]->summary());
-      envs_[e]->Reset(rngs_[e](), env_obs);
-      std::fill_n(state_.begin() + static_cast<long>(e * state), state, 0.0f);
     }
     if (!early_stop || t + 1 == n_steps_) continue;
     stop_requested = stop_requested || early_stop->requested();
@@ -111,7 +131,7 @@ void RolloutCollector::Collect(const ActorCritic& net, const RunningNorm& norm, 
 
 void RolloutCollector::Shorten(int steps, Rollout* out) const {
   // Truncations and episodes so far all lie in the first `steps` steps.
-  const size_t n = static_cast<size_t>(steps) * envs_.size();
+  const size_t n = static_cast<size_t>(steps) * num_envs();
   out->n_steps = steps;
   out->obs.resize(n * static_cast<size_t>(obs_size_));
   out->actions.resize(n);

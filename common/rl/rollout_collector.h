@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,15 +38,17 @@ struct EarlyStop {
 
 class RolloutCollector {
  public:
-  // Takes ownership of the envs (all of the same observation and action sizes; throws
-  // std::invalid_argument otherwise). Env e has its own RNG seeded from (`seed`, its global
-  // index first_env_index + e); it drives that env's action sampling and the episode seeds
-  // handed to its Reset, so a fixed seed and fixed weights reproduce a rollout exactly, and
-  // E envs in one process give the same experience as E/2 in each of two workers.
+  // Takes ownership of the envs (all of the same observation, action and agent counts; throws
+  // std::invalid_argument otherwise). Each agent of each env is a row of the rollout (a
+  // single-agent env is one) with its own RNG, seeded from (`seed`, its global index
+  // (first_env_index + e) * agents + k); it drives that row's action sampling and the episode
+  // seeds handed to its resets, so a fixed seed and fixed weights reproduce a rollout exactly,
+  // and E envs in one process give the same experience as E/2 in each of two workers.
   RolloutCollector(std::vector<std::unique_ptr<Env>> envs, int n_steps, uint64_t seed,
                    int64_t first_env_index = 0);
 
-  int num_envs() const { return static_cast<int>(envs_.size()); }
+  // The rollout's envs: one per agent of every env (a swarm's drones each count).
+  int num_envs() const { return static_cast<int>(envs_.size()) * agents_per_env_; }
   int n_steps() const { return n_steps_; }
   int obs_size() const { return obs_size_; }
   int action_count() const { return action_count_; }
@@ -75,13 +78,15 @@ class RolloutCollector {
 
  private:
   void StartEpisodes();
+  std::span<float> RowObs(size_t row);  // current_obs_'s row
   void Shorten(int steps, Rollout* out) const;  // the rollout ends after `steps` steps
 
   std::vector<std::unique_ptr<Env>> envs_;
   int n_steps_;
   int obs_size_;
   int action_count_;
-  std::vector<std::mt19937_64> rngs_;  // one per env
+  int agents_per_env_ = 1;
+  std::vector<std::mt19937_64> rngs_;  // one per row
   bool started_ = false;
   std::vector<float> current_obs_;  // [E][obs_size], raw
   // A recurrent policy's state of every env, [E][state_size]: carried across rollouts, zeroed
@@ -91,6 +96,8 @@ class RolloutCollector {
   // Reused buffers.
   std::vector<float> norm_obs_;
   MatrixRM logits_;
+  std::vector<int> actions_;
+  std::vector<StepResult> results_;
 };
 
 }  // namespace dronerl

@@ -13,15 +13,25 @@ namespace {
 // Collision filter groups: the drone's contact query skips the ground (checked exactly).
 constexpr int kObstacleGroup = 1 << 6;
 constexpr int kGroundGroup = 1 << 7;
+constexpr int kDroneGroup = 1 << 8;
+// Where a parked drone (and, for the exact caster, the viewer) waits: far below the ground,
+// where no query of the town reaches.
+const Eigen::Vector3d kParked(0.0, 0.0, -1.0e6);
 
 btVector3 ToBt(const Eigen::Vector3d& v) {
   return btVector3(v.x(), v.y(), v.z());
 }
 
-// Records the first obstacle the probe truly penetrates or touches (distance <= 0).
+// Records the first obstacle the probe truly penetrates or touches (distance <= 0), skipping
+// `self` (the querying drone's own body).
 struct FirstContact : btCollisionWorld::ContactResultCallback {
+  const btCollisionObject* self = nullptr;
   int obstacle = kGroundIndex;
   bool found = false;
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    return proxy->m_clientObject != self &&
+           btCollisionWorld::ContactResultCallback::needsCollision(proxy);
+  }
   btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
                            const btCollisionObjectWrapper* b, int, int) override {
     if (found || cp.getDistance() > 0) return 0;
@@ -56,6 +66,24 @@ std::unique_ptr<btCollisionShape> ShapeOf(const Obstacle& o) {
       return std::make_unique<btCylinderShapeZ>(ToBt(o.half_extents));
   }
   return nullptr;
+}
+
+// The closest hit of a ray, skipping `self`.
+struct ClosestRayNotSelf : btCollisionWorld::ClosestRayResultCallback {
+  const btCollisionObject* self;
+  ClosestRayNotSelf(const btVector3& from, const btVector3& to, const btCollisionObject* self)
+      : ClosestRayResultCallback(from, to), self(self) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    return proxy->m_clientObject != self &&
+           btCollisionWorld::ClosestRayResultCallback::needsCollision(proxy);
+  }
+};
+
+btTransform At(const Eigen::Vector3d& centre) {
+  btTransform transform;
+  transform.setIdentity();
+  transform.setOrigin(ToBt(centre));
+  return transform;
 }
 
 }  // namespace
@@ -147,11 +175,11 @@ std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
                                               const Eigen::Vector3d& to) const {
   if (!moving_.empty()) SyncMoving(from.cwiseMin(to), from.cwiseMax(to));
   const btVector3 a = ToBt(from), b = ToBt(to);
-  btCollisionWorld::ClosestRayResultCallback callback(a, b);
+  ClosestRayNotSelf callback(a, b, Self());
   // A segment that stays above z = 0 cannot touch the ground: skip the plane, whose infinite
   // bounding box would otherwise make Bullet triangulate it under every ray (a third of a
   // level ray's cost).
-  if (std::min(from.z(), to.z()) > 0.0) callback.m_collisionFilterMask = kObstacleGroup;
+  if (std::min(from.z(), to.z()) > 0.0) callback.m_collisionFilterMask = kObstacleGroup | kDroneGroup;
   world_->rayTest(a, b, callback);
   if (!callback.hasHit()) return std::nullopt;
   RayHit hit;
@@ -167,8 +195,64 @@ std::optional<RayHit> CollisionWorld::RayCastExact(const Eigen::Vector3d& from,
     moving_now_.resize(moving_.size());
     for (size_t j = 0; j < moving_.size(); ++j) moving_now_[j] = moving_[j].obstacle.At(time_s_);
     moving_now_s_ = time_s_;
+    exact_shapes_stale_ = true;
   }
-  return caster_.Cast(from, to, moving_now_);
+  if (drones_.empty()) return caster_.Cast(from, to, moving_now_);
+  if (exact_shapes_stale_) {
+    exact_shapes_ = moving_now_;
+    for (size_t k = 0; k < drones_.size(); ++k) {
+      const bool hidden = drones_[k].parked || static_cast<int>(k) == viewer_;
+      exact_shapes_.push_back(
+          Obstacle::Sphere(hidden ? kParked : drones_[k].centre, drone_radius_m_));
+    }
+    exact_shapes_stale_ = false;
+    exact_viewer_ = viewer_;
+  }
+  if (exact_viewer_ != viewer_) {  // the same drones seen by another one: swap two spheres
+    const size_t base = moving_now_.size();
+    if (exact_viewer_ >= 0 && !drones_[exact_viewer_].parked)
+      exact_shapes_[base + exact_viewer_].centre = drones_[exact_viewer_].centre;
+    if (viewer_ >= 0) exact_shapes_[base + viewer_].centre = kParked;
+    exact_viewer_ = viewer_;
+  }
+  return caster_.Cast(from, to, exact_shapes_);
+}
+
+const btCollisionObject* CollisionWorld::Self() const {
+  return viewer_ >= 0 ? drones_[viewer_].object : nullptr;
+}
+
+void CollisionWorld::AddDrones(int count, double radius_m) {
+  drone_radius_m_ = radius_m;
+  static_cast<btDbvtBroadphase*>(broadphase_.get())->m_deferedcollide = true;  // as moving ones
+  for (int k = 0; k < count; ++k) {
+    auto shape = std::make_unique<btSphereShape>(radius_m);
+    auto object = std::make_unique<btCollisionObject>();
+    object->setCollisionShape(shape.get());
+    object->setWorldTransform(At(kParked));
+    object->setUserIndex(first_drone_index() + static_cast<int>(drones_.size()));
+    object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    world_->addCollisionObject(object.get(), kDroneGroup, btBroadphaseProxy::AllFilter);
+    world_->updateSingleAabb(object.get());
+    drones_.push_back({object.get(), kParked, true});
+    shapes_.push_back(std::move(shape));
+    objects_.push_back(std::move(object));
+  }
+  exact_shapes_stale_ = true;
+}
+
+void CollisionWorld::MoveDrone(int k, const Eigen::Vector3d& centre) {
+  DroneBody& drone = drones_[k];
+  drone.centre = centre;
+  drone.parked = false;
+  drone.object->setWorldTransform(At(centre));
+  world_->updateSingleAabb(drone.object);
+  exact_shapes_stale_ = true;
+}
+
+void CollisionWorld::ParkDrone(int k) {
+  MoveDrone(k, kParked);
+  drones_[k].parked = true;
 }
 
 Contact CollisionWorld::SphereContact(const Eigen::Vector3d& centre, double radius_m) {
@@ -179,9 +263,12 @@ Contact CollisionWorld::SphereContact(const Eigen::Vector3d& centre, double radi
   transform.setOrigin(ToBt(centre));
   probe_->setWorldTransform(transform);
   FirstContact callback;
+  callback.self = Self();
   callback.m_collisionFilterGroup = btBroadphaseProxy::DefaultFilter;
-  callback.m_collisionFilterMask = kObstacleGroup;
+  callback.m_collisionFilterMask = kObstacleGroup | kDroneGroup;
   world_->contactTest(probe_.get(), callback);
+  if (callback.found && callback.obstacle >= first_drone_index())
+    return {ContactKind::kDrone, callback.obstacle - first_drone_index()};
   if (callback.found) return {ContactKind::kObstacle, callback.obstacle};
   if (centre.z() - radius_m <= 0.0) return {ContactKind::kFloor, kGroundIndex};
   return {};

@@ -3,6 +3,8 @@
 // moving ones (Town::moving) are kinematic objects that SetTime(t) moves, each query seeing
 // every obstacle where it is at the last SetTime.
 //   SetTime(t) at each physics step -> SphereContact / RayCast see positions at t
+// A swarm's drones (swarm_env.h) are kinematic spheres too: rays and contacts see them, but a
+// query made for drone k (SetViewer(k)) does not see drone k itself.
 // Threading: one CollisionWorld per env and thread (Bullet's queries are not safe to share).
 #pragma once
 
@@ -24,10 +26,10 @@ class btCollisionObject;
 
 namespace dronerl {
 
-enum class ContactKind : uint8_t { kNone = 0, kObstacle = 1, kFloor = 2 };
+enum class ContactKind : uint8_t { kNone = 0, kObstacle = 1, kFloor = 2, kDrone = 3 };
 struct Contact {
   ContactKind kind = ContactKind::kNone;
-  int obstacle = kGroundIndex;  // which obstacle, for kObstacle
+  int obstacle = kGroundIndex;  // which obstacle, for kObstacle; which drone, for kDrone
 };
 
 class CollisionWorld {
@@ -51,8 +53,20 @@ class CollisionWorld {
   // do not move by a bit.
   std::optional<RayHit> RayCastExact(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
-  // Whether a sphere at `centre` touches an obstacle (checked first) or the ground.
+  // Whether a sphere at `centre` touches an obstacle or another drone (checked first) or the
+  // ground.
   Contact SphereContact(const Eigen::Vector3d& centre, double radius_m);
+
+  // A swarm's drones: `count` spheres of `radius_m`, parked (out of the world) until MoveDrone
+  // places them. RayHit::obstacle names drone k as obstacle_count() + moving_count() + k.
+  void AddDrones(int count, double radius_m);
+  void MoveDrone(int k, const Eigen::Vector3d& centre);
+  void ParkDrone(int k);  // out of the world: no query sees it
+  // The drone whose sensors and contacts the next queries are (its own body is not seen); -1
+  // for none.
+  void SetViewer(int k) { viewer_ = k; }
+  int drone_count() const { return static_cast<int>(drones_.size()); }
+  int first_drone_index() const { return obstacle_count_ + moving_count(); }
 
   // Moves the moving obstacles to where they are at sim time t_s; without any, does nothing.
   // Bullet learns of a move lazily: a query first moves the objects it could touch (those
@@ -82,6 +96,13 @@ class CollisionWorld {
   // Moves into Bullet, at time_s_, every moving object whose swept box meets [lo, hi].
   void SyncMoving(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
   void Sync(MovingBody& body) const;
+  // The Bullet object the queries skip: the viewer's body, or none.
+  const btCollisionObject* Self() const;
+  struct DroneBody {
+    btCollisionObject* object;  // owned by objects_
+    Eigen::Vector3d centre;
+    bool parked;
+  };
 
   // Creation order; destroyed in reverse (objects are removed from the world first).
   std::unique_ptr<btCollisionConfiguration> configuration_;
@@ -103,6 +124,14 @@ class CollisionWorld {
   // RayCastExact after a SetTime).
   mutable std::vector<Obstacle> moving_now_;
   mutable double moving_now_s_ = std::numeric_limits<double>::quiet_NaN();  // none yet
+  std::vector<DroneBody> drones_;
+  double drone_radius_m_ = 0.0;
+  int viewer_ = -1;
+  // caster_'s moving shapes with drones: moving_now_, then one sphere per drone (a parked one
+  // and the viewer's far below the ground), rebuilt when a drone or the viewer changed.
+  mutable std::vector<Obstacle> exact_shapes_;
+  mutable bool exact_shapes_stale_ = true;
+  mutable int exact_viewer_ = -1;  // whose view exact_shapes_ holds
 };
 
 }  // namespace dronerl

@@ -35,19 +35,26 @@ int FrontIndex(const SensorOptions& options) {
 }  // namespace
 
 DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const TrainingTowns> towns)
+    : DroneEnv(std::move(world), std::move(towns), nullptr, -1) {}
+
+DroneEnv::DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const TrainingTowns> towns,
+                   CollisionWorld* swarm_world, int drone_index)
     : home_(std::move(world)),
       towns_(std::move(towns)),
       world_(home_),
       options_(home_->options()),
       observation_size_(DroneObservationSize(options_)),
-      collision_(std::in_place, home_->town()),
+      swarm_world_(swarm_world),
+      drone_index_(drone_index),
       history_(static_cast<size_t>(observation_size_ - DroneFrameSize(options_))),
       drone_(options_.drone),
       wind_(options_.wind, drone_.physics_dt_s()),
       range_(RangeSensorSuite(options_.sensors)),
       front_index_(FrontIndex(options_.sensors)),
       frame_size_(DroneFrameSize(options_)),
-      control_dt_s_(1.0 / options_.drone.control_hz) {}
+      control_dt_s_(1.0 / options_.drone.control_hz) {
+  if (swarm_world_ == nullptr) collision_.emplace(home_->town());
+}
 
 void DroneEnv::CheckObsSize(std::span<float> obs) const {
   if (obs.size() < static_cast<size_t>(observation_size_))
@@ -62,7 +69,7 @@ void DroneEnv::FlyWorld(std::shared_ptr<const World> world, int town_index) {
   ++town_switches_;
 }
 
-void DroneEnv::Reset(uint64_t episode_seed, std::span<float> obs) {
+const Route& DroneEnv::TrainingRoute(uint64_t episode_seed, uint64_t* noise_seed) {
   if (towns_) {
     const int index = towns_->IndexFor(episode_seed);
     if (index != town_index_) FlyWorld(towns_->Get(index), index);
@@ -70,15 +77,27 @@ void DroneEnv::Reset(uint64_t episode_seed, std::span<float> obs) {
   const auto& train = world_->train_routes();
   if (train.empty()) throw std::logic_error("DroneEnv::Reset: the world has no training routes");
   const uint64_t mixed = Mix(episode_seed);
-  Start(train[mixed % train.size()], Mix(mixed), obs);
+  *noise_seed = Mix(mixed);
+  return train[mixed % train.size()];
+}
+
+void DroneEnv::Reset(uint64_t episode_seed, std::span<float> obs) {
+  if (swarm_world_ != nullptr)
+    throw std::logic_error("a swarm's drone starts through SwarmEnv (ResetAgent, StartFlight)");
+  uint64_t noise_seed = 0;
+  const Route& route = TrainingRoute(episode_seed, &noise_seed);
+  Start(route, noise_seed, obs);
 }
 
 void DroneEnv::Reset(const Route& route, uint64_t noise_seed, std::span<float> obs) {
+  if (swarm_world_ != nullptr)
+    throw std::logic_error("a swarm's drone starts through SwarmEnv (ResetAgent, StartFlight)");
   if (town_index_ >= 0) FlyWorld(home_, -1);  // evaluation flies the env's own town
   Start(route, noise_seed, obs);
 }
 
-void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> obs) {
+void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> obs,
+                     const SwarmView& view) {
   CheckObsSize(obs);
   route_ = route;
   drone_.Reset(route.start);
@@ -90,31 +109,38 @@ void DroneEnv::Start(const Route& route, uint64_t noise_seed, std::span<float> o
   }
   if (wind_.enabled()) wind_.Reset(Mix(noise_seed ^ 0x77696e64ULL));  // "wind"
   sim_time_s_ = 0.0;
-  if (collision_->moving_count() > 0) collision_->SetTime(0.0);  // a pure function of time
+  // A pure function of time: of the episode's, or of a swarm's clock (the swarm sets it).
+  if (swarm_world_ == nullptr && collision_->moving_count() > 0) collision_->SetTime(0.0);
   distance_to_target_m_ = (route.target - route.start).norm();
   running_ = true;
   summary_ = EpisodeSummary{};
-  WriteObservation(obs, /*first=*/true);
+  WriteObservation(obs, /*first=*/true, view);
+}
+
+void DroneEnv::CheckCommand(std::span<float> obs) const {
+  if (swarm_world_ != nullptr)
+    throw std::logic_error("a swarm's drone steps with the others: SwarmEnv::Advance");
+  if (!running_) throw std::logic_error("DroneEnv::Step after the episode ended: Reset first");
+  CheckObsSize(obs);
 }
 
 StepResult DroneEnv::Step(int action, std::span<float> obs) {
-  if (!running_) throw std::logic_error("DroneEnv::Step after the episode ended: Reset first");
-  CheckObsSize(obs);
+  CheckCommand(obs);
   drone_.ApplyAction(action);
   return Advance(obs);
 }
 
 StepResult DroneEnv::StepVelocity(const Eigen::Vector3d& setpoint_mps, std::span<float> obs) {
-  if (!running_) throw std::logic_error("DroneEnv::Step after the episode ended: Reset first");
-  CheckObsSize(obs);
+  CheckCommand(obs);
   drone_.SetVelocitySetpoint(setpoint_mps);
   return Advance(obs);
 }
 
 Outcome DroneEnv::CheckPhysicsStep() {
   const Eigen::Vector3d& p = drone_.state().position;
-  const Contact contact = collision_->SphereContact(p, options_.drone.radius_m);
+  const Contact contact = collision().SphereContact(p, options_.drone.radius_m);
   if (contact.kind == ContactKind::kObstacle) return Outcome::kCollision;
+  if (contact.kind == ContactKind::kDrone) return Outcome::kDroneContact;
   if (contact.kind == ContactKind::kFloor) return Outcome::kGroundContact;
   const AxisBox& limits = world_->town().limits;
   if (!limits.Contains(p)) return Outcome::kOutOfBounds;
@@ -124,24 +150,31 @@ Outcome DroneEnv::CheckPhysicsStep() {
   return Outcome::kRunning;
 }
 
+void DroneEnv::PhysicsStep() {
+  const Eigen::Vector3d before = drone_.state().position;
+  if (wind_.enabled()) {
+    drone_.PhysicsStep(wind_.Step());
+  } else {
+    drone_.PhysicsStep();  // still air: the paper's world
+  }
+  summary_.path_length_m += (drone_.state().position - before).norm();
+  sim_time_s_ += drone_.physics_dt_s();
+}
+
 StepResult DroneEnv::Advance(std::span<float> obs) {
   Outcome outcome = Outcome::kRunning;
-  const double dt = drone_.physics_dt_s();
   for (int i = 0; i < options_.drone.physics_steps_per_control; ++i) {
-    const Eigen::Vector3d before = drone_.state().position;
-    if (wind_.enabled()) {
-      drone_.PhysicsStep(wind_.Step());
-    } else {
-      drone_.PhysicsStep();  // still air: the paper's world
-    }
-    summary_.path_length_m += (drone_.state().position - before).norm();
-    sim_time_s_ += dt;
+    PhysicsStep();
     // Moving obstacles stand where they are at this step's time for its contact check and
     // for the sensors after the last step.
     if (collision_->moving_count() > 0) collision_->SetTime(sim_time_s_);
     outcome = CheckPhysicsStep();
     if (outcome != Outcome::kRunning) break;
   }
+  return FinishStep(outcome, obs);
+}
+
+StepResult DroneEnv::FinishStep(Outcome outcome, std::span<float> obs, const SwarmView& view) {
   // A small tolerance: the sum of physics steps may fall a rounding error short of the limit.
   if (outcome == Outcome::kRunning && sim_time_s_ >= options_.episode.max_flight_s - 1e-9)
     outcome = Outcome::kTimeout;
@@ -169,13 +202,17 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
     case Outcome::kOutOfBounds:
       reward += r.out_of_bounds;
       break;
+    case Outcome::kDroneContact:
+      reward += r.crash_drone;
+      break;
     case Outcome::kFailure:  // not a drone outcome
       break;
   }
-  WriteObservation(obs, /*first=*/false);
+  WriteObservation(obs, /*first=*/false, view);
   // Config validation guarantees a front sensor whenever the proximity penalty is on.
   reward -= ShapingPenalty(front_index_ >= 0 ? obs[kObsFirstRange + front_index_]
-                                             : static_cast<float>(options_.sensors.range_max_m));
+                                             : static_cast<float>(options_.sensors.range_max_m),
+                           view.nearest_drone_m);
   result.reward = static_cast<float>(reward);
   result.outcome = outcome;
   result.truncated = outcome == Outcome::kTimeout;
@@ -189,7 +226,7 @@ StepResult DroneEnv::Advance(std::span<float> obs) {
   return result;
 }
 
-double DroneEnv::ShapingPenalty(float front_m) const {
+double DroneEnv::ShapingPenalty(float front_m, double nearest_drone_m) const {
   const RewardOptions& r = options_.reward;
   const DroneState& s = drone_.state();
   double penalty = 0.0;
@@ -206,10 +243,12 @@ double DroneEnv::ShapingPenalty(float front_m) const {
     if (to_limit < r.limits_margin_m)
       penalty += r.limits_penalty * (1.0 - std::max(to_limit, 0.0) / r.limits_margin_m);
   }
+  if (r.drone_proximity_penalty > 0 && nearest_drone_m < r.drone_proximity_m)
+    penalty += r.drone_proximity_penalty * (1.0 - nearest_drone_m / r.drone_proximity_m);
   return penalty;
 }
 
-void DroneEnv::WriteObservation(std::span<float> obs, bool first) {
+void DroneEnv::WriteObservation(std::span<float> obs, bool first, const SwarmView& view) {
   const DroneState& s = drone_.state();
   const Eigen::Vector3d to_target = route_.target - s.position;
   obs[kObsDx] = static_cast<float>(to_target.x());
@@ -223,8 +262,18 @@ void DroneEnv::WriteObservation(std::span<float> obs, bool first) {
   obs[kObsRoll] = static_cast<float>(s.roll_rad);
   obs[kObsAltitude] = static_cast<float>(s.position.z());
   const RangeSensor::Attitude attitude = RangeSensor::Attitude::Of(s);
+  CollisionWorld& seen = collision();
+  // The frame: the named range sensors, the neighbours sensor's floats, the depth grid's rays.
+  const size_t named = options_.sensors.range.size();
+  const size_t neighbours = static_cast<size_t>(kNeighbourFloats * options_.sensors.neighbours);
   for (size_t i = 0; i < range_.size(); ++i)
-    obs[kObsFirstRange + i] = static_cast<float>(range_[i].Measure(*collision_, s, attitude));
+    obs[kObsFirstRange + i + (i < named ? 0 : neighbours)] =
+        static_cast<float>(range_[i].Measure(seen, s, attitude));
+  if (neighbours > 0) {
+    float* out = obs.data() + kObsFirstRange + named;
+    std::fill_n(out, neighbours, 0.0f);
+    std::copy_n(view.neighbours.begin(), std::min(neighbours, view.neighbours.size()), out);
+  }
   if (history_.empty()) return;
   // obs = [frame t, frames t-1 .. t-H+1]; history_ keeps the previous frames, newest first.
   // An episode's first observation repeats its first frame.

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -29,6 +30,15 @@
 #include "common/sim/world.h"
 
 namespace dronerl {
+
+class SwarmEnv;
+
+// What a swarm (swarm_env.h) tells one drone's observation: the neighbours sensor's floats
+// (env.sensors.neighbours) and the nearest other drone's distance (its proximity penalty).
+struct SwarmView {
+  std::span<const float> neighbours;
+  double nearest_drone_m = std::numeric_limits<double>::infinity();
+};
 
 class DroneEnv : public Env {
  public:
@@ -69,7 +79,8 @@ class DroneEnv : public Env {
   const World& world() const { return *world_; }
   const std::shared_ptr<const World>& shared_world() const { return world_; }
   int town_switches() const { return town_switches_; }  // CollisionWorld rebuilds (training)
-  CollisionWorld& collision_world() { return *collision_; }
+  // The town as this drone's sensors see it (in a swarm: the others, not itself).
+  CollisionWorld& collision_world() { return collision(); }
   const DroneState& state() const { return drone_.state(); }
   const Eigen::Vector3d& position() const { return drone_.state().position; }
   const Eigen::Vector3d& velocity() const { return drone_.state().velocity; }
@@ -81,11 +92,29 @@ class DroneEnv : public Env {
   bool running() const { return running_; }
 
  private:
-  void Start(const Route& route, uint64_t noise_seed, std::span<float> obs);
+  // A swarm's drone k (SwarmEnv builds them): flies `swarm_world`, shared with the others,
+  // whose clock moves the moving obstacles.
+  friend class SwarmEnv;
+  DroneEnv(std::shared_ptr<const World> world, std::shared_ptr<const TrainingTowns> towns,
+           CollisionWorld* swarm_world, int drone_index);
+  CollisionWorld& collision() {
+    if (swarm_world_ == nullptr) return *collision_;
+    swarm_world_->SetViewer(drone_index_);
+    return *swarm_world_;
+  }
+  void Start(const Route& route, uint64_t noise_seed, std::span<float> obs,
+             const SwarmView& view = {});
+  // The drone's route draw for a training episode (the town drawn first, with towns_).
+  const Route& TrainingRoute(uint64_t episode_seed, uint64_t* noise_seed);
+  void CheckCommand(std::span<float> obs) const;  // before a step: running, obs large enough
   StepResult Advance(std::span<float> obs);  // the physics steps after the set-point changed
+  void PhysicsStep();                        // one physics step of the drone and its clock
   Outcome CheckPhysicsStep();                // the outcome after one physics step, if any
-  void WriteObservation(std::span<float> obs, bool first);
-  double ShapingPenalty(float front_m) const;  // env.reward's optional per-step penalties
+  // The step's end: the timeout, the reward, the observation.
+  StepResult FinishStep(Outcome outcome, std::span<float> obs, const SwarmView& view = {});
+  void WriteObservation(std::span<float> obs, bool first, const SwarmView& view);
+  // env.reward's optional per-step penalties.
+  double ShapingPenalty(float front_m, double nearest_drone_m) const;
   void FlyWorld(std::shared_ptr<const World> world, int town_index);
   void CheckObsSize(std::span<float> obs) const;
 
@@ -96,7 +125,9 @@ class DroneEnv : public Env {
   int town_switches_ = 0;
   const EnvOptions& options_;  // home_'s; every training town has the same but its seed
   int observation_size_;
-  std::optional<CollisionWorld> collision_;
+  std::optional<CollisionWorld> collision_;  // the env's own; empty for a swarm's drone
+  CollisionWorld* swarm_world_ = nullptr;    // a swarm's, shared
+  int drone_index_ = -1;                     // in the swarm
   std::vector<float> history_;  // the previous frames, newest first
   DroneDynamics drone_;
   Wind wind_;

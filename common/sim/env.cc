@@ -18,6 +18,8 @@ const char* OutcomeName(Outcome outcome) {
       return "out_of_bounds";
     case Outcome::kFailure:
       return "failure";
+    case Outcome::kDroneContact:
+      return "drone_contact";
   }
   return "unknown";
 }

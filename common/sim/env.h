@@ -20,8 +20,9 @@ enum class Outcome : uint8_t {
   kTimeout = 4,        // out of time: a truncation
   kOutOfBounds = 5,    // left the allowed space (the drone's world, CartPole's track)
   kFailure = 6,        // failed in the env's own way (CartPole: the pole fell)
+  kDroneContact = 7,   // touched another drone of the swarm (both episodes end)
 };
-inline constexpr int kOutcomeCount = 7;
+inline constexpr int kOutcomeCount = 8;
 const char* OutcomeName(Outcome outcome);  // "running", "success", "collision", ...
 
 // What one Step returns. Terminated and truncated follow Gymnasium: a timeout is a truncation
@@ -63,6 +64,23 @@ class Env {
 
   // The current (or just finished) episode's figures.
   virtual EpisodeSummary summary() const = 0;
+
+  // Several agents in one env (a drone swarm, swarm_env.h): each is a row of the rollout, with
+  // its own episodes, and all act at once. A single-agent env (every env but the swarm) is
+  // agent 0 of these, through Reset, Step and summary.
+  virtual int agent_count() const { return 1; }
+  // Starts agent `agent`'s next training episode; obs: its observation.
+  virtual void ResetAgent(int agent, uint64_t episode_seed, std::span<float> obs) {
+    Reset(episode_seed, obs);
+  }
+  // One decision of every agent: actions[k] for agent k; obs holds agent_count() observations
+  // back to back, results one StepResult each. An agent whose episode ended must be reset
+  // before the next StepAgents.
+  virtual void StepAgents(std::span<const int> actions, std::span<float> obs,
+                          std::span<StepResult> results) {
+    results[0] = Step(actions[0], obs);
+  }
+  virtual EpisodeSummary agent_summary(int agent) const { return summary(); }
 };
 
 }  // namespace dronerl

@@ -9,6 +9,7 @@
 #include "common/config/options_key.h"
 #include "common/sim/cartpole.h"
 #include "common/sim/drone_env.h"
+#include "common/sim/swarm_env.h"
 
 namespace dronerl {
 
@@ -39,6 +40,8 @@ std::shared_ptr<const TrainingTowns> SharedTrainingTowns(const EnvOptions& optio
 
 std::unique_ptr<Env> MakeEnv(const EnvOptions& options) {
   if (options.kind == "cartpole") return std::make_unique<CartPoleEnv>(options.cartpole);
+  if (options.kind == "drone" && options.swarm.drones > 1)
+    return std::make_unique<SwarmEnv>(SharedWorld(options));
   if (options.kind == "drone")
     return std::make_unique<DroneEnv>(SharedWorld(options), SharedTrainingTowns(options));
   throw std::invalid_argument("env.kind '" + options.kind + "' is not known");

@@ -120,6 +120,15 @@ void EnvOptions::Validate() const {
                 " m in one physics step, more than the drone's and the smallest obstacle's "
                 "radii");
   }
+  // A swarm flies one town: every drone's route is in it.
+  if (swarm.drones > 1 && !t.train_seeds.empty())
+    throw ConfigError("env.town.train_seeds", "a range",
+                      "must be empty with env.swarm.drones > 1 (a swarm flies one town)");
+  if (swarm.drones > 1 && kind != "drone")
+    throw ConfigError("env.swarm.drones", std::to_string(swarm.drones),
+                      "must be 1 unless env.kind is drone");
+  Require(swarm.drones == 1 || swarm.separation_m > 2 * drone.radius_m, "swarm.separation_m", swarm.separation_m,
+          "must be > 2 * drone.radius_m (drones must not start touching)");
   // Route capacity needs the generated town: World::Build checks it (common/sim/world.cc).
 }
 

@@ -6,6 +6,7 @@
 
 #include "common/config/config_fields.h"
 #include "common/sim/cartpole_options.h"
+#include "common/sim/swarm_options.h"
 #include "common/sim/wind_options.h"
 #include "common/sim/world_options.h"
 
@@ -20,6 +21,7 @@ struct EnvOptions {
   RewardOptions reward;
   EpisodeOptions episode;
   WindOptions wind;
+  SwarmOptions swarm;
   CartPoleOptions cartpole;
   // An emulated slow simulator (common/sim/simulator_latency.h): each training decision step
   // of a process's envs first waits this long, sleeping, as one call to an external batched
@@ -39,6 +41,7 @@ struct EnvOptions {
     v.Section("reward", reward);
     v.Section("episode", episode);
     v.Section("wind", wind);
+    v.Section("swarm", swarm);
     v.Section("cartpole", cartpole);
     // Bounds: a wait of a minute, or a sigma whose tail reaches hours, is a typo, not a study.
     v.Field("sim_latency_ms", sim_latency_ms, InRange(0, 60000));

@@ -1,6 +1,7 @@
 // The drone's observation, laid out by env.sensors: a frame is the drone's state (10 floats, the
 // paper's order) followed by one distance per range sensor of env.sensors.range, in the list's
-// order, then the depth grid's rays row-major from the top-left (depth_grid.h), if on; the
+// order, then a swarm's neighbours sensor (env.sensors.neighbours drones, kNeighbourFloats
+// each), then the depth grid's rays row-major from the top-left (depth_grid.h), if on; the
 // observation is env.sensors.history frames, newest first. The paper's suite (front,
 // bottom) gives its 12-float observation. `dronerl config` prints the layout.
 #pragma once
@@ -30,11 +31,15 @@ enum DroneObservation : int {
 };
 inline constexpr int kDroneStateSize = 10;        // a frame's floats before the range sensors
 inline constexpr int kDroneObservationSize = 12;  // the paper's frame (its two sensors)
+// Per neighbour: its position minus the drone's (dx dy dz), then its velocity minus the
+// drone's (dvx dvy dvz).
+inline constexpr int kNeighbourFloats = 6;
 
-// One frame's floats for these options: the state and one per range sensor.
+// One frame's floats for these options: the state, one per range sensor, the neighbours', the
+// depth grid's.
 inline int DroneFrameSize(const EnvOptions& options) {
   return kDroneStateSize + static_cast<int>(options.sensors.range.size()) +
-         options.sensors.depth.rays();
+         kNeighbourFloats * options.sensors.neighbours + options.sensors.depth.rays();
 }
 
 // The observation's size: one frame per step of env.sensors.history.
@@ -50,7 +55,8 @@ inline int DroneActorObservationSize(const EnvOptions& options) {
 }
 
 // A frame's float names, in order: dx, dy, dz, vx, vy, vz, pitch, yaw, roll, altitude, then
-// range.NAME per range sensor, then depth[r,c] per depth ray.
+// range.NAME per range sensor, then neighbour[i].dx .. neighbour[i].dvz per neighbour, then
+// depth[r,c] per depth ray.
 std::vector<std::string> DroneFrameNames(const EnvOptions& options);
 
 // The layout for people, one line per float of a frame, as YAML comments (`dronerl config`).

@@ -164,6 +164,11 @@ struct SensorOptions {
   // previous ones, newest first (frame size * history floats); 1 is the paper's observation.
   // At most 64 frames.
   int history = 1;
+  // A swarm's radio (env.swarm): the relative position and velocity (other minus own, m and
+  // m/s, in the body frame, whose yaw is fixed at 0: the world's axes, as dx dy dz) of the
+  // `neighbours` nearest other drones, nearest first, zero-padded; 6 floats each, after the
+  // range sensors and before the depth grid. 0: none.
+  int neighbours = 0;
 
   template <class V>
   void Visit(V& v) {
@@ -178,6 +183,7 @@ struct SensorOptions {
     v.Field("lidar_range_m", lidar_range_m, Positive());
     v.Field("lidar_hz", lidar_hz, Positive());
     v.Field("history", history, InRange(1, 64));  // a huge value would allocate at start-up
+    v.Field("neighbours", neighbours, InRange(0, 63));
   }
 };
 
@@ -191,6 +197,7 @@ struct RewardOptions {
   double crash_floor = -100.0;
   double timeout = -100.0;
   double out_of_bounds = -100.0;
+  double crash_drone = -100.0;  // touched another drone of the swarm (env.swarm)
   // Shaping, the paper's own next steps; each is off at 0. Penalties are per decision step.
   // Slow down next to obstacles: proximity_penalty * speed (m/s) * (1 - front / proximity_m)
   // while the front sensor reads less than proximity_m.
@@ -203,6 +210,10 @@ struct RewardOptions {
   // within limits_margin_m of one.
   double limits_margin_m = 5.0;
   double limits_penalty = 0.0;
+  // Keep apart in a swarm: drone_proximity_penalty * (1 - d / drone_proximity_m) while the
+  // nearest other drone's centre is d < drone_proximity_m away.
+  double drone_proximity_m = 3.0;
+  double drone_proximity_penalty = 0.0;
 
   template <class V>
   void Visit(V& v) {
@@ -213,12 +224,15 @@ struct RewardOptions {
     v.Field("crash_floor", crash_floor, Finite());
     v.Field("timeout", timeout, Finite());
     v.Field("out_of_bounds", out_of_bounds, Finite());
+    v.Field("crash_drone", crash_drone, Finite());
     v.Field("proximity_m", proximity_m, Positive());
     v.Field("proximity_penalty", proximity_penalty, NonNegative());
     v.Field("min_altitude_m", min_altitude_m, NonNegative());
     v.Field("low_altitude_penalty", low_altitude_penalty, NonNegative());
     v.Field("limits_margin_m", limits_margin_m, Positive());
     v.Field("limits_penalty", limits_penalty, NonNegative());
+    v.Field("drone_proximity_m", drone_proximity_m, Positive());
+    v.Field("drone_proximity_penalty", drone_proximity_penalty, NonNegative());
   }
 };
 
