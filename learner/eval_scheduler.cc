@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "common/sim/swarm_routes.h"
 #include "common/wire/eval_wire.h"
 
 namespace dronerl {
@@ -20,9 +21,14 @@ uint64_t EvalScheduler::Submit(EvalJobSpec spec, double now_s, bool ahead) {
   job.missing = n;
   const size_t per = static_cast<size_t>(std::max(1, routes_per_task_));
   std::vector<TaskRef> refs;
-  for (size_t begin = 0; begin < n; begin += per) {
+  const auto& ids = spec.route_ids;
+  for (size_t begin = 0, end = 0; begin < n; begin = end) {
+    end = std::min(n, begin + per);
+    while (swarm_drones_ > 1 && end < n &&
+           SwarmGroupOf(ids[end], swarm_drones_) == SwarmGroupOf(ids[end - 1], swarm_drones_))
+      ++end;  // the rest of the last route's swarm
     std::vector<size_t> positions;
-    for (size_t p = begin; p < std::min(n, begin + per); ++p) positions.push_back(p);
+    for (size_t p = begin; p < end; ++p) positions.push_back(p);
     refs.push_back({id, static_cast<uint32_t>(job.tasks.size())});
     job.tasks.push_back(std::move(positions));
   }

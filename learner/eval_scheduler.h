@@ -49,12 +49,15 @@ struct FinishedEvalJob {
 
 class EvalScheduler {
  public:
-  // `task_timeout_s` <= 0: no deadline. `max_task_attempts` >= 1.
+  // `task_timeout_s` <= 0: no deadline. `max_task_attempts` >= 1. With `swarm_drones` > 1
+  // (env.swarm.drones), a task holds whole swarm groups (SwarmGroupOf): a group of routes
+  // flies together on one worker, so the pool flies the swarms local evaluation flies.
   explicit EvalScheduler(int routes_per_task, double task_timeout_s = 0.0,
-                         int max_task_attempts = 3)
+                         int max_task_attempts = 3, int swarm_drones = 1)
       : routes_per_task_(routes_per_task),
         task_timeout_s_(task_timeout_s),
-        max_task_attempts_(max_task_attempts) {}
+        max_task_attempts_(max_task_attempts),
+        swarm_drones_(swarm_drones) {}
 
   // Queues a job; returns its id (never 0). `now_s` is the caller's clock, for wall times.
   // With `ahead`, its tasks go before every queued task (the learner's periodic check never
@@ -153,6 +156,7 @@ class EvalScheduler {
   int routes_per_task_;
   double task_timeout_s_;
   int max_task_attempts_;
+  int swarm_drones_ = 1;
   uint64_t next_job_id_ = 1;
   std::map<uint64_t, Job> jobs_;
   std::deque<TaskRef> queue_;

@@ -32,7 +32,8 @@ double SuccessRate(const std::vector<wire::RouteResult>& results) {
 PoolEvaluation::PoolEvaluation(const Config& config, SendFn send)
     : config_(config),
       send_(std::move(send)),
-      scheduler_(kRoutesPerTask, config.eval.task_timeout_s, config.eval.max_task_attempts) {}
+      scheduler_(kRoutesPerTask, config.eval.task_timeout_s, config.eval.max_task_attempts,
+                 config.env.swarm.drones) {}
 
 PoolEvaluation::~PoolEvaluation() {
   if (local_.joinable()) local_.join();
@@ -202,7 +203,8 @@ bool PoolEvaluation::StartIfDue(const wire::Weights& weights, WorkerRegistry& re
     older_beside_[held.task.worker_id] = held;
   }
   beside_ = EvalScheduler(std::max(kRoutesPerTask, (routes + 4 * trainers - 1) / (4 * trainers)),
-                          config_.eval.background_task_timeout_s, config_.eval.max_task_attempts);
+                          config_.eval.background_task_timeout_s, config_.eval.max_task_attempts,
+                          config_.env.swarm.drones);
   beside_generation_ = (beside_generation_ + 1) & 0x7fffffff;
   beside_job_ = beside_.Submit(std::move(spec), now_s);
   return true;

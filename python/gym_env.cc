@@ -11,6 +11,9 @@
 namespace dronerl {
 
 GymEnv::GymEnv(const Config& config) : config_(config), env_(MakeEnv(config_.env)) {
+  if (env_->agent_count() > 1)
+    throw std::invalid_argument("env.swarm.drones is " + std::to_string(env_->agent_count()) +
+                                ": the Python module steps one drone per env (set it to 1)");
   drone_ = dynamic_cast<DroneEnv*>(env_.get());
 }
 
@@ -22,8 +25,12 @@ ObservationBounds GymEnv::bounds() const {
     const auto& sensors = config_.env.sensors;
     // Every frame's range sensors (observation_layout.h).
     const int frame = DroneFrameSize(config_.env);
+    // The neighbours sensor's floats (after the named range sensors) are unbounded.
+    const int neighbours_begin = kDroneStateSize + static_cast<int>(sensors.range.size());
+    const int neighbours_end = neighbours_begin + kNeighbourFloats * sensors.neighbours;
     for (int start = 0; start < observation_size(); start += frame) {
       for (int i = kDroneStateSize; i < frame; ++i) {
+        if (i >= neighbours_begin && i < neighbours_end) continue;
         b.low[start + i] = static_cast<float>(sensors.range_min_m);
         b.high[start + i] = static_cast<float>(sensors.range_max_m);
       }
