@@ -156,115 +156,126 @@ Eigen::Vector2d AStarAgent::Evade(const Eigen::Vector2d& p, Eigen::Vector2d hori
   return horizontal;
 }
 
-AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed) {
-  AStarRouteResult result;
-  std::vector<float> obs(static_cast<size_t>(env.observation_size()));  // unused: A* flies by LiDAR
-  env.Reset(route, noise_seed, obs);
-  route_ = route;
-  altitude_m_ = route.target.z();
+// The vertical set-point towards the locked altitude: as fast as braking allows.
+double AStarAgent::ClimbSpeed(const DroneEnv& env) const {
+  const double vmax = drone_.max_speed_mps;
+  const double brake = options_.brake_accel_fraction * drone_.max_accel_mps2;
+  const double lag_s = 1.0 / drone_.velocity_gain_per_s;
+  const double dz = altitude_m_ - env.position().z();
+  const double reach = std::max(0.0, std::abs(dz) - std::abs(env.velocity().z()) * lag_s);
+  const double speed = std::min(
+      vmax, std::max(std::sqrt(2 * brake * reach), options_.altitude_gain_per_s * std::abs(dz)));
+  return std::copysign(speed, dz);
+}
+
+bool AStarAgent::AtAltitude(const DroneEnv& env) const {
+  return std::abs(altitude_m_ - env.position().z()) < 0.1 && std::abs(env.velocity().z()) < 0.3;
+}
+
+void AStarAgent::StartFlying(const DroneEnv& env) {
+  phase_ = Phase::kFlying;
+  next_scan_ = env.sim_time_s();
+  last_plan_ = -kInf;
+  replan_ = true;
+  climbing_ = !AtAltitude(env);
+}
+
+void AStarAgent::Begin(DroneEnv& env, std::span<const float> obs, uint64_t /*noise_seed*/) {
+  result_ = AStarRouteResult{};
+  route_ = env.route();
+  altitude_m_ = route_.target.z();
   map_.Reset();
   has_nearest_hit_ = false;
   trajectory_.clear();
   readings_.clear();
   if (record_) readings_.push_back(ReadFlight(env, obs));
-  const double vmax = drone_.max_speed_mps;
-  const double brake = options_.brake_accel_fraction * drone_.max_accel_mps2;
-  const double lag_s = 1.0 / drone_.velocity_gain_per_s;
-  auto step = [&](const Eigen::Vector3d& setpoint) {
-    const StepResult r = env.StepVelocity(setpoint, obs);
-    ++result.steps;
-    if (record_) {
-      trajectory_.push_back(env.position());
-      readings_.push_back(ReadFlight(env, obs));
-    }
-    return r.done();
-  };
-
-  // The vertical set-point towards the locked altitude: as fast as braking allows.
-  auto climb_speed = [&] {
-    const double dz = altitude_m_ - env.position().z();
-    const double reach = std::max(0.0, std::abs(dz) - std::abs(env.velocity().z()) * lag_s);
-    const double speed = std::min(
-        vmax, std::max(std::sqrt(2 * brake * reach), options_.altitude_gain_per_s * std::abs(dz)));
-    return std::copysign(speed, dz);
-  };
-  auto at_altitude = [&] {
-    return std::abs(altitude_m_ - env.position().z()) < 0.1 && std::abs(env.velocity().z()) < 0.3;
-  };
-
-  // 1. Without climb_while_flying: straight up or down to the locked altitude first.
-  bool done = false;
-  while (!done && !options_.climb_while_flying && !at_altitude()) {
-    done = step(Eigen::Vector3d(0.0, 0.0, climb_speed()));
+  // 1. Without climb_while_flying: straight up or down to the locked altitude first (Decide
+  // starts the flight once there). 2. With it, the flight at once.
+  if (options_.climb_while_flying) {
+    StartFlying(env);
+  } else {
+    phase_ = Phase::kClimbFirst;
   }
+}
 
+DroneCommand AStarAgent::Decide(DroneEnv& env, std::span<const float> /*obs*/) {
+  if (phase_ == Phase::kClimbFirst) {
+    if (!AtAltitude(env)) return DroneCommand::Velocity(Eigen::Vector3d(0.0, 0.0, ClimbSpeed(env)));
+    StartFlying(env);
+  }
   // 2. The flight at the locked altitude (with climb_while_flying, the climb goes on at first:
   // the map then holds what the sweeps saw at every altitude passed, a superset of the locked
   // altitude's obstacles; once there, the map starts afresh and the path is re-planned).
-  const double scan_period = lidar_.scan_period_s();
-  double next_scan = env.sim_time_s();
-  double last_plan = -kInf;
-  bool replan = true;
-  bool climbing = !at_altitude();
-  while (!done) {
-    if (climbing && at_altitude()) {
-      climbing = false;
-      map_.Reset();
-      next_scan = env.sim_time_s();
-      replan = true;
-      last_plan = -kInf;
-    }
-    const double now = env.sim_time_s();
-    if (now >= next_scan - 1e-9) {
-      next_scan += scan_period;
-      const bool added = Scan(env, result) > 0;
-      map_.Decay(now);  // after the scan: what it saw empty, and did not hit, goes
-      if (added && FirstBlockedArc() < kInf) replan = true;
-    }
-    if (follower_.has_path() && follower_.deviation_m() > options_.deviation_replan_m) {
-      replan = true;
-    }
-    if (replan && now - last_plan >= options_.replan_min_interval_s - 1e-9) {
-      if (result.plans > 0) ++result.replans;
-      if (Plan(env.position(), result)) replan = false;
-      last_plan = now;
-    }
-    const Eigen::Vector3d& p = env.position();
-    const Eigen::Vector3d& v = env.velocity();
-    // While a re-plan waits for its turn, brake so as to stop before the blocked point.
-    const double stop = replan ? FirstBlockedArc() - options_.cell_m : kInf;
-    Eigen::Vector2d horizontal = follower_.has_path()
-                                     ? follower_.Command(p.head<2>(), v.head<2>(), stop)
-                                     : Eigen::Vector2d::Zero();
-    horizontal = Evade(p.head<2>(), horizontal);
-    double vz = std::clamp(options_.altitude_gain_per_s * (altitude_m_ - p.z()), -vmax, vmax);
-    if (climbing) {
-      // The climb has the first claim on the speed limit; the horizontal flight gets the rest.
-      vz = climb_speed();
-      const double room = std::sqrt(std::max(0.0, vmax * vmax - vz * vz));
-      if (horizontal.norm() > room) horizontal *= room / horizontal.norm();
-    }
-    done = step(Eigen::Vector3d(horizontal.x(), horizontal.y(), vz));
-    result.max_deviation_m = std::max(result.max_deviation_m, follower_.deviation_m());
+  const double vmax = drone_.max_speed_mps;
+  if (climbing_ && AtAltitude(env)) {
+    climbing_ = false;
+    map_.Reset();
+    next_scan_ = env.sim_time_s();
+    replan_ = true;
+    last_plan_ = -kInf;
   }
-
-  const EpisodeSummary s = env.summary();
-  result.outcome = s.outcome;
-  result.flight_time_s = s.sim_time_s;
-  result.path_length_m = s.path_length_m;
-  result.final_position = env.position();
-  return result;
+  const double now = env.sim_time_s();
+  if (now >= next_scan_ - 1e-9) {
+    next_scan_ += lidar_.scan_period_s();
+    const bool added = Scan(env, result_) > 0;
+    map_.Decay(now);  // after the scan: what it saw empty, and did not hit, goes
+    if (added && FirstBlockedArc() < kInf) replan_ = true;
+  }
+  if (follower_.has_path() && follower_.deviation_m() > options_.deviation_replan_m) {
+    replan_ = true;
+  }
+  if (replan_ && now - last_plan_ >= options_.replan_min_interval_s - 1e-9) {
+    if (result_.plans > 0) ++result_.replans;
+    if (Plan(env.position(), result_)) replan_ = false;
+    last_plan_ = now;
+  }
+  const Eigen::Vector3d& p = env.position();
+  const Eigen::Vector3d& v = env.velocity();
+  // While a re-plan waits for its turn, brake so as to stop before the blocked point.
+  const double stop = replan_ ? FirstBlockedArc() - options_.cell_m : kInf;
+  Eigen::Vector2d horizontal = follower_.has_path()
+                                   ? follower_.Command(p.head<2>(), v.head<2>(), stop)
+                                   : Eigen::Vector2d::Zero();
+  horizontal = Evade(p.head<2>(), horizontal);
+  double vz = std::clamp(options_.altitude_gain_per_s * (altitude_m_ - p.z()), -vmax, vmax);
+  if (climbing_) {
+    // The climb has the first claim on the speed limit; the horizontal flight gets the rest.
+    vz = ClimbSpeed(env);
+    const double room = std::sqrt(std::max(0.0, vmax * vmax - vz * vz));
+    if (horizontal.norm() > room) horizontal *= room / horizontal.norm();
+  }
+  return DroneCommand::Velocity(Eigen::Vector3d(horizontal.x(), horizontal.y(), vz));
 }
 
-RouteResult AStarAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
-  const AStarRouteResult d = FlyDetailed(env, route, noise_seed);
-  RouteResult r = RouteResultFromEpisode(env.summary());
-  r.steps = d.steps;  // the velocity set-points A* sent
-  r.plans = d.plans;
-  r.replans = d.replans;
-  r.plan_ms_total = d.plan_ms_total;
-  r.plan_ms_max = d.plan_ms_max;
+void AStarAgent::Stepped(DroneEnv& env, std::span<const float> obs, const StepResult& /*step*/) {
+  ++result_.steps;
+  if (record_) {
+    trajectory_.push_back(env.position());
+    readings_.push_back(ReadFlight(env, obs));
+  }
+  // The climb-first phase follows no path.
+  if (phase_ == Phase::kFlying)
+    result_.max_deviation_m = std::max(result_.max_deviation_m, follower_.deviation_m());
+}
+
+RouteResult AStarAgent::Finish(DroneEnv& env) {
+  const EpisodeSummary s = env.summary();
+  result_.outcome = s.outcome;
+  result_.flight_time_s = s.sim_time_s;
+  result_.path_length_m = s.path_length_m;
+  result_.final_position = env.position();
+  RouteResult r = RouteResultFromEpisode(s);
+  r.steps = result_.steps;  // the velocity set-points A* sent
+  r.plans = result_.plans;
+  r.replans = result_.replans;
+  r.plan_ms_total = result_.plan_ms_total;
+  r.plan_ms_max = result_.plan_ms_max;
   return r;
+}
+
+AStarRouteResult AStarAgent::FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed) {
+  Fly(env, route, noise_seed);
+  return result_;
 }
 
 }  // namespace dronerl

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "common/agents/eval_options.h"
@@ -44,19 +45,32 @@ struct AStarRouteResult {
 };
 
 // One agent per thread; it reuses its map, planner and scan buffers across routes. A
-// RouteAgent, so FlyRoutes (common/agents/route_eval.h) and `dronerl eval --agent astar` run it.
+// RouteAgent, so FlyRoutes (common/agents/route_eval.h) and `dronerl eval --agent astar` run it:
+// each Decide scans when a scan is due, re-plans when needed and gives the follower's velocity
+// set-point.
 class AStarAgent : public RouteAgent {
  public:
   // `world` fixes the grid's extent; the drone's limits come from its options.
   AStarAgent(const World& world, const AStarOptions& options);
 
-  // Resets `env` to `route` (noise_seed seeds the env's distance-sensor noise, which the agent
-  // does not use) and flies it until the episode ends. `env` must be built on a world with the
-  // same town limits as the agent's.
-  AStarRouteResult FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed);
+  // A flight starts on env.route(): a fresh map, the altitude locked at the target's. `env`
+  // must be built on a world with the same town limits as the agent's. noise_seed seeds the
+  // env's distance-sensor noise, which the agent does not use.
+  void Begin(DroneEnv& env, std::span<const float> obs, uint64_t noise_seed) override;
+  // The next velocity set-point: the climb first (without climb_while_flying), then the scans
+  // (when due), re-plans (when needed) and the follower's command.
+  DroneCommand Decide(DroneEnv& env, std::span<const float> obs) override;
+  // Counts the step, records it, and the farthest deviation from the path.
+  void Stepped(DroneEnv& env, std::span<const float> obs, const StepResult& step) override;
+  // The flight's result (reference_length_m left unknown: see AddReferenceLengths), with the
+  // planner's counts; last_result() has the details.
+  RouteResult Finish(DroneEnv& env) override;
 
-  // FlyDetailed as a RouteResult (reference_length_m left unknown: see AddReferenceLengths).
-  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override;
+  // Fly (Reset `env` to `route` and fly it until the episode ends) with the detailed result.
+  AStarRouteResult FlyDetailed(DroneEnv& env, const Route& route, uint64_t noise_seed);
+  // The detailed result of the flight under way (counts so far), or of the last one once
+  // Finish ran.
+  const AStarRouteResult& last_result() const { return result_; }
 
   // Keep the positions of the last flight, one per control step (off by default), and its
   // readings: readings()[0] at the start, readings()[i + 1] after step i.
@@ -77,6 +91,16 @@ class AStarAgent : public RouteAgent {
   // astar.evade_m: `horizontal` changed so as not to close in on the last scan's nearest hit,
   // and to back away from it when inside evade_m.
   Eigen::Vector2d Evade(const Eigen::Vector2d& p, Eigen::Vector2d horizontal) const;
+  // The vertical set-point towards the locked altitude: as fast as braking allows.
+  double ClimbSpeed(const DroneEnv& env) const;
+  bool AtAltitude(const DroneEnv& env) const;
+  // The flight at the locked altitude starts: a scan at once, then a plan.
+  void StartFlying(const DroneEnv& env);
+
+  enum class Phase {
+    kClimbFirst,  // without climb_while_flying: straight up or down to the locked altitude
+    kFlying,      // scans, plans, follows (with climb_while_flying, climbing at first)
+  };
 
   AStarOptions options_;
   DroneOptions drone_;
@@ -91,6 +115,13 @@ class AStarAgent : public RouteAgent {
   double altitude_m_ = 0.0;
   bool has_nearest_hit_ = false;  // the last scan's nearest hit in plan view (evasion)
   Eigen::Vector2d nearest_hit_ = Eigen::Vector2d::Zero();
+  // The flight under way.
+  AStarRouteResult result_;
+  Phase phase_ = Phase::kFlying;
+  double next_scan_ = 0.0;  // sim time of the next scan
+  double last_plan_ = 0.0;  // sim time of the last search
+  bool replan_ = true;      // a search is wanted
+  bool climbing_ = false;   // flying while still climbing to the locked altitude
   bool record_ = false;
   std::vector<Eigen::Vector3d> trajectory_;
   std::vector<FlightReadings> readings_;

@@ -11,11 +11,11 @@ namespace dronerl {
 
 PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy, bool sample)
     : policy_(std::move(policy)),
-      obs_(static_cast<size_t>(policy_->net.shape().obs_size)),
-      norm_obs_(obs_.size()),
+      obs_size_(static_cast<size_t>(policy_->net.shape().obs_size)),
+      norm_obs_(obs_size_),
       sample_(sample) {
   const NetworkShape& shape = policy_->net.shape();
-  // A drone frame holds the state and the suite's range sensors (observation_layout.h); Fly
+  // A drone frame holds the state and the suite's range sensors (observation_layout.h); Begin
   // checks the whole size against the env it flies.
   if (shape.obs_size < kDroneStateSize || shape.action_count != kDroneActionCount)
     throw std::invalid_argument(
@@ -23,37 +23,37 @@ PolicyAgent::PolicyAgent(std::shared_ptr<const PolicySnapshot> policy, bool samp
         std::to_string(kDroneStateSize) + ", actions " + std::to_string(kDroneActionCount) + ")");
 }
 
-RouteResult PolicyAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
-  if (env.observation_size() != static_cast<int>(obs_.size()))
-    throw std::invalid_argument("the policy takes " + std::to_string(obs_.size()) +
+void PolicyAgent::Begin(DroneEnv& env, std::span<const float> obs, uint64_t noise_seed) {
+  if (env.observation_size() != static_cast<int>(obs_size_))
+    throw std::invalid_argument("the policy takes " + std::to_string(obs_size_) +
                                 " observation floats, the drone env gives " +
                                 std::to_string(env.observation_size()) +
                                 " (env.sensors.range or history differs from the training config)");
-  env.Reset(route, noise_seed, obs_);
   trajectory_.clear();
   readings_.clear();
-  if (record_) readings_.push_back(ReadFlight(env, obs_));
-  StepResult step;
+  if (record_) readings_.push_back(ReadFlight(env, obs));
   // Its own stream, apart from the sensor noise's (which noise_seed also seeds).
-  std::mt19937_64 actions(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
+  action_rng_.seed(noise_seed ^ 0x5a3c9e1d27b4f608ULL);
   state_.assign(static_cast<size_t>(policy_->net.shape().actor_state_size()), 0.0f);  // new episode
-  do {
-    int action = 0;
-    if (const Status s = Act(obs_, actions, &action); !s.ok())
-      throw std::runtime_error("the policy agent got a bad observation from the drone env: " +
-                               s.message());
-    step = env.Step(action, obs_);
-    if (record_) {
-      trajectory_.push_back(env.position());
-      readings_.push_back(ReadFlight(env, obs_));
-    }
-  } while (!step.done());
-  return RouteResultFromEpisode(env.summary());
+}
+
+DroneCommand PolicyAgent::Decide(DroneEnv& /*env*/, std::span<const float> obs) {
+  int action = 0;
+  if (const Status s = Act(obs, action_rng_, &action); !s.ok())
+    throw std::runtime_error("the policy agent got a bad observation from the drone env: " +
+                             s.message());
+  return DroneCommand::Action(action);
+}
+
+void PolicyAgent::Stepped(DroneEnv& env, std::span<const float> obs, const StepResult& /*step*/) {
+  if (!record_) return;
+  trajectory_.push_back(env.position());
+  readings_.push_back(ReadFlight(env, obs));
 }
 
 Status PolicyAgent::Act(std::span<const float> obs, std::mt19937_64& rng, int* action) {
-  if (obs.size() != obs_.size())
-    return Status::InvalidArgument("the policy takes " + std::to_string(obs_.size()) +
+  if (obs.size() != obs_size_)
+    return Status::InvalidArgument("the policy takes " + std::to_string(obs_size_) +
                                    " observation floats, not " + std::to_string(obs.size()));
   if (Status s = CheckFiniteObservations(obs, obs.size()); !s.ok()) return s;
   policy_->norm.Normalize(obs, norm_obs_);

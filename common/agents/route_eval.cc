@@ -1,4 +1,5 @@
-// FlyRoutes: a shared atomic cursor over the route ids, one env + agent per thread.
+// RouteAgent::Fly, the one flight loop; FlyRoutes: a shared atomic cursor over the route ids,
+// one env + agent per thread.
 #include "common/agents/route_eval.h"
 
 #include <atomic>
@@ -7,6 +8,30 @@
 #include <thread>
 
 namespace dronerl {
+
+StepResult ApplyCommand(DroneEnv& env, const DroneCommand& command, std::span<float> obs) {
+  return command.action >= 0 ? env.Step(command.action, obs)
+                             : env.StepVelocity(command.setpoint, obs);
+}
+
+void RouteAgent::Stepped(DroneEnv& /*env*/, std::span<const float> /*obs*/,
+                         const StepResult& /*step*/) {}
+
+RouteResult RouteAgent::Finish(DroneEnv& env) {
+  return RouteResultFromEpisode(env.summary());
+}
+
+RouteResult RouteAgent::Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) {
+  std::vector<float> obs(static_cast<size_t>(env.observation_size()));
+  env.Reset(route, noise_seed, obs);
+  Begin(env, obs, noise_seed);
+  StepResult step;
+  do {
+    step = ApplyCommand(env, Decide(env, obs), obs);
+    Stepped(env, obs, step);
+  } while (!step.done());
+  return Finish(env);
+}
 
 RouteResult RouteResultFromEpisode(const EpisodeSummary& episode) {
   return {.outcome = episode.outcome,

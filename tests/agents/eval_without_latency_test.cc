@@ -13,18 +13,20 @@ namespace {
 // Flies straight along +x until the episode ends, counting its decision steps.
 class StraightAgent : public RouteAgent {
  public:
-  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override {
-    std::vector<float> obs(env.observation_size());
-    env.Reset(route, noise_seed, obs);
-    RouteResult result;
-    StepResult step;
-    do {
-      step = env.Step(kPlusX, obs);
-      ++result.steps;
-    } while (!step.done());
-    result.outcome = step.outcome;
-    return result;
+  void Begin(DroneEnv& env, std::span<const float> obs, uint64_t noise_seed) override {
+    result_ = {};
   }
+  DroneCommand Decide(DroneEnv& env, std::span<const float> obs) override {
+    return DroneCommand::Action(kPlusX);
+  }
+  void Stepped(DroneEnv& env, std::span<const float> obs, const StepResult& step) override {
+    ++result_.steps;
+    result_.outcome = step.outcome;
+  }
+  RouteResult Finish(DroneEnv& env) override { return result_; }
+
+ private:
+  RouteResult result_;
 };
 
 TEST(EvalWithoutLatencyTest, RouteFlightsDoNotWaitOnTheEmulatedSimulator) {

@@ -16,6 +16,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "common/agents/policy_agent.h"
@@ -55,13 +56,14 @@ int CppAct(const PolicySnapshot& p, const float* obs, std::vector<float>* logits
 class CPolicyAgent : public RouteAgent {
  public:
   explicit CPolicyAgent(ActFn act) : act_(act) {}
-  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override {
-    std::vector<float> obs(kDroneObservationSize);
-    env.Reset(route, noise_seed, obs);
-    StepResult step;
-    do {
-      step = env.Step(act_(obs.data()), obs);
-    } while (!step.done());
+  void Begin(DroneEnv& env, std::span<const float> obs, uint64_t noise_seed) override {
+    if (obs.size() != static_cast<size_t>(kDroneObservationSize))
+      throw std::invalid_argument("the C policy takes the default drone's observation");
+  }
+  DroneCommand Decide(DroneEnv& env, std::span<const float> obs) override {
+    return DroneCommand::Action(act_(obs.data()));
+  }
+  RouteResult Finish(DroneEnv& env) override {
     const EpisodeSummary s = env.summary();
     RouteResult r;
     r.outcome = s.outcome;
@@ -289,15 +291,13 @@ class CRecurrentAgent : public RouteAgent {
  public:
   CRecurrentAgent(StepFn step, ResetFn reset, int state_size)
       : step_(step), reset_(reset), state_(static_cast<size_t>(state_size)) {}
-  RouteResult Fly(DroneEnv& env, const Route& route, uint64_t noise_seed) override {
-    std::vector<float> obs(kDroneObservationSize);
-    env.Reset(route, noise_seed, obs);
+  void Begin(DroneEnv& env, std::span<const float> obs, uint64_t noise_seed) override {
+    if (obs.size() != static_cast<size_t>(kDroneObservationSize))
+      throw std::invalid_argument("the C policy takes the default drone's observation");
     reset_(state_.data());
-    StepResult step;
-    do {
-      step = env.Step(step_(state_.data(), obs.data()), obs);
-    } while (!step.done());
-    return RouteResultFromEpisode(env.summary());
+  }
+  DroneCommand Decide(DroneEnv& env, std::span<const float> obs) override {
+    return DroneCommand::Action(step_(state_.data(), obs.data()));
   }
 
  private:
