@@ -7,6 +7,8 @@
 #include <mutex>
 #include <thread>
 
+#include "common/agents/swarm_flight.h"
+
 namespace dronerl {
 
 StepResult ApplyCommand(DroneEnv& env, const DroneCommand& command, std::span<float> obs) {
@@ -52,6 +54,8 @@ std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std
                                    std::span<const int> ids, int threads,
                                    const std::function<std::unique_ptr<RouteAgent>()>& make_agent,
                                    const std::function<void(size_t done)>& on_progress) {
+  if (world->options().swarm.drones > 1)  // N drones at a time, in lock-step
+    return FlySwarmRoutes(std::move(world), set, ids, threads, make_agent, on_progress);
   const auto& routes = world->routes(set);
   for (int id : ids)
     if (id < 0 || static_cast<size_t>(id) >= routes.size())

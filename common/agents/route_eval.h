@@ -71,7 +71,8 @@ uint64_t RouteNoiseSeed(const std::string& set, int index);
 // Flies routes[ids[i]] of `set` with agents from `make_agent` on `threads` threads (0 = one
 // per core). Results come back in the order of `ids`. Exceptions of an agent propagate.
 // `on_progress`, when given, is called with the count of routes flown so far after each route,
-// from the flying threads (one call at a time).
+// from the flying threads (one call at a time). A swarm world (env.swarm.drones > 1) flies its
+// routes N at a time (swarm_flight.h).
 std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std::string& set,
                                    std::span<const int> ids, int threads,
                                    const std::function<std::unique_ptr<RouteAgent>()>& make_agent,

@@ -188,6 +188,24 @@ TEST(DistEquivalence, ARecurrentPolicyEndsWithSerialModesWeightsAndBestCheckpoin
   ExpectSameBestCheckpoint(dir / "serial", dir / "dist");
 }
 
+// A swarm (env.swarm.drones): each world's drones are rows of the rollout, each with its own
+// RNG from its global index, so two workers of one swarm world each end with serial mode's two
+// worlds' bits; the periodic checks fly swarms beside training and choose the same best.pb.
+TEST(DistEquivalence, ASwarmEndsWithSerialModesWeightsAndBestCheckpoint) {
+  TempDir dir;
+  constexpr int kDrones = 4;
+  const std::vector<std::string> swarm = {
+      "env.swarm.drones=" + std::to_string(kDrones), "env.sensors.neighbours=2",
+      "train.total_env_steps=" + std::to_string(kIterations * kSteps * 2 * kDrones),
+      "eval.every_iters=10", "eval.routes_during_training=8"};
+  RunSerial(dir / "serial", 2, swarm);
+  RunDistributed(dir / "dist", 1, 0, swarm);
+  const proto::Checkpoint serial = NewestCheckpoint(dir / "serial");
+  EXPECT_EQ(serial.weights().architecture().obs_size(), 12 + 12);  // 2 neighbours x 6 floats
+  ExpectSameTraining(serial, NewestCheckpoint(dir / "dist"), "a swarm of 4 drones per world");
+  ExpectSameBestCheckpoint(dir / "serial", dir / "dist");
+}
+
 void ExpectSameBestCheckpoint(const std::filesystem::path& serial_dir,
                               const std::filesystem::path& dist_dir) {
   proto::Checkpoint serial, dist;

@@ -1,0 +1,28 @@
+# Eight drones in one town (env.swarm.drones), trained together with shared parameters on the
+# main job's budget in drone-steps: 4 worlds x 8 drones = the default recipe's 32 rows per
+# step, its network and its A2C settings. Each drone also hears its 2 nearest neighbours
+# (env.sensors.neighbours: their position and velocity relative to it, 12 floats after the
+# range sensors); see docs/task.md (Swarms) and docs/results/swarms.md.
+env:
+  kind: drone
+  swarm:
+    drones: 8
+  sensors:
+    neighbours: 2
+network:
+  hidden: [128, 128]
+a2c:
+  n_steps: 8
+  gae_lambda: 0.95
+  ent_coef: 0.001
+  learning_rate: 0.0007
+  lr_schedule: linear
+train:
+  num_envs: 4
+  total_env_steps: 20000000
+  max_wall_s: 1200
+  log_every_s: 10
+  checkpoint_every_iters: 5000
+eval:
+  every_iters: 1000            # greedy check on training routes (flown as swarms) -> best.pb
+  routes_during_training: 200
