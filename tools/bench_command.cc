@@ -17,7 +17,8 @@ namespace {
 // `dronerl bench env [--config F] [--set k=v]... [--seconds S] --json`
 void AddEnvBench(CLI::App& bench, int* exit_code) {
   auto* cmd = bench.add_subcommand(
-      "env", "step one drone env (or one swarm: env.swarm.drones) with random actions (one thread)");
+      "env",
+      "step one drone env (or one swarm: env.swarm.drones) with random actions (one thread)");
   auto path = std::make_shared<std::string>();
   auto sets = std::make_shared<std::vector<std::string>>();
   auto seconds = std::make_shared<double>(4.0);

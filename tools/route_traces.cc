@@ -7,8 +7,8 @@
 
 #include "common/agents/astar_agent.h"
 #include "common/agents/policy_agent.h"
-#include "common/rl/checkpoint.h"
 #include "common/agents/swarm_flight.h"
+#include "common/rl/checkpoint.h"
 #include "common/sim/drone_env.h"
 
 namespace dronerl {

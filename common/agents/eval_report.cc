@@ -152,8 +152,7 @@ std::string MarkdownTable(std::span<const EvalReport> reports) {
   row(
       "crashed on floor", [](const EvalReport& r) { return r.crash_floor_pct; }, "%.1f %%");
   row(
-      "crashed on another drone", [](const EvalReport& r) { return r.crash_drone_pct; },
-      "%.1f %%");
+      "crashed on another drone", [](const EvalReport& r) { return r.crash_drone_pct; }, "%.1f %%");
   row(
       "failed to reach (timeout, out of bounds)", [](const EvalReport& r) { return r.failed_pct; },
       "%.1f %%");

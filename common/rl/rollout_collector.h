@@ -78,7 +78,7 @@ class RolloutCollector {
 
  private:
   void StartEpisodes();
-  std::span<float> RowObs(size_t row);  // current_obs_'s row
+  std::span<float> RowObs(size_t row);          // current_obs_'s row
   void Shorten(int steps, Rollout* out) const;  // the rollout ends after `steps` steps
 
   std::vector<std::unique_ptr<Env>> envs_;

@@ -179,7 +179,8 @@ std::optional<RayHit> CollisionWorld::RayCast(const Eigen::Vector3d& from,
   // A segment that stays above z = 0 cannot touch the ground: skip the plane, whose infinite
   // bounding box would otherwise make Bullet triangulate it under every ray (a third of a
   // level ray's cost).
-  if (std::min(from.z(), to.z()) > 0.0) callback.m_collisionFilterMask = kObstacleGroup | kDroneGroup;
+  if (std::min(from.z(), to.z()) > 0.0)
+    callback.m_collisionFilterMask = kObstacleGroup | kDroneGroup;
   world_->rayTest(a, b, callback);
   if (!callback.hasHit()) return std::nullopt;
   RayHit hit;

@@ -14,8 +14,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -107,9 +107,9 @@ class DroneEnv : public Env {
   // The drone's route draw for a training episode (the town drawn first, with towns_).
   const Route& TrainingRoute(uint64_t episode_seed, uint64_t* noise_seed);
   void CheckCommand(std::span<float> obs) const;  // before a step: running, obs large enough
-  StepResult Advance(std::span<float> obs);  // the physics steps after the set-point changed
-  void PhysicsStep();                        // one physics step of the drone and its clock
-  Outcome CheckPhysicsStep();                // the outcome after one physics step, if any
+  StepResult Advance(std::span<float> obs);       // the physics steps after the set-point changed
+  void PhysicsStep();                             // one physics step of the drone and its clock
+  Outcome CheckPhysicsStep();                     // the outcome after one physics step, if any
   // The step's end: the timeout, the reward, the observation.
   StepResult FinishStep(Outcome outcome, std::span<float> obs, const SwarmView& view = {});
   void WriteObservation(std::span<float> obs, bool first, const SwarmView& view);
@@ -128,7 +128,7 @@ class DroneEnv : public Env {
   std::optional<CollisionWorld> collision_;  // the env's own; empty for a swarm's drone
   CollisionWorld* swarm_world_ = nullptr;    // a swarm's, shared
   int drone_index_ = -1;                     // in the swarm
-  std::vector<float> history_;  // the previous frames, newest first
+  std::vector<float> history_;               // the previous frames, newest first
   DroneDynamics drone_;
   Wind wind_;
   std::vector<RangeSensor> range_;  // env.sensors.range then the depth grid, in frame order

@@ -127,8 +127,8 @@ void EnvOptions::Validate() const {
   if (swarm.drones > 1 && kind != "drone")
     throw ConfigError("env.swarm.drones", std::to_string(swarm.drones),
                       "must be 1 unless env.kind is drone");
-  Require(swarm.drones == 1 || swarm.separation_m > 2 * drone.radius_m, "swarm.separation_m", swarm.separation_m,
-          "must be > 2 * drone.radius_m (drones must not start touching)");
+  Require(swarm.drones == 1 || swarm.separation_m > 2 * drone.radius_m, "swarm.separation_m",
+          swarm.separation_m, "must be > 2 * drone.radius_m (drones must not start touching)");
   // Route capacity needs the generated town: World::Build checks it (common/sim/world.cc).
 }
 

@@ -44,15 +44,15 @@ StepResult SwarmEnv::Step(int, std::span<float>) {
 std::span<float> SwarmEnv::ObsOf(std::span<float> obs, int k) const {
   const size_t size = static_cast<size_t>(observation_size());
   if (obs.size() < size * drones_.size())
-    throw std::invalid_argument("a swarm of " + std::to_string(drones_.size()) +
-                                " drones writes " + std::to_string(size * drones_.size()) +
+    throw std::invalid_argument("a swarm of " + std::to_string(drones_.size()) + " drones writes " +
+                                std::to_string(size * drones_.size()) +
                                 " observation floats; the buffer holds " +
                                 std::to_string(obs.size()));
   return obs.subspan(static_cast<size_t>(k) * size, size);
 }
 
 SwarmView SwarmEnv::ViewOf(int k, const Eigen::Vector3d& position,
-                                     const Eigen::Vector3d& velocity) {
+                           const Eigen::Vector3d& velocity) {
   SwarmView view;
   const EnvOptions& options = world_->options();
   if (neighbours_.empty() && options.reward.drone_proximity_penalty <= 0) return view;
@@ -64,7 +64,8 @@ SwarmView SwarmEnv::ViewOf(int k, const Eigen::Vector3d& position,
     by_distance_.emplace_back(d, j);
     view.nearest_drone_m = std::min(view.nearest_drone_m, d);
   }
-  const size_t wanted = std::min(by_distance_.size(), static_cast<size_t>(options.sensors.neighbours));
+  const size_t wanted =
+      std::min(by_distance_.size(), static_cast<size_t>(options.sensors.neighbours));
   std::partial_sort(by_distance_.begin(), by_distance_.begin() + static_cast<long>(wanted),
                     by_distance_.end());
   std::fill(neighbours_.begin(), neighbours_.end(), 0.0f);
@@ -124,15 +125,16 @@ void SwarmEnv::StartFlight(int k, const Route& route, uint64_t noise_seed, std::
 }
 
 void SwarmEnv::Command(int k, int action) {
-  if (!flying(k)) throw std::logic_error("SwarmEnv::Command: drone " + std::to_string(k) +
-                                         " is not flying");
+  if (!flying(k))
+    throw std::logic_error("SwarmEnv::Command: drone " + std::to_string(k) + " is not flying");
   drones_[k]->drone_.ApplyAction(action);
   commanded_[k] = 1;
 }
 
 void SwarmEnv::CommandVelocity(int k, const Eigen::Vector3d& setpoint_mps) {
-  if (!flying(k)) throw std::logic_error("SwarmEnv::CommandVelocity: drone " + std::to_string(k) +
-                                         " is not flying");
+  if (!flying(k))
+    throw std::logic_error("SwarmEnv::CommandVelocity: drone " + std::to_string(k) +
+                           " is not flying");
   drones_[k]->drone_.SetVelocitySetpoint(setpoint_mps);
   commanded_[k] = 1;
 }

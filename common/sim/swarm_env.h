@@ -66,8 +66,7 @@ class SwarmEnv : public Env {
 
  private:
   // Drone k's neighbours sensor and nearest other drone, seen from `position` / `velocity`.
-  SwarmView ViewOf(int k, const Eigen::Vector3d& position,
-                             const Eigen::Vector3d& velocity);
+  SwarmView ViewOf(int k, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity);
   void StartDrone(int k, const Route& route, uint64_t noise_seed, std::span<float> obs);
   void Park(int k);  // drone k leaves the world
   std::span<float> ObsOf(std::span<float> obs, int k) const;

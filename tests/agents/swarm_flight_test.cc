@@ -1,5 +1,7 @@
 // Swarm evaluation: routes fly N at a time through the same agents, the same swarms whatever
 // the thread count, and the grouping rule refuses ids that would split a swarm.
+#include "common/agents/swarm_flight.h"
+
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -9,7 +11,6 @@
 #include "common/agents/astar_agent.h"
 #include "common/agents/policy_agent.h"
 #include "common/agents/route_eval.h"
-#include "common/agents/swarm_flight.h"
 
 namespace dronerl {
 namespace {

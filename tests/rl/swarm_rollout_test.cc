@@ -35,7 +35,8 @@ TEST(SwarmRollout, EachDroneIsARowAndTwoWorkersCollectWhatOneProcessDoes) {
   network.recurrent.kind = "gru";
   network.recurrent.size = 8;
   RolloutCollector both(Swarms(2, kDrones), kSteps, 9, 0);
-  RolloutCollector first(Swarms(1, kDrones), kSteps, 9, 0), second(Swarms(1, kDrones), kSteps, 9, 1);
+  RolloutCollector first(Swarms(1, kDrones), kSteps, 9, 0),
+      second(Swarms(1, kDrones), kSteps, 9, 1);
   ASSERT_EQ(both.num_envs(), 2 * kDrones);
   ASSERT_EQ(first.num_envs(), kDrones);
   const A2CLearner learner(network, A2COptions{},

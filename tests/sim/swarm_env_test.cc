@@ -1,5 +1,7 @@
 // The swarm world: drones see each other through every sensor, touch and end both episodes,
 // step in lock-step, start apart; the eval routes' separation rule.
+#include "common/sim/swarm_env.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "common/sim/env_factory.h"
 #include "common/sim/lidar.h"
 #include "common/sim/observation_layout.h"
-#include "common/sim/swarm_env.h"
 #include "common/sim/swarm_routes.h"
 #include "tests/sim/test_scenes.h"
 
@@ -78,7 +79,8 @@ TEST(SwarmEnvTest, EverySensorSeesTheDroneAhead) {
   ASSERT_TRUE(scan.hit[0]);
   EXPECT_NEAR(scan.ranges_m[0], expected, 1e-6);
   // And drone 1's own view does not see its own body.
-  const auto own = p.swarm->drone(1).collision_world().RayCastExact(b, b + Eigen::Vector3d(40, 0, 0));
+  const auto own =
+      p.swarm->drone(1).collision_world().RayCastExact(b, b + Eigen::Vector3d(40, 0, 0));
   EXPECT_FALSE(own);
 }
 
@@ -86,7 +88,7 @@ TEST(SwarmEnvTest, ADroneContactEndsBothEpisodes) {
   Pair p = TwoDrones(1.2);
   std::vector<StepResult> results(2);
   for (int t = 0; t < 50 && p.swarm->flying(0); ++t) {
-    p.swarm->Command(0, kPlusX);   // towards each other
+    p.swarm->Command(0, kPlusX);  // towards each other
     p.swarm->Command(1, kMinusX);
     p.swarm->Advance(p.obs, results);
   }
