@@ -26,3 +26,6 @@ train:
 eval:
   every_iters: 1000            # greedy check on training routes (flown as swarms) -> best.pb
   routes_during_training: 200
+  astar:                       # the other drones move: the moving-obstacle settings
+    map_decay_s: 3.0           # forget a LiDAR hit seen empty and not hit again for 3 s
+    evade_m: 3.0               # back away from the nearest hit inside 3 m

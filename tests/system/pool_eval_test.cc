@@ -138,6 +138,38 @@ TEST(PoolEval, ARecurrentPolicyFliesTheSameOnThePoolAndLocally) {
   EXPECT_EQ(pool_csv, ReadFile(dir / "local.csv"));
 }
 
+// A swarm (env.swarm.drones): the pool's tasks hold whole groups of routes, so its workers fly
+// the same swarms as this process, for the policy and for A* (50 routes: 12 groups of 4 and a
+// group of 2).
+TEST(PoolEval, ASwarmFliesTheSameSwarmsOnThePoolAndLocally) {
+  TempDir dir;
+  LocalCluster cluster(dir / "run");
+  std::filesystem::create_directories(dir / "run");
+  StartServingCluster(cluster, 2,
+                      {"env.swarm.drones=4", "env.sensors.neighbours=2",
+                       "train.total_env_steps=4000"});
+  const std::string checkpoint = cluster.Status().last_checkpoint();
+  ASSERT_FALSE(checkpoint.empty());
+  for (const std::string agent : {"policy", "astar"}) {
+    SCOPED_TRACE(agent);
+    std::vector<std::string> common = {"eval", "--agent", agent, "--routes", "eval", "--count",
+                                       "50"};
+    if (agent == "policy") common.insert(common.end(), {"--checkpoint", checkpoint});
+    auto pool = common, local = common;
+    pool.insert(pool.end(), {"--learner", cluster.control(), "--csv", dir / (agent + "_pool.csv"),
+                             "--timeout-s", "60"});
+    local.insert(local.end(), {"--local", "--csv", dir / (agent + "_local.csv"), "--config",
+                               ConfigPath("smoke.yaml"), "--set", "env.swarm.drones=4", "--set",
+                               "env.sensors.neighbours=2"});
+    ASSERT_EQ(RunDronerl(pool, dir / "pool.out"), 0) << ReadFile(dir / "pool.out");
+    ASSERT_EQ(RunDronerl(local, dir / "local.out"), 0) << ReadFile(dir / "local.out");
+    const std::string pool_csv = ReadFile(dir / (agent + "_pool.csv"));
+    EXPECT_GT(std::count(pool_csv.begin(), pool_csv.end(), '\n'), 50);
+    // The route CSV holds no wall-clock figure: A*'s rows are equal too.
+    EXPECT_EQ(pool_csv, ReadFile(dir / (agent + "_local.csv")));
+  }
+}
+
 // eval.sample_actions: the policy draws its actions, seeded per route, so the pool's workers fly
 // each route as this process does; the flights are not the greedy ones, and the JSON says so.
 TEST(PoolEval, SampledActionsFlyTheSameOnThePoolAndLocally) {
