@@ -50,6 +50,30 @@ uint64_t RouteNoiseSeed(const std::string& set, int index) {
   return h;
 }
 
+void FlyItemsOnThreads(size_t count, int threads,
+                       const std::function<std::function<void(size_t)>()>& make_flyer) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min<int>(threads, static_cast<int>(std::max<size_t>(1, count)));
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto run = [&] {
+    try {
+      const std::function<void(size_t)> fly = make_flyer();
+      for (size_t i; (i = next.fetch_add(1)) < count;) fly(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = count;  // the other threads stop after their current item
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
+  run();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std::string& set,
                                    std::span<const int> ids, int threads,
                                    const std::function<std::unique_ptr<RouteAgent>()>& make_agent,
@@ -61,37 +85,21 @@ std::vector<RouteResult> FlyRoutes(std::shared_ptr<const World> world, const std
     if (id < 0 || static_cast<size_t>(id) >= routes.size())
       throw std::out_of_range("route " + std::to_string(id) + " is not in the " + set + " set (" +
                               std::to_string(routes.size()) + " routes)");
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min<int>(threads, static_cast<int>(std::max<size_t>(1, ids.size())));
   std::vector<RouteResult> results(ids.size());
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
   size_t done = 0;
   std::mutex progress_mutex;
-  auto run = [&] {
-    try {
-      DroneEnv env(world);
-      auto agent = make_agent();
-      for (size_t i; (i = next.fetch_add(1)) < ids.size();) {
-        results[i] = agent->Fly(env, routes[ids[i]], RouteNoiseSeed(set, ids[i]));
-        results[i].route = ids[i];
-        if (on_progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          on_progress(++done);
-        }
+  FlyItemsOnThreads(ids.size(), threads, [&]() -> std::function<void(size_t)> {
+    auto env = std::make_shared<DroneEnv>(world);
+    std::shared_ptr<RouteAgent> agent = make_agent();
+    return [&, env, agent](size_t i) {
+      results[i] = agent->Fly(*env, routes[ids[i]], RouteNoiseSeed(set, ids[i]));
+      results[i].route = ids[i];
+      if (on_progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        on_progress(++done);
       }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next = ids.size();  // the other threads stop after their current route
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    };
+  });
   return results;
 }
 

@@ -68,6 +68,13 @@ RouteResult RouteResultFromEpisode(const EpisodeSummary& episode);
 // the same noise on the same route.
 uint64_t RouteNoiseSeed(const std::string& set, int index);
 
+// The flying threads of FlyRoutes and FlySwarmRoutes: `threads` threads (0 = one per core; the
+// caller is one of them), each making its own flying state once with `make_flyer`, then flying
+// item after item of [0, count) from a shared cursor. The first exception stops the others
+// after their current item and is rethrown here.
+void FlyItemsOnThreads(size_t count, int threads,
+                       const std::function<std::function<void(size_t)>()>& make_flyer);
+
 // Flies routes[ids[i]] of `set` with agents from `make_agent` on `threads` threads (0 = one
 // per core). Results come back in the order of `ids`. Exceptions of an agent propagate.
 // `on_progress`, when given, is called with the count of routes flown so far after each route,

@@ -2,11 +2,8 @@
 #include "common/agents/swarm_flight.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <unordered_set>
 
 namespace dronerl {
@@ -76,56 +73,41 @@ std::vector<RouteResult> FlySwarmRoutes(
       throw std::invalid_argument("the ids of swarm group " +
                                   std::to_string(SwarmGroupOf(ids[group_start[g]], drones)) +
                                   " are not consecutive");
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min<int>(threads, static_cast<int>(std::max<size_t>(1, groups)));
   const SwarmRouteSeparator separator(*world);
   std::vector<RouteResult> results(ids.size());
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex, progress_mutex;
+  std::mutex progress_mutex;
   size_t done = 0;
-  auto run = [&] {
-    try {
-      SwarmEnv swarm(world);
-      std::vector<std::unique_ptr<RouteAgent>> owned;
-      std::vector<RouteAgent*> agents;
-      for (int k = 0; k < drones; ++k) {
-        owned.push_back(make_agent());
-        agents.push_back(owned.back().get());
-      }
-      for (size_t g; (g = next.fetch_add(1)) < groups;) {
-        const size_t begin = group_start[g], end = group_start[g + 1];
-        std::vector<Route> group;
-        std::vector<uint64_t> seeds;
-        for (size_t i = begin; i < end; ++i) {
-          group.push_back(routes[ids[i]]);
-          seeds.push_back(RouteNoiseSeed(set, ids[i]));
-        }
-        const std::vector<Route> flown =
-            separator.Separate(group, static_cast<uint64_t>(SwarmGroupOf(ids[begin], drones)));
-        const std::vector<RouteResult> r =
-            FlySwarm(swarm, flown, seeds, std::span<RouteAgent* const>(agents.data(), end - begin));
-        for (size_t i = begin; i < end; ++i) {
-          results[i] = r[i - begin];
-          results[i].route = ids[i];
-        }
-        if (on_progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          done += end - begin;
-          on_progress(done);
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next = groups;
+  FlyItemsOnThreads(groups, threads, [&]() -> std::function<void(size_t)> {
+    auto swarm = std::make_shared<SwarmEnv>(world);
+    auto owned = std::make_shared<std::vector<std::unique_ptr<RouteAgent>>>();
+    std::vector<RouteAgent*> agents;
+    for (int k = 0; k < drones; ++k) {
+      owned->push_back(make_agent());
+      agents.push_back(owned->back().get());
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    return [&, swarm, owned, agents](size_t g) {
+      const size_t begin = group_start[g], end = group_start[g + 1];
+      std::vector<Route> group;
+      std::vector<uint64_t> seeds;
+      for (size_t i = begin; i < end; ++i) {
+        group.push_back(routes[ids[i]]);
+        seeds.push_back(RouteNoiseSeed(set, ids[i]));
+      }
+      const std::vector<Route> flown =
+          separator.Separate(group, static_cast<uint64_t>(SwarmGroupOf(ids[begin], drones)));
+      const std::vector<RouteResult> r =
+          FlySwarm(*swarm, flown, seeds, std::span<RouteAgent* const>(agents.data(), end - begin));
+      for (size_t i = begin; i < end; ++i) {
+        results[i] = r[i - begin];
+        results[i].route = ids[i];
+      }
+      if (on_progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        done += end - begin;
+        on_progress(done);
+      }
+    };
+  });
   return results;
 }
 

@@ -145,15 +145,14 @@ TEST(PoolEval, ASwarmFliesTheSameSwarmsOnThePoolAndLocally) {
   TempDir dir;
   LocalCluster cluster(dir / "run");
   std::filesystem::create_directories(dir / "run");
-  StartServingCluster(cluster, 2,
-                      {"env.swarm.drones=4", "env.sensors.neighbours=2",
-                       "train.total_env_steps=4000"});
+  StartServingCluster(
+      cluster, 2, {"env.swarm.drones=4", "env.sensors.neighbours=2", "train.total_env_steps=4000"});
   const std::string checkpoint = cluster.Status().last_checkpoint();
   ASSERT_FALSE(checkpoint.empty());
   for (const std::string agent : {"policy", "astar"}) {
     SCOPED_TRACE(agent);
-    std::vector<std::string> common = {"eval", "--agent", agent, "--routes", "eval", "--count",
-                                       "50"};
+    std::vector<std::string> common = {"eval", "--agent", agent, "--routes",
+                                       "eval", "--count", "50"};
     if (agent == "policy") common.insert(common.end(), {"--checkpoint", checkpoint});
     auto pool = common, local = common;
     pool.insert(pool.end(), {"--learner", cluster.control(), "--csv", dir / (agent + "_pool.csv"),
