@@ -265,7 +265,8 @@ void DroneEnv::WriteObservation(std::span<float> obs, bool first, const SwarmVie
   CollisionWorld& seen = collision();
   // The frame: the named range sensors, the neighbours sensor's floats, the depth grid's rays.
   const size_t named = options_.sensors.range.size();
-  const size_t neighbours = static_cast<size_t>(kNeighbourFloats * options_.sensors.neighbours);
+  const size_t neighbours =
+      static_cast<size_t>(kNeighbourFloats) * static_cast<size_t>(options_.sensors.neighbours);
   for (size_t i = 0; i < range_.size(); ++i)
     obs[kObsFirstRange + i + (i < named ? 0 : neighbours)] =
         static_cast<float>(range_[i].Measure(seen, s, attitude));

@@ -32,7 +32,8 @@ std::string DescribeObservationLayout(const EnvOptions& options) {
     out << "# the actor reads floats [0, " << DroneActorObservationSize(options)
         << "); the depth grid feeds the critic only (env.sensors.depth.critic_only)\n";
   const size_t named = kDroneStateSize + options.sensors.range.size();
-  const size_t neighbours = static_cast<size_t>(kNeighbourFloats * options.sensors.neighbours);
+  const size_t neighbours =
+      static_cast<size_t>(kNeighbourFloats) * static_cast<size_t>(options.sensors.neighbours);
   const std::vector<Eigen::Vector3d> depth = DepthGridDirections(options.sensors.depth);
   for (size_t i = 0; i < names.size(); ++i) {
     out << "#   " << i << " " << names[i];

@@ -28,7 +28,8 @@ SwarmEnv::SwarmEnv(std::shared_ptr<const World> world)
   active_.assign(n, 0);
   in_world_.assign(n, 0);
   outcomes_.assign(n, Outcome::kRunning);
-  neighbours_.resize(static_cast<size_t>(kNeighbourFloats * options.sensors.neighbours));
+  neighbours_.resize(static_cast<size_t>(kNeighbourFloats) *
+                     static_cast<size_t>(options.sensors.neighbours));
 }
 
 void SwarmEnv::Reset(uint64_t, std::span<float>) {

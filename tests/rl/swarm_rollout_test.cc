@@ -24,6 +24,7 @@ EnvOptions SwarmWorld(int drones) {
 
 std::vector<std::unique_ptr<Env>> Swarms(int n, int drones) {
   std::vector<std::unique_ptr<Env>> envs;
+  envs.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) envs.push_back(MakeEnv(SwarmWorld(drones)));
   return envs;
 }
