@@ -25,7 +25,10 @@ train:
   checkpoint_every_iters: 5000
 eval:
   every_iters: 1000            # greedy check on training routes (flown as swarms) -> best.pb
-  routes_during_training: 200
+  # 63 swarms of 8: a swarm's check is noisier than one drone's, and picking the best of 78
+  # noisy checks favours a lucky one (3 seeds: 70.0 / 68.2 / 69.8 % against 70.0 / 68.9 /
+  # 66.1 % with 200 routes; docs/results/swarms.md)
+  routes_during_training: 504
   astar:                       # the other drones move: the moving-obstacle settings
     map_decay_s: 3.0           # forget a LiDAR hit seen empty and not hit again for 3 s
     evade_m: 3.0               # back away from the nearest hit inside 3 m
