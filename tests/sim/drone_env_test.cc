@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <type_traits>
 #include <vector>
@@ -196,12 +195,12 @@ TEST(DroneEnvTest, SameSeedsAndActionsGiveBitIdenticalObservations) {
   for (int episode = 0; episode < 3; ++episode) {
     a.Reset(episode, oa);
     b.Reset(episode, ob);
-    ASSERT_EQ(0, std::memcmp(oa.data(), ob.data(), sizeof(float) * 12));
+    ASSERT_TRUE(testing::SameBits(oa.data(), ob.data(), 12));
     for (int i = 0; i < 300; ++i) {
       state = state * 6364136223846793005ULL + 1442695040888963407ULL;
       const int action = static_cast<int>((state >> 33) % 6);
       const StepResult ra = a.Step(action, oa), rb = b.Step(action, ob);
-      ASSERT_EQ(0, std::memcmp(oa.data(), ob.data(), sizeof(float) * 12)) << i;
+      ASSERT_TRUE(testing::SameBits(oa.data(), ob.data(), 12)) << i;
       ASSERT_EQ(ra.reward, rb.reward);
       if (ra.done()) break;
     }
@@ -209,7 +208,7 @@ TEST(DroneEnvTest, SameSeedsAndActionsGiveBitIdenticalObservations) {
   // A different episode seed is a different episode.
   a.Reset(1, oa);
   b.Reset(2, ob);
-  EXPECT_NE(0, std::memcmp(oa.data(), ob.data(), sizeof(float) * 12));
+  EXPECT_FALSE(testing::SameBits(oa.data(), ob.data(), 12));
 }
 
 TEST(DroneEnvTest, BadActionsSetpointsAndBuffersAreErrors) {

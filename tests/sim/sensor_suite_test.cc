@@ -4,7 +4,6 @@
 // the list, and a bad suite is refused at load naming the key.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -56,7 +55,7 @@ TEST(SensorSuiteTest, TheDefaultSuiteIsThePapersFrontAndBottom) {
   a.Reset(3, oa);
   b.Reset(3, ob);
   for (int i = 0; i < 100; ++i) {
-    ASSERT_EQ(0, std::memcmp(oa.data(), ob.data(), sizeof(float) * 12)) << i;
+    ASSERT_TRUE(testing::SameBits(oa.data(), ob.data(), 12)) << i;
     if (a.Step(i % 6, oa).done() || b.Step(i % 6, ob).done()) break;
   }
 }
@@ -104,10 +103,10 @@ TEST(SensorSuiteTest, TheLayoutFollowsTheListAndHistoryRepeatsWholeFrames) {
   DroneEnv env(SceneWorld({}, {kAlongX}, o));
   std::vector<float> obs(30);
   env.Reset(kAlongX, 1, obs);
-  EXPECT_EQ(0, std::memcmp(obs.data(), obs.data() + 15, sizeof(float) * 15));  // first repeats
+  EXPECT_TRUE(testing::SameBits(obs.data(), obs.data() + 15, 15));  // first repeats
   std::vector<float> previous(obs.begin(), obs.begin() + 15);
   env.Step(kPlusX, obs);
-  EXPECT_EQ(0, std::memcmp(previous.data(), obs.data() + 15, sizeof(float) * 15));
+  EXPECT_TRUE(testing::SameBits(previous.data(), obs.data() + 15, 15));
   // Another suite of the same size is another layout; the paper's is neither.
   EnvOptions turned = ExactSensors5();
   turned.sensors.range[4].direction = {0, 0.6, 0.8};

@@ -2,6 +2,9 @@
 // where a test needs them, and options with exact (noise-free) sensors.
 #pragma once
 
+#include <bit>
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -18,6 +21,13 @@ inline Town OpenTown(std::vector<Obstacle> obstacles = {}) {
   town.finish_zone = {Eigen::Vector3d(40, -10, 2), Eigen::Vector3d(45, 10, 10)};
   town.obstacles = std::move(obstacles);
   return town;
+}
+
+// Bit for bit: the floats' representations, not their values (a -0 or a NaN would differ).
+inline bool SameBits(const float* a, const float* b, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (std::bit_cast<uint32_t>(a[i]) != std::bit_cast<uint32_t>(b[i])) return false;
+  return true;
 }
 
 inline EnvOptions ExactOptions() {
