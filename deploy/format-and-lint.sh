@@ -11,17 +11,18 @@
 # minutes or more, 20 minutes on 2 idle cores: too long for every CI run. So it covers the
 # .cc files changed since LINT_BASE (a commit that every clone has, since a fresh clone has no
 # other branch to compare with), those that include a changed header, and any new untracked
-# ones. LINT_BASE=all lints everything. The base is the commit where the cluster work landed
-# (2026-12-18): clang-tidy over the 93 files changed since the house-keeping refactor took
-# 6.7 minutes on 2 cores (one clang-tidy per core) and its 22 warnings were fixed; older ones
-# remain in files neither change touched (docs/development.md lists them), so the base is not
-# a claim that the tree before it is clean. clang-tidy reads the compile
+# ones. LINT_BASE=all lints everything. The base is the commit where the swarm work was linted
+# (2026-12-24): clang-tidy over the 131 files changed since the base before it (the cluster
+# work, whose 93 files' warnings were fixed on 2026-12-18), or including a changed header,
+# took about 10 minutes of a CI run and its 6 warnings were fixed; files no change since
+# 2026-12-18 touched were not linted again, so the base is not a claim that the whole tree is
+# clean. clang-tidy reads the compile
 # commands of build/ (deploy/build.sh writes them; generated headers such as wire.pb.h must
 # exist), and a file outside them (a planted test file) is read as C++20 from the root. The
 # root's .clang-format and .clang-tidy apply to every file named, wherever it lies.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-LINT_BASE=${LINT_BASE:-4296695a5b6f52cd70e8f088f1eed80631b6cebd}
+LINT_BASE=${LINT_BASE:-45140a36906e1420e2ef57dc9fb63eaeb6f5b5a2}
 check=0
 if [ "${1:-}" = "--check" ]; then
   check=1
