@@ -7,6 +7,7 @@
 #include "common/app/config.h"
 #include "common/base/build_info.h"
 #include "common/base/cli_table.h"
+#include "common/base/guard_main.h"
 #include "common/base/stop_signal.h"
 #include "learner/learner_server.h"
 
@@ -42,14 +43,8 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-// CLI11's set-up can throw before Run's own handlers: nothing escapes main.
+// CLI11's set-up can throw before Run's own handlers: nothing escapes main (guard_main.h).
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    spdlog::error("learner failed: {}", e.what());
-  } catch (...) {
-    spdlog::error("learner failed: unknown error");
-  }
-  return 1;
+  return dronerl::GuardMain([&] { return Run(argc, argv); },
+                            [](const char* why) { spdlog::error("learner failed: {}", why); });
 }

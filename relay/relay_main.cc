@@ -11,6 +11,7 @@
 
 #include "common/base/build_info.h"
 #include "common/base/cli_table.h"
+#include "common/base/guard_main.h"
 #include "common/base/stop_signal.h"
 #include "relay/weights_relay.h"
 
@@ -78,14 +79,8 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-// CLI11's set-up can throw before Run's own handlers: nothing escapes main.
+// CLI11's set-up can throw before Run's own handlers: nothing escapes main (guard_main.h).
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    spdlog::error("relay failed: {}", e.what());
-  } catch (...) {
-    spdlog::error("relay failed: unknown error");
-  }
-  return 1;
+  return dronerl::GuardMain([&] { return Run(argc, argv); },
+                            [](const char* why) { spdlog::error("relay failed: {}", why); });
 }

@@ -5,6 +5,7 @@
 
 #include "common/base/build_info.h"
 #include "common/base/cli_table.h"
+#include "common/base/guard_main.h"
 #include "common/config/config_fields.h"
 #include "tools/commands.h"
 
@@ -44,14 +45,8 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-// The set-up above (CLI11's option tables) may throw too: no exception leaves main.
+// CLI11's set-up can throw before Run's own handlers: nothing escapes main (guard_main.h).
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-  } catch (...) {
-    spdlog::error("unknown error");
-  }
-  return 1;
+  return dronerl::GuardMain([&] { return Run(argc, argv); },
+                            [](const char* why) { spdlog::error("{}", why); });
 }

@@ -6,6 +6,7 @@
 
 #include "common/base/build_info.h"
 #include "common/base/cli_table.h"
+#include "common/base/guard_main.h"
 #include "common/base/stop_signal.h"
 #include "common/net/socket_security.h"
 #include "common/net/zmq_sockets.h"
@@ -60,14 +61,8 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-// The set-up above (CLI11's option tables) may throw too: no exception leaves main.
+// CLI11's set-up can throw before Run's own handlers: nothing escapes main (guard_main.h).
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    spdlog::error("worker failed: {}", e.what());
-  } catch (...) {
-    spdlog::error("worker failed: unknown error");
-  }
-  return 1;
+  return dronerl::GuardMain([&] { return Run(argc, argv); },
+                            [](const char* why) { spdlog::error("worker failed: {}", why); });
 }
