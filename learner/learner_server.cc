@@ -1,4 +1,4 @@
-// LearnerServer: the sockets, one poll loop over the control and status sockets, heartbeats
+// LearnerServer: one poll loop over the control and status sockets, heartbeats
 // and silence checks on a fixed interval, and the stop / drain / serve states.
 #include "learner/learner_server.h"
 
@@ -10,7 +10,6 @@
 #include "common/base/json.h"
 #include "common/base/log_text.h"
 #include "common/net/zmq_sockets.h"
-#include "common/net/zmtp_frame_guard.h"
 #include "common/rl/checkpoint.h"
 
 namespace dronerl {
@@ -24,8 +23,8 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
     : config_(config),
       session_(config, run_dir, resume),
       run_dir_(session_.run_dir().string()),
-      context_(2),  // two I/O threads: status answers never queue behind a big message
-      security_(context_, config.security, config.cluster.bind_host) {
+      sockets_(config, static_cast<int64_t>(config.cluster.max_message_mb) << 20),
+      endpoints_(sockets_.endpoints()) {
   const auto& c = config_.cluster;
   limits_.max_message_bytes = static_cast<size_t>(c.max_message_mb) << 20;
   // Bounds from this run's own config: a peer's rollout can hold no more steps, observations
@@ -37,47 +36,6 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
   limits_.max_abs_observation = config_.a2c.max_abs_observation;
   limits_.max_abs_reward = config_.a2c.max_abs_reward;
   limits_.allow_learner_bodies = false;
-  SocketSettings settings;
-  settings.linger_ms = 0;
-  settings.send_timeout_ms = 100;
-  settings.heartbeat_interval_ms = c.heartbeat_interval_ms;
-  // The socket's ceiling is twice the message limit: between the two a message is received,
-  // counted and dropped; beyond it libzmq drops the sender's connection before buffering.
-  settings.max_message_bytes = 2 * static_cast<int64_t>(limits_.max_message_bytes);
-  settings.receive_hwm = 100;
-  settings.kernel_buffer_bytes = 4 << 20;  // a weights broadcast in one go (zmq_sockets.h)
-  control_ = MakeSocket(context_, zmq::socket_type::router, SocketSide::kServer, settings);
-  weights_ = MakeSocket(context_, zmq::socket_type::pub, SocketSide::kServer, settings);
-  const int64_t control_frame_bytes = settings.max_message_bytes;
-  settings.max_message_bytes = 4096;  // status requests are one word
-  settings.kernel_buffer_bytes = 0;
-  status_ = MakeSocket(context_, zmq::socket_type::rep, SocketSide::kServer, settings);
-  // Status on I/O thread 2, the peers' traffic on thread 1: while thread 1 reads a 60 MB
-  // message from a peer, status still answers within milliseconds.
-  control_.set(zmq::sockopt::affinity, uint64_t{1});
-  weights_.set(zmq::sockopt::affinity, uint64_t{1});
-  status_.set(zmq::sockopt::affinity, uint64_t{2});
-  // A key-less socket takes frames from anyone who connects, and libzmq keeps every frame of
-  // an unfinished message: those bind behind a guard that bounds it (zmtp_frame_guard.h).
-  // From workers the weights socket hears subscriptions only.
-  const auto bind = [&](zmq::socket_t& socket, LearnerSocket role, const char* name,
-                        const std::string& host, int port, int64_t max_frame_bytes) {
-    if (!security_.Keyless(role)) {
-      security_.Secure(socket, role);
-      return BindTcp(socket, host, port);
-    }
-    ZmtpFrameLimits frame_limits;
-    frame_limits.max_frame_bytes = max_frame_bytes;
-    std::string endpoint;
-    guards_.push_back(BindBehindGuard(socket, name, host, port, frame_limits, &endpoint));
-    return endpoint;
-  };
-  endpoints_.control = bind(control_, LearnerSocket::kControl, "control", c.bind_host,
-                            c.control_port, control_frame_bytes);
-  endpoints_.weights =
-      bind(weights_, LearnerSocket::kWeights, "weights", c.bind_host, c.weights_port, 4096);
-  endpoints_.status = bind(status_, LearnerSocket::kStatus, "status",
-                           security_.StatusBindHost(c.bind_host), c.status_port, 4096);
   if (c.metrics_port >= 0) {
     const std::string host = !c.metrics_bind_host.empty() ? c.metrics_bind_host
                              : config_.security.enabled   ? "127.0.0.1"
@@ -98,14 +56,14 @@ LearnerServer::LearnerServer(const Config& config, const std::string& run_dir, b
             << " status " << endpoints_.status << " metrics " << endpoints_.metrics << std::endl;
 
   ControlHandlers& handlers = *this;  // a private base: named here, inside the class
-  dispatcher_ = std::make_unique<ControlDispatcher>(control_, limits_, registry_, security_,
-                                                    handlers, clock_);
+  dispatcher_ = std::make_unique<ControlDispatcher>(sockets_.control(), limits_, registry_,
+                                                    sockets_.security(), handlers, clock_);
   pool_eval_ =
       std::make_unique<PoolEvaluation>(config_, [this](const std::string& id, wire::Envelope& e) {
         dispatcher_->SendTo(id, EncodeEnvelope(e));
       });
   loop_ = std::make_unique<TrainingLoop>(
-      config_, session_, registry_, *pool_eval_, weights_, clock_,
+      config_, session_, registry_, *pool_eval_, sockets_.weights(), clock_,
       [this](const std::string& id, const std::string& bytes) { dispatcher_->SendTo(id, bytes); });
 }
 
@@ -119,18 +77,18 @@ LearnerState LearnerServer::State() const {
 
 int LearnerServer::Run(const std::atomic<bool>& stop) {
   const auto& c = config_.cluster;
-  zmq::pollitem_t items[] = {{control_.handle(), 0, ZMQ_POLLIN, 0},
-                             {status_.handle(), 0, ZMQ_POLLIN, 0}};
+  zmq::pollitem_t items[] = {{sockets_.control().handle(), 0, ZMQ_POLLIN, 0},
+                             {sockets_.status().handle(), 0, ZMQ_POLLIN, 0}};
   std::string stop_reason;
   while (!stop.load()) {
-    if (security_.failed()) return FailClosed();
+    if (sockets_.security().failed()) return FailClosed();
     Poll(items, 2, std::chrono::milliseconds(std::min(c.heartbeat_interval_ms, 50)));
     if (items[0].revents & ZMQ_POLLIN) dispatcher_->HandleTurn();
     if (items[1].revents & ZMQ_POLLIN) HandleStatus();
     // libzmq finishes a closed peer's pipe only once the socket's own thread has read the I/O
     // thread's commands, which a PUB does when it sends: while no broadcast goes out (waiting
     // for workers, serving), the connections that came and went would pile up.
-    (void)weights_.get(zmq::sockopt::events);
+    (void)sockets_.weights().get(zmq::sockopt::events);
     if (clock_.NowMs() >= next_heartbeat_ms_) {
       SendHeartbeats();
       DropSilentWorkers();
@@ -184,10 +142,8 @@ int LearnerServer::FailClosed() {
   spdlog::error(
       "security: the ZAP handler stopped ({}): refusing every new connection; the learner "
       "exits (exit code 3)",
-      security_.failure());
-  control_.close();
-  weights_.close();
-  status_.close();
+      sockets_.security().failure());
+  sockets_.Close();
   stage_ = Stage::kDone;
   (void)session_.SaveCheckpoint();  // a failure is logged; exit 3 stands either way
   return 3;
@@ -272,11 +228,12 @@ Status LearnerServer::OnTaskResult(WorkerRecord& member, const wire::TaskResult&
 }
 
 void LearnerServer::HandleStatus() {
+  zmq::socket_t& status = sockets_.status();
   for (int n = 0; n < kMaxStatusPerPoll; ++n) {
     zmq::message_t request;
-    if (!status_.recv(request, zmq::recv_flags::dontwait)) return;
-    while (request.more()) (void)status_.recv(request);  // REQ sends one frame; drain others
-    status_.send(zmq::buffer(StatusReply(request.to_string_view())), zmq::send_flags::dontwait);
+    if (!status.recv(request, zmq::recv_flags::dontwait)) return;
+    while (request.more()) (void)status.recv(request);  // REQ sends one frame; drain others
+    status.send(zmq::buffer(StatusReply(request.to_string_view())), zmq::send_flags::dontwait);
   }
 }
 
@@ -294,7 +251,7 @@ wire::StatusReport LearnerServer::StatusMessage() const {
   in.state = State();
   in.session = &session_;
   in.registry = &registry_;
-  in.security = &security_;
+  in.security = &sockets_.security();
   in.bad_messages = dispatcher_->bad_messages();
   in.bad_peers = &dispatcher_->bad_peers();
   in.eval_jobs_held = static_cast<uint32_t>(pool_eval_->client_jobs());

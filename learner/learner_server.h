@@ -2,23 +2,21 @@
 // flow: control ROUTER -> ControlDispatcher (learner/control_dispatcher.h: decode, sender,
 // body) -> membership, evaluation jobs (learner/pool_evaluation.h) and the TrainingLoop
 // (learner/training_loop.h: barrier -> merged block -> TrainingSession update -> weights PUB);
-// the status REP answers "status" with JSON (learner/status_builder.h) at any time. This file
-// holds the socket set-up, the heartbeats and the stop / drain / serve state machine.
+// the status REP answers "status" with JSON (learner/status_builder.h) at any time. The
+// sockets are learner/learner_sockets.h's; this file holds the poll loop, the heartbeats and
+// the stop / drain / serve state machine.
 #pragma once
 
 #include <atomic>
 #include <memory>
 #include <string>
 #include <string_view>
-#include <vector>
-#include <zmq.hpp>
 
 #include "common/app/config.h"
-#include "common/net/socket_security.h"
-#include "common/net/zmtp_frame_guard.h"
 #include "common/wire/wire.h"
 #include "learner/control_dispatcher.h"
 #include "learner/learner_clock.h"
+#include "learner/learner_sockets.h"
 #include "learner/metrics_server.h"
 #include "learner/pool_evaluation.h"
 #include "learner/status_builder.h"
@@ -27,13 +25,6 @@
 #include "learner/worker_registry.h"
 
 namespace dronerl {
-
-struct LearnerEndpoints {
-  std::string control;
-  std::string weights;
-  std::string status;
-  std::string metrics;  // http://HOST:PORT/metrics, "" when cluster.metrics_port is -1
-};
 
 class LearnerServer : private ControlHandlers {
  public:
@@ -86,14 +77,8 @@ class LearnerServer : private ControlHandlers {
   std::unique_ptr<PoolEvaluation> pool_eval_;  // evaluation jobs and periodic evaluation
   std::unique_ptr<TrainingLoop> loop_;
 
-  zmq::context_t context_;
-  LearnerSecurity security_;  // before the sockets: its ZAP handler must outlive them
-  // Before the sockets, so torn down after them: the key-less sockets' TCP fronts.
-  std::vector<std::unique_ptr<ZmtpFrameGuard>> guards_;
-  zmq::socket_t control_;
-  zmq::socket_t weights_;
-  zmq::socket_t status_;
-  LearnerEndpoints endpoints_;
+  LearnerSockets sockets_;
+  LearnerEndpoints endpoints_;              // the sockets', and the metrics URL
   std::unique_ptr<MetricsServer> metrics_;  // its own thread; fed a status snapshot
 
   int64_t next_heartbeat_ms_ = 0;

@@ -39,10 +39,8 @@
 namespace dronerl {
 namespace {
 
-struct EvalFlags {
-  std::string agent = "policy";
-  std::string checkpoint, config, routes = "eval", json, csv;
-  std::vector<std::string> sets;
+struct EvalFlags : FlightFlags {
+  std::string json, csv;
   int count = 0;
   int threads = -1;
   bool local = false;
@@ -75,7 +73,7 @@ EvalRequest ParseEvalRequest(const EvalFlags& f) {
   r.astar = f.agent == "astar";
   if (f.checkpoint.empty() && !r.astar && f.learner.empty())
     throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
-  FlightSetup setup = LoadFlightSetup("eval", f.checkpoint, f.config, f.sets, !r.astar);
+  FlightSetup setup = LoadFlightSetup("eval", f, !r.astar);
   r.checkpoint = std::move(setup.checkpoint);
   r.config = std::move(setup.config);
   r.policy = std::move(setup.policy);
@@ -233,13 +231,7 @@ void RunEval(const EvalFlags& f) {
 void AddEvalCommand(CLI::App& app, int* exit_code) {
   auto* cmd = app.add_subcommand("eval", "fly an agent on evaluation routes (Table 1)");
   auto f = std::make_shared<EvalFlags>();
-  cmd->add_option("--agent", f->agent, "agent to fly: policy or astar")
-      ->check(CLI::IsMember({"policy", "astar"}));
-  cmd->add_option("--checkpoint", f->checkpoint, "checkpoint file of a training run");
-  cmd->add_option("--config", f->config, "config of the world (default: the checkpoint's)");
-  cmd->add_option("--set", f->sets, "override a field: section.key=value (repeatable)");
-  cmd->add_option("--routes", f->routes, "route set: eval or train")
-      ->check(CLI::IsMember({"eval", "train"}));
+  AddFlightFlags(cmd, f.get(), "agent to fly: policy or astar");
   cmd->add_option("--count", f->count, "first N routes of the set (0 = all)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", f->threads, "threads (default eval.threads; 0 = one per core)");

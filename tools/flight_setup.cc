@@ -1,4 +1,5 @@
-// LoadFlightSetup: checkpoint, then config, then the policy, refused at the first misfit.
+// AddFlightFlags; LoadFlightSetup: checkpoint, then config, then the policy, refused at the
+// first misfit.
 #include "tools/flight_setup.h"
 
 #include <stdexcept>
@@ -7,9 +8,20 @@
 
 namespace dronerl {
 
-FlightSetup LoadFlightSetup(const std::string& command, const std::string& checkpoint_path,
-                            const std::string& config_path, const std::vector<std::string>& sets,
+void AddFlightFlags(CLI::App* cmd, FlightFlags* flags, const std::string& agent_help) {
+  cmd->add_option("--agent", flags->agent, agent_help)->check(CLI::IsMember({"policy", "astar"}));
+  cmd->add_option("--checkpoint", flags->checkpoint, "checkpoint file of a training run");
+  cmd->add_option("--config", flags->config, "config of the world (default: the checkpoint's)");
+  cmd->add_option("--set", flags->sets, "override a field: section.key=value (repeatable)");
+  cmd->add_option("--routes", flags->routes, "route set: eval or train")
+      ->check(CLI::IsMember({"eval", "train"}));
+}
+
+FlightSetup LoadFlightSetup(const std::string& command, const FlightFlags& flags,
                             bool flies_policy) {
+  const std::string& checkpoint_path = flags.checkpoint;
+  const std::string& config_path = flags.config;
+  const std::vector<std::string>& sets = flags.sets;
   FlightSetup setup;
   if (!checkpoint_path.empty()) {
     if (const Status s = ReadCheckpointFile(checkpoint_path, &setup.checkpoint); !s.ok())

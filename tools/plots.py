@@ -47,6 +47,14 @@ OUTCOMES = [
 ]
 
 
+def save(fig, path, name):
+    """Lays out, writes and closes `fig`; returns `name`, the line main() prints."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return name
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
@@ -109,10 +117,7 @@ def draw_map(run_dir):
     ax.set_title("The town from above (black: taller than the ceiling; dashed: a moving "
                  "obstacle's path) and flown paths")
     ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "map.png"), dpi=110)
-    plt.close(fig)
-    return "map.png"
+    return save(fig, os.path.join(run_dir, "map.png"), "map.png")
 
 
 def draw_moving_obstacle(ax, m, first):
@@ -166,10 +171,7 @@ def draw_learning_curve(run_dir):
         axes[1][col].set_ylabel("mean episode return")
         axes[1][col].set_xlabel(label)
     fig.suptitle("A2C learning curve")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "learning_curve.png"), dpi=110)
-    plt.close(fig)
-    return "learning_curve.png"
+    return save(fig, os.path.join(run_dir, "learning_curve.png"), "learning_curve.png")
 
 
 def draw_outcomes(run_dir):
@@ -193,10 +195,7 @@ def draw_outcomes(run_dir):
     ax.set_xlabel("% of evaluation routes")
     ax.legend(ncol=3, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.35))
     ax.set_title("Outcome of every evaluation route")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "outcomes.png"), dpi=110)
-    plt.close(fig)
-    return "outcomes.png"
+    return save(fig, os.path.join(run_dir, "outcomes.png"), "outcomes.png")
 
 
 def draw_checkpoint_curve(run_dir):
@@ -221,10 +220,7 @@ def draw_checkpoint_curve(run_dir):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     ax.set_title("A2C: success on towns it never trained on, by training checkpoint")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "checkpoint_curve.png"), dpi=110)
-    plt.close(fig)
-    return "checkpoint_curve.png"
+    return save(fig, os.path.join(run_dir, "checkpoint_curve.png"), "checkpoint_curve.png")
 
 
 ABLATION_FIGURES = (
@@ -255,10 +251,7 @@ def draw_ablation(csv_path, png_path):
     ax.grid(axis="y", alpha=0.3)
     ax.legend(fontsize=8, loc="upper center", ncol=4)
     ax.set_title("A2C by sensor suite and world, same budget")
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
-    plt.close(fig)
-    return png_path
+    return save(fig, png_path, png_path)
 
 
 def scaling_label(result):
@@ -294,10 +287,7 @@ def draw_scaling(png_path, json_paths):
     eff.set_ylim(0, 1.1)
     eff.legend(fontsize=7, loc="lower left")
     fig.suptitle("dronerl bench cluster: emulated hosts (namespaces, tbf links)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
-    plt.close(fig)
-    return png_path
+    return save(fig, png_path, png_path)
 
 
 def main():

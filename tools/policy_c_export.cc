@@ -99,6 +99,33 @@ constexpr const char* kObsFinite =
     "  for (i = 0; i < DRONERL_OBS_SIZE; ++i)\n    if (!isfinite(obs[i])) return -1;\n"
     "  return 0;\n}\n\n";
 
+// The header's first lines, either kind: where it came from, the network, `about` (the
+// kind's own lines), and what the C needs.
+void HeaderIntro(std::ostringstream& h, const PolicySnapshot& policy, const std::string& origin,
+                 int obs, const char* about) {
+  const NetworkShape& shape = policy.net.shape();
+  h << "/* dronerl policy, exported by `dronerl export --format c` from " << origin << ".\n"
+    << " * Network: " << shape.ToString() << ", policy version " << policy.version << ".\n"
+    << about
+    << " * C99, float only, no allocation, nothing beyond <math.h>; observation normaliser\n"
+    << " * folded in (pass raw observations, in the order of dronerl's docs/task.md"
+    << (obs != shape.obs_size ? ", the first " + std::to_string(obs) + " floats only" : "")
+    << ").\n";
+}
+
+constexpr const char* kExternCOpen = "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
+constexpr const char* kHeaderClose =
+    "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DRONERL_POLICY_H */\n";
+
+// The source's first lines, either kind: its origin, its includes, the folded normaliser.
+void SourceIntro(std::ostringstream& c, const PolicySnapshot& policy, const std::string& origin,
+                 int obs) {
+  c << "/* dronerl policy (" << policy.net.shape().ToString() << "), from " << origin
+    << ": see policy.h. Generated; do not edit. */\n"
+    << "#include \"policy.h\"\n\n#include <math.h>\n\n";
+  if (policy.norm.enabled()) Normaliser(policy, obs, c);
+}
+
 constexpr const char* kExactness =
     " * Bit-exact with the C++ policy under IEEE single precision without fused\n"
     " * multiply-add contraction (-ffp-contract=off; ISO C modes such as -std=c99 default\n"
@@ -139,15 +166,11 @@ ExportedC ExportRecurrentC(const PolicySnapshot& policy, const std::string& orig
       2 * macs + (activations + gates) * 23 + 10LL * n + (norm ? 4 * obs : 0) + (actions - 1);
 
   std::ostringstream h;
-  h << "/* dronerl policy, exported by `dronerl export --format c` from " << origin << ".\n"
-    << " * Network: " << shape.ToString() << ", policy version " << policy.version << ".\n"
-    << " * A recurrent policy: it keeps DRONERL_STATE_SIZE floats of state between decisions,\n"
-    << " * in memory the caller owns; dronerl_policy_reset zeroes it when a flight starts.\n"
-    << " * C99, float only, no allocation, nothing beyond <math.h>; observation normaliser\n"
-    << " * folded in (pass raw observations, in the order of dronerl's docs/task.md"
-    << (obs != shape.obs_size ? ", the first " + std::to_string(obs) + " floats only" : "")
-    << ").\n"
-    << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"
+  HeaderIntro(h, policy, origin, obs,
+              " * A recurrent policy: it keeps DRONERL_STATE_SIZE floats of state between "
+              "decisions,\n * in memory the caller owns; dronerl_policy_reset zeroes it when a "
+              "flight starts.\n");
+  h << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"
     << " *   plus the code (about 2 KB at -O2). Stack: " << (2 * widest + 2 * gates) * 4
     << " bytes; state: " << n * 4 << " bytes.\n"
     << " * Per decision: " << e.flops_per_decision << " flops (" << macs << " multiply-adds).\n"
@@ -155,8 +178,7 @@ ExportedC ExportRecurrentC(const PolicySnapshot& policy, const std::string& orig
     << "#define DRONERL_OBS_SIZE " << obs << "\n#define DRONERL_ACTION_COUNT " << actions
     << "\n#define DRONERL_STATE_SIZE " << n << "\n#define DRONERL_POLICY_CONST_BYTES "
     << e.const_bytes << "\n#define DRONERL_POLICY_FLOPS " << e.flops_per_decision << "\n\n"
-    << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
-    << "/* Zeroes the state: call it when a flight (an episode) starts. */\n"
+    << kExternCOpen << "/* Zeroes the state: call it when a flight (an episode) starts. */\n"
     << "void dronerl_policy_reset(float state[DRONERL_STATE_SIZE]);\n\n"
     << "/* The greedy action (0 .. DRONERL_ACTION_COUNT-1) for a raw observation; moves the\n"
     << "   state on to the next decision. -1, and the state untouched, when an observation\n"
@@ -167,13 +189,10 @@ ExportedC ExportRecurrentC(const PolicySnapshot& policy, const std::string& orig
     << "   state on as dronerl_policy_step does. 0, or -1 with the logits and the state\n"
     << "   untouched when an observation float is NaN or infinite. */\n"
     << "int dronerl_policy_logits(float *state, const float *obs, float *logits);\n\n"
-    << "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DRONERL_POLICY_H */\n";
+    << kHeaderClose;
 
   std::ostringstream c;
-  c << "/* dronerl policy (" << shape.ToString() << "), from " << origin
-    << ": see policy.h. Generated; do not edit. */\n"
-    << "#include \"policy.h\"\n\n#include <math.h>\n\n";
-  if (norm) Normaliser(policy, obs, c);
+  SourceIntro(c, policy, origin, obs);
   size_t at = 0;
   for (size_t l = 0; l < encoder.size(); ++l) {
     const auto [i, o] = encoder[l];
@@ -274,13 +293,8 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
       2 * macs + activations * (tanh ? 23 : 1) + (norm ? 4 * obs : 0) + (actions - 1);
 
   std::ostringstream h;
-  h << "/* dronerl policy, exported by `dronerl export --format c` from " << origin << ".\n"
-    << " * Network: " << shape.ToString() << ", policy version " << policy.version << ".\n"
-    << " * C99, float only, no allocation, nothing beyond <math.h>; observation normaliser\n"
-    << " * folded in (pass raw observations, in the order of dronerl's docs/task.md"
-    << (obs != shape.obs_size ? ", the first " + std::to_string(obs) + " floats only" : "")
-    << ").\n"
-    << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"
+  HeaderIntro(h, policy, origin, obs, "");
+  h << " * Flash: " << e.const_bytes << " bytes of constant data (weights, biases, normaliser)\n"
     << " *   plus the code (about 1 KB at -O2). Stack: " << 2 * widest * 4 + obs * 4 << " bytes.\n"
     << " * Per decision: " << e.flops_per_decision << " flops (" << macs << " multiply-adds, "
     << activations << (tanh ? " tanh" : " relu") << ").\n"
@@ -288,20 +302,17 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
     << "#define DRONERL_OBS_SIZE " << obs << "\n#define DRONERL_ACTION_COUNT " << actions
     << "\n#define DRONERL_POLICY_CONST_BYTES " << e.const_bytes << "\n#define DRONERL_POLICY_FLOPS "
     << e.flops_per_decision << "\n\n"
-    << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
+    << kExternCOpen
     << "/* The greedy action (0 .. DRONERL_ACTION_COUNT-1) for a raw observation, or -1 when\n"
     << " * an observation float is NaN or infinite (no action is chosen for it). */\n"
     << "int dronerl_policy_act(const float obs[DRONERL_OBS_SIZE]);\n\n"
     << "/* The actor's logits[DRONERL_ACTION_COUNT] for a raw obs[DRONERL_OBS_SIZE]: returns 0,\n"
     << " * or -1 with logits untouched when an observation float is NaN or infinite. */\n"
     << "int dronerl_policy_logits(const float *obs, float *logits);\n\n"
-    << "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DRONERL_POLICY_H */\n";
+    << kHeaderClose;
 
   std::ostringstream c;
-  c << "/* dronerl policy (" << shape.ToString() << "), from " << origin
-    << ": see policy.h. Generated; do not edit. */\n"
-    << "#include \"policy.h\"\n\n#include <math.h>\n\n";
-  if (norm) Normaliser(policy, obs, c);
+  SourceIntro(c, policy, origin, obs);
   for (size_t l = 0; l < layers.size(); ++l) {
     const auto& layer = layers[l];
     c << "/* Layer " << l << ": " << layer.in << " -> " << layer.out << ". */\n";

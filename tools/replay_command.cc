@@ -41,10 +41,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ReplayFlags {
-  std::string agent = "policy";
-  std::string checkpoint, config, routes = "eval", out, data_dir;
-  std::vector<std::string> sets;
+struct ReplayFlags : FlightFlags {
+  std::string out, data_dir;
   int route = -1;
   bool compare = false;
   int fps = 25;
@@ -118,8 +116,7 @@ void RunReplay(const ReplayFlags& f) {
     throw CLI::ValidationError("--checkpoint", "the policy agent needs a checkpoint");
 
   // The world: --config, else the checkpoint's own, else the defaults (as `dronerl eval`).
-  const FlightSetup setup =
-      LoadFlightSetup("replay", f.checkpoint, f.config, f.sets, /*flies_policy=*/!astar_only);
+  const FlightSetup setup = LoadFlightSetup("replay", f, /*flies_policy=*/!astar_only);
   const Config& config = setup.config;
   const std::shared_ptr<PolicySnapshot>& policy = setup.policy;
   const auto world = SharedWorld(config.env);
@@ -189,13 +186,7 @@ void AddReplayCommand(CLI::App& app, int* exit_code) {
       "replay",
       "draw one route's flight as an animation (.mp4 or .gif): from above, from the side");
   auto f = std::make_shared<ReplayFlags>();
-  cmd->add_option("--agent", f->agent, "agent to fly: policy (needs --checkpoint) or astar")
-      ->check(CLI::IsMember({"policy", "astar"}));
-  cmd->add_option("--checkpoint", f->checkpoint, "checkpoint file of a training run");
-  cmd->add_option("--config", f->config, "config of the world (default: the checkpoint's)");
-  cmd->add_option("--set", f->sets, "override a field: section.key=value (repeatable)");
-  cmd->add_option("--routes", f->routes, "route set: eval or train")
-      ->check(CLI::IsMember({"eval", "train"}));
+  AddFlightFlags(cmd, f.get(), "agent to fly: policy (needs --checkpoint) or astar");
   cmd->add_option("--route", f->route, "the route's index in the set")
       ->required()
       ->check(CLI::NonNegativeNumber);
