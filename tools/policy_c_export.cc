@@ -113,6 +113,15 @@ void HeaderIntro(std::ostringstream& h, const PolicySnapshot& policy, const std:
     << ").\n";
 }
 
+// The greedy step's body, either kind: `logits_call` fills logits, the first largest wins.
+std::string GreedyBody(const std::string& logits_call) {
+  return "  float logits[DRONERL_ACTION_COUNT];\n  int best = 0, i;\n  if (" + logits_call +
+         " != 0) return -1;\n"
+         "  for (i = 1; i < DRONERL_ACTION_COUNT; ++i)\n"
+         "    if (logits[i] > logits[best]) best = i; /* the first largest, as the C++ */\n"
+         "  return best;\n}\n";
+}
+
 constexpr const char* kExternCOpen = "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
 constexpr const char* kHeaderClose =
     "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DRONERL_POLICY_H */\n";
@@ -253,11 +262,7 @@ ExportedC ExportRecurrentC(const PolicySnapshot& policy, const std::string& orig
     << "  return 0;\n}\n\n"
     << "int dronerl_policy_step(float state[DRONERL_STATE_SIZE], "
        "const float obs[DRONERL_OBS_SIZE]) {\n"
-    << "  float logits[DRONERL_ACTION_COUNT];\n  int best = 0, i;\n"
-    << "  if (dronerl_policy_logits(state, obs, logits) != 0) return -1;\n"
-    << "  for (i = 1; i < DRONERL_ACTION_COUNT; ++i)\n"
-    << "    if (logits[i] > logits[best]) best = i; /* the first largest, as the C++ */\n"
-    << "  return best;\n}\n";
+    << GreedyBody("dronerl_policy_logits(state, obs, logits)");
   e.header = h.str();
   e.source = c.str();
   return e;
@@ -342,11 +347,7 @@ ExportedC ExportPolicyC(const PolicySnapshot& policy, const std::string& origin)
   }
   c << "  return 0;\n}\n\n"
     << "int dronerl_policy_act(const float obs[DRONERL_OBS_SIZE]) {\n"
-    << "  float logits[DRONERL_ACTION_COUNT];\n  int best = 0, i;\n"
-    << "  if (dronerl_policy_logits(obs, logits) != 0) return -1;\n"
-    << "  for (i = 1; i < DRONERL_ACTION_COUNT; ++i)\n"
-    << "    if (logits[i] > logits[best]) best = i; /* the first largest, as the C++ */\n"
-    << "  return best;\n}\n";
+    << GreedyBody("dronerl_policy_logits(obs, logits)");
   e.header = h.str();
   e.source = c.str();
   return e;
