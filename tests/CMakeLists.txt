@@ -87,6 +87,12 @@ set_tests_properties(DocCommandsTest PROPERTIES TIMEOUT 120)
 add_test(NAME LintTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/lint_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(LintTest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
+# `dronerl eval --traces K` traces the report's own flights, whole swarms for a swarm.
+add_test(NAME EvalTracesTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/eval_traces_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(EvalTracesTest PROPERTIES TIMEOUT 120)
+
 # `dronerl replay` writes an .mp4 that ffprobe reads, from traces with attitude and ranges;
 # skips (77) only without ffmpeg or matplotlib.
 add_test(NAME ReplayTest
