@@ -7,7 +7,9 @@
 For each RUN_DIR/checkpoints/checkpoint-*.pb (and best.pb), runs `dronerl eval --local` on
 the default town's first N (1,000) evaluation routes and on the towns A-B (default the held-out
 1000000-1000009), keeping each report in RUN_DIR/checkpoint_evals/ (a report already there
-is reused, so an interrupted sweep resumes). Writes RUN_DIR/checkpoint_curve.csv:
+is reused, so an interrupted sweep resumes). The env steps of a checkpoint are its own (the
+report's "checkpoint" counters), right for serial and distributed runs alike. Writes
+RUN_DIR/checkpoint_curve.csv:
   checkpoint, iteration, env_steps, default_reached_pct, default_crash_obstacle_pct,
   towns_reached_pct, worst_town_reached_pct
 and draws RUN_DIR/checkpoint_curve.png (tools/plots.py draws it too).
@@ -24,22 +26,14 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def steps_per_iteration(run_dir):
-    """train.num_envs x a2c.n_steps, from the config.yaml the run wrote."""
-    with open(os.path.join(run_dir, "config.yaml")) as f:
-        text = f.read()
-    envs = re.search(r"^\s*num_envs:\s*(\d+)", text, re.M)
-    steps = re.search(r"^\s*n_steps:\s*(\d+)", text, re.M)
-    if not envs or not steps:
-        sys.exit(f"checkpoint_curve: no train.num_envs / a2c.n_steps in {run_dir}/config.yaml")
-    return int(envs.group(1)) * int(steps.group(1))
-
-
 def fly(dronerl, checkpoint, out, threads, extra):
-    """One `dronerl eval --local` report, or the one already at `out`."""
+    """One `dronerl eval --local` report, or the one already at `out` (if it names its
+    checkpoint's counters: reports of older builds do not, and are flown again)."""
     if os.path.exists(out):
         with open(out) as f:
-            return json.load(f)
+            report = json.load(f)
+        if "checkpoint" in report:
+            return report
     cmd = [dronerl, "eval", "--local", "--agent", "policy", "--checkpoint", checkpoint,
            "--threads", str(threads), "--json", out] + extra
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -57,7 +51,6 @@ def main():
     a = parser.parse_args()
     if not os.path.isdir(os.path.join(a.run_dir, "checkpoints")):
         sys.exit(f"checkpoint_curve: {a.run_dir}/checkpoints does not exist")
-    per_iteration = steps_per_iteration(a.run_dir)
     evals = os.path.join(a.run_dir, "checkpoint_evals")
     os.makedirs(evals, exist_ok=True)
     paths = sorted(glob.glob(os.path.join(a.run_dir, "checkpoints", "checkpoint-*.pb")))
@@ -76,7 +69,7 @@ def main():
         rows.append({
             "checkpoint": name,
             "iteration": iteration,
-            "env_steps": iteration * per_iteration if iteration >= 0 else "",
+            "env_steps": default["checkpoint"]["env_steps"] if iteration >= 0 else "",
             "default_reached_pct": default["reached_pct"],
             "default_crash_obstacle_pct": default["crash_obstacle_pct"],
             "towns_reached_pct": towns["reached_pct"],

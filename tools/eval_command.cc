@@ -25,6 +25,7 @@
 #include "common/agents/policy_agent.h"
 #include "common/agents/route_eval.h"
 #include "common/app/config.h"
+#include "common/base/json.h"
 #include "common/net/socket_security.h"
 #include "common/rl/checkpoint.h"
 #include "common/rl/training_state.h"
@@ -114,12 +115,22 @@ wire::EvalJob PoolJob(const EvalFlags& f, const EvalRequest& r,
   return job;
 }
 
-// The report as JSON: into --json, else on stdout.
-void WriteJson(const EvalFlags& f, const std::string& json) {
+// The report as JSON, into --json, else on stdout. A flown checkpoint's counters go with it
+// ("checkpoint": env steps, iterations, policy version), so that a report tells which point
+// of which run it measured (tools/checkpoint_curve.py reads them).
+void WriteJson(const EvalFlags& f, const EvalRequest& r, Json json) {
+  if (!f.checkpoint.empty()) {
+    const auto& counters = r.checkpoint.counters();
+    json["checkpoint"] = Json{{"path", f.checkpoint},
+                              {"env_steps", counters.env_steps()},
+                              {"iterations", counters.iterations()},
+                              {"policy_version", r.checkpoint.weights().version()}};
+  }
+  const std::string text = JsonIndented(json);
   if (!f.json.empty()) {
-    WriteFileAtomically(f.json, json);
+    WriteFileAtomically(f.json, text);
   } else {
-    std::cout << json;
+    std::cout << text;
   }
 }
 
@@ -147,7 +158,7 @@ void EvalTowns(const EvalFlags& f, const EvalRequest& r) {
   std::cout << MarkdownTable({&sweep.pooled, 1});
   spdlog::info("{} towns: pooled reached {:.1f}%, worst town {:.1f}%", seeds.size(),
                sweep.pooled.reached_pct, sweep.worst_town_reached_pct);
-  WriteJson(f, TownSweepToJson(sweep));
+  WriteJson(f, r, TownSweepJson(sweep));
 }
 
 // The routes flown on the learner's pool; r.config becomes the learner's (the world flown).
@@ -222,7 +233,7 @@ void RunEval(const EvalFlags& f) {
   EvalReport report = Aggregate(f.agent, f.routes, results, wall);
   report.sample_actions = r.sample;
   std::cout << MarkdownTable({&report, 1});
-  WriteJson(f, ReportToJson(report));
+  WriteJson(f, r, ReportJson(report));
   if (!f.csv.empty()) WriteRouteCsv(f.csv, results);
   WriteTraces(f, r, world, results);
   if (r.astar) {

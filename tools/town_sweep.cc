@@ -71,7 +71,7 @@ TownSweep RunTownSweep(std::span<const uint64_t> seeds, const std::string& agent
   return sweep;
 }
 
-std::string TownSweepToJson(const TownSweep& sweep) {
+Json TownSweepJson(const TownSweep& sweep) {
   Json json = ReportJson(sweep.pooled);
   json["worst_town_reached_pct"] = sweep.worst_town_reached_pct;
   Json& towns = json["towns"] = Json::array();
@@ -82,7 +82,7 @@ std::string TownSweepToJson(const TownSweep& sweep) {
     for (const auto& [key, value] : report.items()) town[key] = value;
     towns.push_back(std::move(town));
   }
-  return JsonIndented(json);
+  return json;
 }
 
 }  // namespace dronerl

@@ -13,6 +13,7 @@
 #include "common/agents/eval_report.h"
 #include "common/agents/route_eval.h"
 #include "common/app/config.h"
+#include "common/base/json.h"
 
 namespace dronerl {
 
@@ -36,6 +37,6 @@ TownSweep RunTownSweep(std::span<const uint64_t> seeds, const std::string& agent
 
 // The pooled report's JSON object plus "towns": [{"seed": S, ...report...}, ...] and
 // "worst_town_reached_pct".
-std::string TownSweepToJson(const TownSweep& sweep);
+Json TownSweepJson(const TownSweep& sweep);
 
 }  // namespace dronerl

@@ -1,6 +1,6 @@
 """tools/checkpoint_curve.py on a real run: every checkpoint is flown on the default town and
-on held-out towns, the CSV's env steps follow the run's config, and a second sweep reuses the
-reports it kept."""
+on held-out towns, the CSV's env steps are each checkpoint's own (serial or distributed), and a
+second sweep reuses the reports it kept."""
 import csv
 import os
 import subprocess
@@ -41,3 +41,24 @@ def test_every_checkpoint_is_flown_and_a_second_sweep_reuses_the_reports(tmp_pat
         assert list(csv.DictReader(f)) == rows
     # the kept reports, not a new flight
     assert {p: p.stat().st_mtime_ns for p in (run / "checkpoint_evals").glob("*.json")} == kept
+
+
+def test_a_distributed_runs_env_steps_are_its_checkpoints_own(tmp_path):
+    # Two workers of 2 envs: 4 envs x 5 steps an iteration, where the run's config.yaml says
+    # train.num_envs 2 (a worker's).
+    run = tmp_path / "run"
+    subprocess.run([os.path.join(BIN_DIR, "dronerl"), "train", "--workers", "2", "--config", SMOKE,
+                    "--run-dir", str(run), "--set", "train.num_envs=2",
+                    "--set", "train.total_env_steps=3000", "--set", "train.checkpoint_every_iters=50",
+                    "--set", "train.keep_checkpoints=10", "--set", "eval.every_iters=0"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120)
+    numbered = sorted((run / "checkpoints").glob("checkpoint-*.pb"))
+    assert len(numbered) >= 2
+    subprocess.run([sys.executable, TOOL, str(run), "--towns", "1000000-1000000", "--count", "5",
+                    "--threads", "1", "--dronerl", os.path.join(BIN_DIR, "dronerl")],
+                   check=True, stdout=subprocess.DEVNULL, timeout=300)
+    with open(run / "checkpoint_curve.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["checkpoint"] != "best"]
+    assert len(rows) == len(numbered)
+    for r in rows:
+        assert int(r["env_steps"]) == int(r["iteration"]) * 2 * 2 * 5
