@@ -2,12 +2,12 @@
 # 16 x 4 depth grid feeds the critic only; the flying actor reads the paper's 12 floats) with a
 # GRU core of 64 floats in each network after one 128-wide tanh layer (network.recurrent,
 # docs/configuration.md). Actions are drawn from the actor's distribution, as asymmetric.yaml's.
-# One seed at the default budget (20M env steps, 2026-12-18, docs/results/recurrent-policy.md):
-# 80.0 % on the default town and 74.5 % pooled, 63.7 % worst, on held-out towns
-# 1000000-1000009, against 78.8 / 72.3 / 61.4 for asymmetric.yaml (three seeds) and
-# 73.5 / 70.4 / 57.8 for default.yaml. Its flights are slower (38 s mean against A*'s 21 s);
-# at twice the budget (--set train.total_env_steps=40000000) the last checkpoint reached 80.7 %
-# and 76.2 / 65.3 on held-out towns, flying in 26.5 s.
+# Three seeds at the default budget (20M env steps, 2026-12-24, docs/results/recurrent-policy.md):
+# 79.9 % on the default town (79.6-80.2) and 75.6 % pooled, 63.7 % worst, on held-out towns
+# 1000000-1000009, against 78.8 / 72.3 / 61.4 for asymmetric.yaml and 73.5 / 70.4 / 57.8 for
+# default.yaml (three seeds each). Its flights are slower (33-38 s mean against A*'s 21 s);
+# they shorten with more steps (23 s from 60M on), and the default town reaches 88.5 % at 140M
+# while held-out towns stay near 71 %: one training town is what more compute overfits to.
 # Trains on town 1 only.
 env:
   kind: drone
