@@ -1,9 +1,10 @@
 # configs/recurrent.yaml's recipe (the paper's two-sensor actor with a GRU core, a critic that
 # also reads the 16 x 4 depth grid, sampled actions) trained across 200 towns (seeds 1-200, a
 # town drawn per episode) for ten times the default budget: the recipe along which more compute
-# buys success on towns it never saw. One seed, 2026-12-24 (docs/results/recurrent-policy.md):
-# held-out towns 1000000-1000009 pooled 74.2 % at 20M env steps, 80.7 % at 180M (worst town
-# 54.8 -> 66.0 %); the default town 76.7-81.5 % along the run, flights 23 s from 100M on.
+# buys success on towns it never saw. Two seeds, 2026-12-24 (docs/results/recurrent-policy.md):
+# held-out towns 1000000-1000009 pooled 74.2 / 63.7 % at 20M env steps, 79.7 / 82.5 % at 200M
+# (worst town 54.8 -> 65.4 %, 55.4 -> 70.6 %); the default town 63-82 % along the runs,
+# flights 23 s from 100M on.
 # With one training town (configs/recurrent.yaml) the same budget stays at 69-73 % held-out.
 # 2,752 s here with `dronerl train --workers 2 --set train.num_envs=16` (two 16-env workers).
 env:
