@@ -30,6 +30,7 @@
 #include "common/rl/checkpoint.h"
 #include "common/rl/training_state.h"
 #include "common/sim/env_factory.h"
+#include "common/sim/swarm_routes.h"
 #include "tools/commands.h"
 #include "tools/flight_setup.h"
 #include "tools/pool_eval_client.h"
@@ -199,13 +200,16 @@ void WriteTraces(const EvalFlags& f, const EvalRequest& r,
     return;
   }
   const std::filesystem::path traces = TracesPathFor(f.json.empty() ? "eval" : f.json);
-  // A swarm's traces are of whole swarms, so that each is the report's own flight: K rounds
-  // up to a multiple of the swarm's N (the routes are flown N at a time from route 0).
-  const size_t drones = static_cast<size_t>(world->options().swarm.drones);
-  const size_t k = (static_cast<size_t>(f.traces) + drones - 1) / drones * drones;
-  if (k != static_cast<size_t>(f.traces))
+  // A swarm's traces are of whole swarms, so that each is the report's own flight: the last
+  // traced route's swarm (SwarmGroupOf, as the report flew it) is traced to its end.
+  const int drones = world->options().swarm.drones;
+  size_t k = std::min<size_t>(f.traces, r.ids.size());
+  while (k > 0 && k < r.ids.size() &&
+         SwarmGroupOf(r.ids[k], drones) == SwarmGroupOf(r.ids[k - 1], drones))
+    ++k;
+  if (k > static_cast<size_t>(f.traces))
     spdlog::info("--traces {}: {} routes traced, whole swarms of {}", f.traces, k, drones);
-  const std::span<const int> traced(r.ids.data(), std::min(k, r.ids.size()));
+  const std::span<const int> traced(r.ids.data(), k);
   const auto flown = WriteRouteTraces(traces, world, f.routes, traced, AgentsFor(f, r, *world));
   for (size_t i = 0; i < flown.size(); ++i)
     if (flown[i].outcome != results[i].outcome || flown[i].steps != results[i].steps)

@@ -11,13 +11,22 @@ from conftest import BIN_DIR, SMOKE, SOURCE_DIR
 TOOL = os.path.join(SOURCE_DIR, "tools", "checkpoint_curve.py")
 
 
+def train(run, mode, *sets):
+    """A smoke run into `run` (mode: ["--serial"] or ["--workers", "N"]), checkpoints every 50
+    iterations."""
+    cmd = [os.path.join(BIN_DIR, "dronerl"), "train", *mode, "--config", SMOKE,
+           "--run-dir", str(run), "--set", "train.checkpoint_every_iters=50",
+           "--set", "train.keep_checkpoints=10"]
+    for kv in sets:
+        cmd += ["--set", kv]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   timeout=120)
+
+
 def test_every_checkpoint_is_flown_and_a_second_sweep_reuses_the_reports(tmp_path):
     run = tmp_path / "run"
-    subprocess.run([os.path.join(BIN_DIR, "dronerl"), "train", "--serial", "--config", SMOKE,
-                    "--run-dir", str(run), "--set", "train.total_env_steps=4000",
-                    "--set", "train.checkpoint_every_iters=50", "--set", "train.keep_checkpoints=10",
-                    "--set", "eval.every_iters=50", "--set", "eval.routes_during_training=5"],
-                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120)
+    train(run, ["--serial"], "train.total_env_steps=4000", "eval.every_iters=50",
+          "eval.routes_during_training=5")
     numbered = sorted((run / "checkpoints").glob("checkpoint-*.pb"))
     assert len(numbered) >= 3
     cmd = [sys.executable, TOOL, str(run), "--towns", "1000000-1000001", "--count", "10",
@@ -47,11 +56,8 @@ def test_a_distributed_runs_env_steps_are_its_checkpoints_own(tmp_path):
     # Two workers of 2 envs: 4 envs x 5 steps an iteration, where the run's config.yaml says
     # train.num_envs 2 (a worker's).
     run = tmp_path / "run"
-    subprocess.run([os.path.join(BIN_DIR, "dronerl"), "train", "--workers", "2", "--config", SMOKE,
-                    "--run-dir", str(run), "--set", "train.num_envs=2",
-                    "--set", "train.total_env_steps=3000", "--set", "train.checkpoint_every_iters=50",
-                    "--set", "train.keep_checkpoints=10", "--set", "eval.every_iters=0"],
-                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120)
+    train(run, ["--workers", "2"], "train.num_envs=2", "train.total_env_steps=3000",
+          "eval.every_iters=0")
     numbered = sorted((run / "checkpoints").glob("checkpoint-*.pb"))
     assert len(numbered) >= 2
     subprocess.run([sys.executable, TOOL, str(run), "--towns", "1000000-1000000", "--count", "5",
