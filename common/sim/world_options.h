@@ -214,6 +214,12 @@ struct RewardOptions {
   // nearest other drone's centre is d < drone_proximity_m away.
   double drone_proximity_m = 3.0;
   double drone_proximity_penalty = 0.0;
+  // Keep a margin from what the sensors no longer see: clearance_penalty * (1 - gap /
+  // clearance_m) while the gap between the drone's sphere and the nearest static obstacle's
+  // surface is under clearance_m. The gap is the simulator's, not a sensor's: it shapes the
+  // reward only, and the flying policy still reads the paper's sensors alone.
+  double clearance_m = 1.0;
+  double clearance_penalty = 0.0;
 
   template <class V>
   void Visit(V& v) {
@@ -233,6 +239,8 @@ struct RewardOptions {
     v.Field("limits_penalty", limits_penalty, NonNegative());
     v.Field("drone_proximity_m", drone_proximity_m, Positive());
     v.Field("drone_proximity_penalty", drone_proximity_penalty, NonNegative());
+    v.Field("clearance_m", clearance_m, Positive());
+    v.Field("clearance_penalty", clearance_penalty, NonNegative());
   }
 };
 

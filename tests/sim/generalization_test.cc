@@ -117,5 +117,30 @@ TEST(RewardShapingTest, PenaltiesAreOffByDefaultAndChargeLowFlight) {
   EXPECT_NEAR(ra.reward - rb.reward, 4.0, 1e-3);
 }
 
+// A wall 1 m beside the drone's path (its near face at y = 1, the drone's centre at y = 0):
+// a 0.7 m gap to the 0.3 m sphere, never seen by the front or bottom sensor.
+TEST(RewardShapingTest, ClearancePenaltyChargesAWallTheSensorsDoNotSee) {
+  const Route along{Eigen::Vector3d(0, 0, 5), Eigen::Vector3d(40, 0, 5)};
+  const Obstacle wall = Obstacle::Box(Eigen::Vector3d(0, 1.5, 5), Eigen::Vector3d(5, 0.5, 5));
+  EnvOptions plain = testing::ExactOptions();
+  EnvOptions shaped = plain;
+  shaped.reward.clearance_penalty = 2.0;
+  shaped.reward.clearance_m = 1.0;
+  auto reward = [&](const EnvOptions& o, std::vector<Obstacle> obstacles) {
+    DroneEnv env(testing::SceneWorld(std::move(obstacles), {along}, o));
+    std::vector<float> obs(12);
+    env.Reset(along, 1, obs);
+    const StepResult r = env.Step(kPlusX, obs);
+    EXPECT_EQ(r.outcome, Outcome::kRunning);
+    EXPECT_FLOAT_EQ(obs[kObsFirstRange], 40.0f);  // the front sensor sees nothing
+    return r.reward;
+  };
+  // 2.0 * (1 - 0.7 / 1.0) = 0.6 per step, to float precision.
+  EXPECT_NEAR(reward(plain, {wall}) - reward(shaped, {wall}), 0.6, 1e-3);
+  // Out of reach (a 1.7 m gap): no charge.
+  const Obstacle far = Obstacle::Box(Eigen::Vector3d(0, 2.5, 5), Eigen::Vector3d(5, 0.5, 5));
+  EXPECT_FLOAT_EQ(reward(plain, {far}), reward(shaped, {far}));
+}
+
 }  // namespace
 }  // namespace dronerl
