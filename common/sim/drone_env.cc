@@ -246,8 +246,8 @@ double DroneEnv::ShapingPenalty(float front_m, double nearest_drone_m) const {
   if (r.drone_proximity_penalty > 0 && nearest_drone_m < r.drone_proximity_m)
     penalty += r.drone_proximity_penalty * (1.0 - nearest_drone_m / r.drone_proximity_m);
   if (r.clearance_penalty > 0) {
-    const double gap = std::max(
-        world_->town().DistanceToNearest(s.position) - options_.drone.radius_m, 0.0);
+    const double gap =
+        std::max(world_->town().DistanceToNearest(s.position) - options_.drone.radius_m, 0.0);
     if (gap < r.clearance_m) penalty += r.clearance_penalty * (1.0 - gap / r.clearance_m);
   }
   return penalty;
