@@ -3,9 +3,10 @@
 #   1. installs what is missing (deploy/install-deps.sh) and builds the three programs it runs
 #      (deploy/build.sh dronerl dronerl-learner dronerl-worker: no tests, no Python module;
 #      tools/plots.py needs only matplotlib);
-#   2. trains A2C with a learner and two workers on configs/default.yaml (dronerl train
-#      --workers 2) for the wall time left after the build minus what the evaluations need,
-#      with the config's periodic greedy evaluation (eval.every_iters on
+#   2. trains A2C with a learner and two workers on configs/main.yaml (dronerl train
+#      --workers 2: the recurrent recipe, 50M env steps) for at most the budget, counted from
+#      the end of the build, minus what the evaluations need, with the config's periodic
+#      evaluation (eval.every_iters on
 #      eval.routes_during_training training routes -> metrics.csv eval_success_rate and
 #      checkpoints/best.pb, flown by the two training workers beside training); the
 #      learner then stays up serving evaluation jobs (cluster.serve_after_training);
@@ -15,11 +16,13 @@
 #      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py)
 #      and two flight replays (dronerl replay: replay_reached.mp4, replay_crashed.mp4).
 # Usage: deploy/run-main-job.sh [RUN_DIR] [--set section.key=value]...   (extra sets: training)
-# Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 300: both 1,000-route
-# evaluations, the pictures, the two replays and shutdown), TRACES (routes with flown paths,
-# default 8), MAIN_JOB_SKIP_BUILD=1 (use the programs already in build/bin), MAIN_JOB_CONFIG (default
-# configs/default.yaml), HELD_OUT_TOWNS (default 1000000-1000009: towns no config trains on,
-# flown after Table 1 with the same policy; HELD_OUT_ROUTES routes each, default 1000).
+# Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 180: both 1,000-route
+# evaluations, the held-out towns, the pictures, the two replays and shutdown, about 40 s
+# here), TRACES (routes with flown paths, default 8), MAIN_JOB_SKIP_BUILD=1 (use the programs
+# already in build/bin), MAIN_JOB_CONFIG (default configs/main.yaml; configs/default.yaml is
+# the paper's feed-forward A2C), HELD_OUT_TOWNS (default 1000000-1000009: towns no config
+# trains on, flown after Table 1 with the same policy; HELD_OUT_ROUTES routes each, default
+# 1000).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -27,9 +30,9 @@ RUN="runs/main-$(date -u +%Y%m%dT%H%M%SZ)"
 if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then RUN="$1"; shift; fi
 SETS=("$@")
 BUDGET_S=${MAIN_JOB_BUDGET_S:-1200}
-RESERVE_S=${EVAL_RESERVE_S:-300}
+RESERVE_S=${EVAL_RESERVE_S:-180}
 TRACES=${TRACES:-8}
-CONFIG=${MAIN_JOB_CONFIG:-configs/default.yaml}
+CONFIG=${MAIN_JOB_CONFIG:-configs/main.yaml}
 HELD_OUT_TOWNS=${HELD_OUT_TOWNS:-1000000-1000009}
 HELD_OUT_ROUTES=${HELD_OUT_ROUTES:-1000}
 B=build/bin
@@ -40,13 +43,15 @@ PY=${PYTHON:-python3}
 bash deploy/install-deps.sh --main-job
 if [ -z "${MAIN_JOB_SKIP_BUILD:-}" ]; then bash deploy/build.sh dronerl dronerl-learner dronerl-worker; fi
 built=$(( $(date +%s) - t0 ))
-train_s=$(( BUDGET_S - built - RESERVE_S ))
+# The budget starts once the programs are built: a fresh machine's build never shortens
+# training, so its table is the one a machine with the programs built prints.
+train_s=$(( BUDGET_S - RESERVE_S ))
 [ "$train_s" -ge 60 ] || train_s=60
 echo "main job: built in ${built} s; training for ${train_s} s of wall time; run dir ${RUN}"
 mkdir -p "$RUN"
 
 # The config's train.num_envs (after the extra sets) split over the two workers, since
-# train.num_envs is per worker in a cluster: configs/default.yaml's 32 become 16 + 16, the
+# train.num_envs is per worker in a cluster: configs/main.yaml's 32 become 16 + 16, the
 # batch serial mode trains with, so the distributed learner computes exactly serial mode's
 # updates (MAIN_JOB_CONFIG=configs/depth_multitown.yaml: 64 become 32 + 32).
 # awk reads to the end: stopping at the match would close the pipe under `dronerl config`,
@@ -98,7 +103,7 @@ control=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["contr
   "$RUN/endpoints.json")
 checkpoint=$("$B/dronerl" status --run-dir "$RUN" --json |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["last_checkpoint"])')
-# The policy that did best on the periodic greedy check (training routes, never the
+# The policy that did best on the periodic check (training routes, never the
 # evaluation routes), else the last one.
 if [ -f "$RUN/checkpoints/best.pb" ]; then checkpoint="$RUN/checkpoints/best.pb"; fi
 echo "main job: evaluating $checkpoint"
