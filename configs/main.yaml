@@ -2,11 +2,12 @@
 # (the paper's two-sensor actor with a GRU core of 64 floats after one 128-wide tanh layer; a
 # critic that also reads the 16 x 4 depth grid; sampled actions; 200 training towns, a town
 # drawn per episode) for 50M env steps: a learner and two workers train them in about 840 s on
-# a 2-core machine (60,000-65,000 env steps/s with the periodic checks), inside the main job's
+# a 2-core machine (about 62,000 env steps/s with the periodic checks), inside the main job's
 # 1,020 s of training. The learning rate anneals to zero at 50M and the run ends by its steps,
-# not by the clock, so a faster machine prints the same table. 2026-12-24: 79.2 % reached,
-# 18.4 % obstacle crashes, flights 1.22x A*'s; 79.1 % pooled on held-out towns 1000000-1000009
-# (worst 65.6 %). Figures: docs/results/recurrent-policy.md.
+# not by the clock, so a faster machine prints the same table; the main job flies the last
+# checkpoint. 2026-12-24, three seeds: 80.6 % reached (77.7-84.0), 16.8 % obstacle crashes,
+# flights 1.23x A*'s; 79.1 % pooled on held-out towns 1000000-1000009 (worst town 64.4 %).
+# Figures: docs/results/recurrent-policy.md.
 # configs/default.yaml, the paper's feed-forward A2C, stays: MAIN_JOB_CONFIG=configs/default.yaml.
 env:
   kind: drone

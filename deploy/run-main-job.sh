@@ -6,12 +6,13 @@
 #   2. trains A2C with a learner and two workers on configs/main.yaml (dronerl train
 #      --workers 2: the recurrent recipe, 50M env steps) for at most the budget, counted from
 #      the end of the build, minus what the evaluations need, with the config's periodic
-#      evaluation (eval.every_iters on
-#      eval.routes_during_training training routes -> metrics.csv eval_success_rate and
-#      checkpoints/best.pb, flown by the two training workers beside training); the
-#      learner then stays up serving evaluation jobs (cluster.serve_after_training);
-#   3. evaluates A2C (best.pb) and A* on the 1,000 evaluation routes THROUGH THE POOL (dronerl
-#      eval --learner), writing eval_policy.json / eval_astar.json, per-route CSVs and traces;
+#      evaluation (eval.every_iters on eval.routes_during_training training routes ->
+#      metrics.csv eval_success_rate and checkpoints/best.pb, flown by the two training workers
+#      beside training); the learner then stays up serving evaluation jobs
+#      (cluster.serve_after_training);
+#   3. evaluates A2C (the last checkpoint; MAIN_JOB_POLICY=best: best.pb) and A* on the 1,000
+#      evaluation routes THROUGH THE POOL (dronerl eval --learner), writing eval_policy.json /
+#      eval_astar.json, per-route CSVs and traces;
 #   4. stops the cluster (SIGTERM: the learner checkpoints, then the workers stop), writes
 #      town.json, prints the side-by-side table (table.md) and draws the pictures (plots.py)
 #      and two flight replays (dronerl replay: replay_reached.mp4, replay_crashed.mp4).
@@ -19,10 +20,10 @@
 # Environment: MAIN_JOB_BUDGET_S (default 1200), EVAL_RESERVE_S (default 180: both 1,000-route
 # evaluations, the held-out towns, the pictures, the two replays and shutdown, about 40 s
 # here), TRACES (routes with flown paths, default 8), MAIN_JOB_SKIP_BUILD=1 (use the programs
-# already in build/bin), MAIN_JOB_CONFIG (default configs/main.yaml; configs/default.yaml is
-# the paper's feed-forward A2C), HELD_OUT_TOWNS (default 1000000-1000009: towns no config
-# trains on, flown after Table 1 with the same policy; HELD_OUT_ROUTES routes each, default
-# 1000).
+# already in build/bin), MAIN_JOB_POLICY (last, the default, or best), MAIN_JOB_CONFIG
+# (default configs/main.yaml; configs/default.yaml is the paper's feed-forward A2C),
+# HELD_OUT_TOWNS (default 1000000-1000009: towns no config trains on, flown after Table 1 with
+# the same policy; HELD_OUT_ROUTES routes each, default 1000).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -35,6 +36,12 @@ TRACES=${TRACES:-8}
 CONFIG=${MAIN_JOB_CONFIG:-configs/main.yaml}
 HELD_OUT_TOWNS=${HELD_OUT_TOWNS:-1000000-1000009}
 HELD_OUT_ROUTES=${HELD_OUT_ROUTES:-1000}
+POLICY=${MAIN_JOB_POLICY:-last}
+case "$POLICY" in last | best) ;; *)
+  echo "main job: MAIN_JOB_POLICY must be last or best, not '$POLICY'" >&2
+  exit 2
+  ;;
+esac
 B=build/bin
 # Debian's python3 has python3-matplotlib; a python3 first on PATH (pyenv, venv) may not.
 PY=${PYTHON:-python3}
@@ -103,9 +110,14 @@ control=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["contr
   "$RUN/endpoints.json")
 checkpoint=$("$B/dronerl" status --run-dir "$RUN" --json |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["last_checkpoint"])')
-# The policy that did best on the periodic check (training routes, never the
-# evaluation routes), else the last one.
-if [ -f "$RUN/checkpoints/best.pb" ]; then checkpoint="$RUN/checkpoints/best.pb"; fi
+# MAIN_JOB_POLICY=last (the default): the run's last checkpoint, the converged policy of a
+# learning rate annealed to zero; across three seeds of configs/main.yaml it kept flights
+# within 1.25x A*'s where best.pb did not (docs/results/recurrent-policy.md).
+# MAIN_JOB_POLICY=best: checkpoints/best.pb, the policy that did best on the periodic check
+# (training routes, never the evaluation routes), else the last one.
+if [ "$POLICY" = best ] && [ -f "$RUN/checkpoints/best.pb" ]; then
+  checkpoint="$RUN/checkpoints/best.pb"
+fi
 echo "main job: evaluating $checkpoint"
 
 evaluate() {  # agent, extra flags...
@@ -142,7 +154,7 @@ if "$B/dronerl" eval --agent policy --checkpoint "$checkpoint" --towns "$HELD_OU
   python3 - "$RUN/eval_policy.json" "$RUN/eval_policy_heldout.json" <<'PY'
 import json, sys
 own, held = (json.load(open(p)) for p in sys.argv[1:])
-print("| A2C (best.pb) | reached | crash obstacle | worst town |")
+print(f"| A2C ({own['checkpoint']['path'].rsplit('/', 1)[-1]}) | reached | crash obstacle | worst town |")
 print("|---|---|---|---|")
 print(f"| default town (seed 1), Table 1 | {own['reached_pct']:.1f} % | {own['crash_obstacle_pct']:.1f} % | - |")
 print(f"| {len(held['towns'])} held-out towns, pooled | {held['reached_pct']:.1f} % | "
