@@ -1,7 +1,7 @@
 # The main job's recipe (deploy/run-main-job.sh): configs/recurrent_multitown.yaml's policy
 # (the paper's two-sensor actor with a GRU core of 64 floats after one 128-wide tanh layer; a
 # critic that also reads the 16 x 4 depth grid; sampled actions; 200 training towns, a town
-# drawn per episode) for 50M env steps: a learner and two workers train them in about 840 s on
+# drawn per episode) for 50M env steps: a learner and two workers train them in 805-825 s on
 # a 2-core machine (about 62,000 env steps/s with the periodic checks), inside the main job's
 # 1,020 s of training. The learning rate anneals to zero at 50M and the run ends by its steps,
 # not by the clock, so a faster machine prints the same table; the main job flies the last
